@@ -316,6 +316,78 @@ class Engine {
     return out;
   }
 
+  // Checkpoint support (Simulation::synchronize/restore): the committed contact
+  // histories as pair indices and a (m, 10) array xi_t, xi_r, n, sliding.
+  nb::dict histories() const {
+    const engine::HistoryList& h = sim_->committed_histories();
+    const size_t m = h.size();
+    std::vector<double> i(m), j(m), data(10 * m);
+    for (size_t k = 0; k < m; ++k) {
+      i[k] = static_cast<double>(h[k].key >> 32);
+      j[k] = static_cast<double>(h[k].key & 0xffffffffu);
+      const contact::ContactHistory& c = h[k].hist;
+      const double v[10] = {c.xi_t.x, c.xi_t.y, c.xi_t.z, c.xi_r.x, c.xi_r.y, c.xi_r.z, c.n.x, c.n.y, c.n.z,
+                            c.sliding ? 1.0 : 0.0};
+      std::copy(v, v + 10, data.begin() + 10 * k);
+    }
+    nb::dict d;
+    d["i"] = to_numpy(std::move(i), {m});
+    d["j"] = to_numpy(std::move(j), {m});
+    d["data"] = to_numpy(std::move(data), {m, 10});
+    return d;
+  }
+  void synchronize() {
+    nb::gil_scoped_release r;
+    sim_->synchronize();
+  }
+  void restore(double time, std::int64_t step, In2 angles, nb::ndarray<const double, nb::c_contig, nb::device::cpu> i,
+               nb::ndarray<const double, nb::c_contig, nb::device::cpu> j,
+               nb::ndarray<const double, nb::c_contig, nb::device::cpu> data) {
+    const size_t m = i.size();
+    if (j.size() != m || data.size() != 10 * m)
+      throw std::invalid_argument("histories: i, j and data (m, 10) must agree");
+    engine::HistoryList h(m);
+    const size_t n = sim_->state().size();
+    for (size_t k = 0; k < m; ++k) {
+      const double a = i.data()[k], b = j.data()[k];
+      if (!(a >= 0 && b >= 0 && a < n && b < n && a == std::floor(a) && b == std::floor(b)))
+        throw std::invalid_argument("histories: pair indices must be integers in [0, n)");
+      h[k].key = engine::pair_key(static_cast<std::uint32_t>(a), static_cast<std::uint32_t>(b));
+      const double* v = data.data() + 10 * k;
+      for (int c = 0; c < 10; ++c)
+        if (!std::isfinite(v[c])) throw std::invalid_argument("histories: data must be finite");
+      h[k].hist.xi_t = Vec3{v[0], v[1], v[2]};
+      h[k].hist.xi_r = Vec3{v[3], v[4], v[5]};
+      h[k].hist.n = Vec3{v[6], v[7], v[8]};
+      h[k].hist.sliding = v[9] != 0.0;
+    }
+    sim_->restore(time, step, to_vec3(angles, "angles"), std::move(h));
+  }
+  void clear_history() { sim_->clear_history(); }
+  // Per-particle stresslets (Simulation::particle_stress), (n, 6) each: xx yy zz xy xz yz.
+  nb::dict particle_stress() {
+    engine::Simulation::ParticleStress ps;
+    {
+      nb::gil_scoped_release r;
+      ps = sim_->particle_stress();
+    }
+    nb::dict d;
+    const std::pair<const char*, const std::vector<Sym3>*> parts[4] = {
+        {"einstein", &ps.einstein}, {"lubrication", &ps.lubrication}, {"contact", &ps.contact},
+        {"repulsion", &ps.repulsion}};
+    for (const auto& [name, v] : parts) {
+      const size_t n = v->size();
+      std::vector<double> out(6 * n);
+      for (size_t i = 0; i < n; ++i) {
+        const Sym3& t = (*v)[i];
+        const double c[6] = {t.xx, t.yy, t.zz, t.xy, t.xz, t.yz};
+        std::copy(c, c + 6, out.begin() + 6 * i);
+      }
+      d[name] = to_numpy(std::move(out), {n, 6});
+    }
+    return d;
+  }
+
   int threads() const { return sim_->threads(); }
   void set_threads(int t) { sim_->set_threads(t); }
   nb::dict neighbor_stats() const {
@@ -362,6 +434,12 @@ void bind_engine(nb::module_& m) {
       .def("pairs", &Engine::pairs)
       .def("contacts", &Engine::contacts)
       .def("neighbor_stats", &Engine::neighbor_stats)
+      .def("histories", &Engine::histories, "Committed contact histories (checkpoints).")
+      .def("synchronize", &Engine::synchronize, "Cold re-solve with a fresh neighbour list (checkpoints).")
+      .def("restore", &Engine::restore, nb::arg("time"), nb::arg("step"), nb::arg("angles"), nb::arg("i"),
+           nb::arg("j"), nb::arg("data"))
+      .def("clear_history", &Engine::clear_history)
+      .def("particle_stress", &Engine::particle_stress, "Per-particle stresslets (n, 6) by contribution.")
       .def_prop_ro("strain", &Engine::strain)
       .def_prop_ro("time", &Engine::time)
       .def_prop_ro("steps", &Engine::steps)

@@ -30,6 +30,7 @@ REGULARIZATIONS = ("floor", "shift")
 CONTROLS = ("rate", "stress")
 INTEGRATORS = ("euler", "predictor_corrector")
 IN_CONTACT = ("frozen", "off")
+CHECKPOINT_FORMAT = 1  # bump when the checkpoint contents change
 
 
 def _number(value, name, *, positive=False, nonneg=False, nonzero=False) -> float:
@@ -157,7 +158,8 @@ class Simulation:
             max_displacement=_number(max_displacement, "max_displacement", positive=True),
             max_strain_step=_number(max_strain_step, "max_strain_step", positive=True), tol=tol,
             max_iter=int(max_iter), threads=int(threads), skin=_number(skin, "skin", positive=True),
-            perturbation=perturbation)
+            perturbation=perturbation, critical_load_shifted=_flag(critical_load_shifted, "critical_load_shifted"),
+            repulsion_derjaguin=_flag(repulsion_derjaguin, "repulsion_derjaguin"))
         p = self._params
         options = dict(
             shear_rate=shear_rate, control=CONTROLS.index(control), stress=target, einstein=p["einstein"], tol=tol,
@@ -257,12 +259,61 @@ class Simulation:
                 break
         return self
 
+    def run_to(self, strain) -> "Simulation":
+        """Advance until the accumulated strain reaches ``strain`` (rate
+        control: exactly; stress control: the first step at or past it)."""
+        self._engine.run_to(_number(strain, "strain"), -1)
+        return self
+
     def step_once(self, count: int = 1) -> "Simulation":
         """Advance by ``count`` time steps."""
         if isinstance(count, bool) or not isinstance(count, (int, np.integer)) or count < 1:
             raise ValueError(f"count: expected an integer >= 1, got {count!r}")
         self._engine.step(int(count))
         return self
+
+    # -- checkpoints --------------------------------------------------------
+    def checkpoint(self) -> dict:
+        """The exact state of the run as plain arrays and numbers (for ``np.savez``).
+
+        Also re-solves the current configuration from a cold start with a fresh
+        neighbour list (``synchronize``), so that this run and one restored with
+        :meth:`from_checkpoint` take bit-identical steps from here on: a run that
+        checkpoints at strains g1, g2, ... is reproduced exactly by one resumed
+        from any of them."""
+        self._engine.synchronize()
+        s = self._engine.state()
+        h = self._engine.histories()
+        return dict(checkpoint_format=CHECKPOINT_FORMAT, positions=s["positions"], radii=s["radii"], box=s["box"],
+                    strain=float(s["strain"]), time=float(s["time"]), step=int(s["step"]), angles=s["angles"],
+                    history_i=h["i"], history_j=h["j"], history_data=h["data"], params=dict(self._params))
+
+    @classmethod
+    def from_checkpoint(cls, data) -> "Simulation":
+        """A run restored from :meth:`checkpoint`'s dictionary (or a loaded ``.npz``)."""
+        try:
+            fmt = int(np.asarray(data["checkpoint_format"]))
+        except (KeyError, TypeError, ValueError):
+            raise ValueError("checkpoint: not a polylub checkpoint (no checkpoint_format)") from None
+        if fmt != CHECKPOINT_FORMAT:
+            raise ValueError(f"checkpoint: format {fmt} is not supported by this version "
+                             f"(expected {CHECKPOINT_FORMAT})")
+        params = dict(data["params"])
+        perturbation = params.pop("perturbation", 0.0)
+        susp = Suspension(np.asarray(data["positions"], float), np.asarray(data["radii"], float),
+                          np.asarray(data["box"], float))
+        sim = cls(susp, **params, strain=float(np.asarray(data["strain"])))
+        sim._params["perturbation"] = perturbation
+        sim._engine.restore(float(np.asarray(data["time"])), int(np.asarray(data["step"])),
+                            np.ascontiguousarray(data["angles"], dtype=float),
+                            np.ascontiguousarray(data["history_i"], dtype=float),
+                            np.ascontiguousarray(data["history_j"], dtype=float),
+                            np.ascontiguousarray(np.asarray(data["history_data"], float).reshape(-1, 10)))
+        return sim
+
+    def clear_history(self) -> None:
+        """Forget the recorded stress history (drivers of long runs that write it out)."""
+        self._engine.clear_history()
 
     # -- results ------------------------------------------------------------
     def compute_stress(self) -> Stress:
@@ -282,6 +333,16 @@ class Simulation:
         history, with block-averaged standard errors."""
         return Rheology.from_history(self.stress_history(), _number(skip_strain, "skip_strain", nonneg=True),
                                      self._control, self._stress_target)
+
+    def particle_stress(self) -> dict:
+        """Per-particle stresslets in units of mu*gamma_dot (times a volume: the
+        sum over particles divided by the box volume, plus the solvent's 2E, is
+        ``compute_stress().sigma``): "einstein", "lubrication", "contact",
+        "repulsion", each (n, 6) as xx, yy, zz, xy, xz, yz.  Pair terms are
+        shared equally between the two spheres of the pair."""
+        ps = self._engine.particle_stress()
+        unit = self._viscosity * float(self._engine.shear_rate)
+        return {k: np.asarray(v) / unit for k, v in ps.items()}
 
     def forces(self) -> dict:
         """Force and torque on every sphere by term (drag, lubrication, contact,

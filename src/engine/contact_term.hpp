@@ -197,20 +197,26 @@ class ContactTerm {
   Sym3 contact_virial(const std::vector<NearPair>& near, const std::vector<Vec3>& U, double rate, bool springs,
                       int threads) const {
     const SimpleShear flow{rate};
-    return det_sum<Sym3>(rec_.size(), threads, [&](std::size_t k) -> Sym3 {
-      const ContactRecord& r = rec_[k];
-      if (!r.in_contact) return Sym3{};
-      const NearPair& q = near[k];
-      Vec3 F1 = springs ? r.F1 : Vec3{};
-      if (p_.gamma_n > 0.0) F1 += (p_.gamma_n * dot(r.n, U[q.j] + flow.relative_velocity(q.d) - U[q.i])) * r.n;
-      return contact::pair_virial_sym(q.d, -F1);
-    });
+    return det_sum<Sym3>(rec_.size(), threads,
+                         [&](std::size_t k) -> Sym3 { return pair_contact_virial(k, near, U, flow, springs); });
   }
   Sym3 repulsion_virial(const std::vector<NearPair>& near, int threads) const {
     if (p_.F_R == 0.0) return Sym3{};
-    return det_sum<Sym3>(rec_.size(), threads, [&](std::size_t k) -> Sym3 {
-      return contact::pair_virial_sym(near[k].d, -rec_[k].Frep1);
-    });
+    return det_sum<Sym3>(rec_.size(), threads, [&](std::size_t k) -> Sym3 { return pair_repulsion_virial(k, near); });
+  }
+  // −sym(d ⊗ F2) of pair k: contact (springs and friction if `springs`, and the dashpot) and repulsion.
+  Sym3 pair_contact_virial(std::size_t k, const std::vector<NearPair>& near, const std::vector<Vec3>& U,
+                           const SimpleShear& flow, bool springs = true) const {
+    const ContactRecord& r = rec_[k];
+    if (!r.in_contact) return Sym3{};
+    const NearPair& q = near[k];
+    Vec3 F1 = springs ? r.F1 : Vec3{};
+    if (p_.gamma_n > 0.0) F1 += (p_.gamma_n * dot(r.n, U[q.j] + flow.relative_velocity(q.d) - U[q.i])) * r.n;
+    return contact::pair_virial_sym(q.d, -F1);
+  }
+  Sym3 pair_repulsion_virial(std::size_t k, const std::vector<NearPair>& near) const {
+    if (p_.F_R == 0.0) return Sym3{};
+    return contact::pair_virial_sym(near[k].d, -rec_[k].Frep1);
   }
 
   // Contact (with dashpot) and repulsion force and torque on every body.

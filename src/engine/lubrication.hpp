@@ -184,38 +184,43 @@ class LubricationTerm {
   // Σ over pairs of S1 + S2 at the solved fluctuation velocities and rate γ̇.
   Sym3 stresslet_sum(const std::vector<NearPair>& near, const double* a, const std::vector<Vec3>& U,
                      const std::vector<Vec3>& w, double rate, int threads) const {
-    return det_sum<Sym3>(rec_.size(), threads, [&](std::size_t k) -> Sym3 {
-      const Rec& r = rec_[k];
-      if (r.xi < 0.0) return Sym3{};
-      const NearPair& q = near[k];
-      const SimpleShear flow{rate};
-      if (!closed_form()) {
-        PairInput in;
-        in.x1 = Vec3{};
-        in.x2 = gen_x2(r, a[q.i], a[q.j]);
-        in.a = a[q.i];
-        in.b = a[q.j];
-        in.U1 = U[q.i];
-        in.U2 = U[q.j] + flow.relative_velocity(in.x2);
-        in.w1 = w[q.i] + flow.omega();
-        in.w2 = w[q.j] + flow.omega();
-        in.E = flow.strain_rate();
-        in.Omega = flow.omega();
-        in.mu = p_.mu;
-        const PairOutput o = pair_lubrication(p_.form, in, options(true, a[q.i], a[q.j]));
-        return o.S1 + o.S2;
-      }
-      const Vec3& n = r.n;
-      const Vec3 dU = U[q.j] + flow.relative_velocity(r.d) - U[q.i];
-      double sq = dot(n, dU);
-      if (p_.strain_correction) sq -= r.h * dot(n, flow.strain_rate() * n);
-      const Vec3 dUt = tangential(n, dU);
-      const Vec3 w1 = w[q.i] + flow.omega(), w2 = w[q.j] + flow.omega();
-      // S1 + S2 = μ{(X_G^11 + X_G^21)(nn − I/3) sq + (Y_G^11 + Y_G^21)(n⊗Pv + Pv⊗n)
-      //            − H̄·((Y_H^11 + Y_H^21) ω1 + (Y_H^12 + Y_H^22) ω2)}     (note Eqs. 71, 73)
-      return p_.mu * ((r.XGs * sq) * dev_dyad(n) + r.YGs * sym_dyad2(n, dUt) -
-                      h_dot(n, r.YH1s * w1 + r.YH2s * w2));
-    });
+    return det_sum<Sym3>(rec_.size(), threads,
+                         [&](std::size_t k) -> Sym3 { return pair_stresslet(k, near, a, U, w, rate); });
+  }
+
+  // S1 + S2 of pair k of `near` (zero outside the lubrication range).
+  Sym3 pair_stresslet(std::size_t k, const std::vector<NearPair>& near, const double* a, const std::vector<Vec3>& U,
+                      const std::vector<Vec3>& w, double rate) const {
+    const Rec& r = rec_[k];
+    if (r.xi < 0.0) return Sym3{};
+    const NearPair& q = near[k];
+    const SimpleShear flow{rate};
+    if (!closed_form()) {
+      PairInput in;
+      in.x1 = Vec3{};
+      in.x2 = gen_x2(r, a[q.i], a[q.j]);
+      in.a = a[q.i];
+      in.b = a[q.j];
+      in.U1 = U[q.i];
+      in.U2 = U[q.j] + flow.relative_velocity(in.x2);
+      in.w1 = w[q.i] + flow.omega();
+      in.w2 = w[q.j] + flow.omega();
+      in.E = flow.strain_rate();
+      in.Omega = flow.omega();
+      in.mu = p_.mu;
+      const PairOutput o = pair_lubrication(p_.form, in, options(true, a[q.i], a[q.j]));
+      return o.S1 + o.S2;
+    }
+    const Vec3& n = r.n;
+    const Vec3 dU = U[q.j] + flow.relative_velocity(r.d) - U[q.i];
+    double sq = dot(n, dU);
+    if (p_.strain_correction) sq -= r.h * dot(n, flow.strain_rate() * n);
+    const Vec3 dUt = tangential(n, dU);
+    const Vec3 w1 = w[q.i] + flow.omega(), w2 = w[q.j] + flow.omega();
+    // S1 + S2 = μ{(X_G^11 + X_G^21)(nn − I/3) sq + (Y_G^11 + Y_G^21)(n⊗Pv + Pv⊗n)
+    //            − H̄·((Y_H^11 + Y_H^21) ω1 + (Y_H^12 + Y_H^22) ω2)}     (note Eqs. 71, 73)
+    return p_.mu * ((r.XGs * sq) * dev_dyad(n) + r.YGs * sym_dyad2(n, dUt) -
+                    h_dot(n, r.YH1s * w1 + r.YH2s * w2));
   }
 
   // Lubrication force and torque on every body for fluctuation velocities

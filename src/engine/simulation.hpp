@@ -147,6 +147,77 @@ class Simulation {
     return k;
   }
 
+  // Per-particle stresslets (dimensional, not divided by V) at the current
+  // solved velocities: each pair's lubrication stresslet S1 + S2 and its
+  // contact and repulsion virials −sym(d ⊗ F2) shared equally between its two
+  // spheres, and the one-body Einstein stresslet (20/3)πμa³E∞ when included.
+  // Σ_i (einstein + lubrication + contact + repulsion)_i / V + 2μE∞ is the
+  // bulk stress σ of stress.hpp.
+  struct ParticleStress {
+    std::vector<Sym3> einstein, lubrication, contact, repulsion;
+  };
+  ParticleStress particle_stress() {
+    current();
+    const std::size_t n = s_.size();
+    ParticleStress ps{std::vector<Sym3>(n), std::vector<Sym3>(n), std::vector<Sym3>(n), std::vector<Sym3>(n)};
+    const SimpleShear flow{ev_.rate};
+    const double mu = p_.lubrication.mu;
+    if (p_.dynamics.einstein)
+      for (std::size_t i = 0; i < n; ++i)
+        ps.einstein[i] = ((20.0 / 3.0) * kPi * mu * s_.a[i] * s_.a[i] * s_.a[i]) * flow.strain_rate();
+    const std::vector<NearPair>& near = ev_.near;
+    for (std::size_t k = 0; k < near.size(); ++k) {
+      const std::size_t i = near[k].i, j = near[k].j;
+      const Sym3 sl = 0.5 * fb_.lubrication().pair_stresslet(k, near, s_.a.data(), ev_.U, ev_.w, ev_.rate);
+      const Sym3 sc = 0.5 * fb_.contacts().pair_contact_virial(k, near, ev_.U, flow);
+      const Sym3 sr = 0.5 * fb_.contacts().pair_repulsion_virial(k, near);
+      ps.lubrication[i] += sl; ps.lubrication[j] += sl;
+      ps.contact[i] += sc; ps.contact[j] += sc;
+      ps.repulsion[i] += sr; ps.repulsion[j] += sr;
+    }
+    return ps;
+  }
+
+  // Checkpoint support (docs/engine.md §9).  synchronize() makes the run's
+  // future depend only on what a checkpoint stores (positions, angles, box
+  // strain, time, step and the committed contact histories): it forgets the
+  // solver's warm starts, rebuilds the neighbour list and re-solves the
+  // current configuration from a cold start, without adding a history record.
+  // A run restored from the checkpoint (restore() on a fresh Simulation built
+  // from the stored positions and strain) then takes bit-identical steps.
+  void synchronize() {
+    current();
+    fb_.reset_guess();
+    nl_ = NeighborList(nl_.params());
+    fb_.evaluate(s_.box, s_.x, s_.a, nl_, committed_, nullptr, 0.0, s_.step, ev_);
+    s_.U = ev_.U;
+    s_.w = ev_.w;
+    s_.shear_rate = ev_.rate;
+    committed_ = fb_.contacts().histories();
+  }
+  const HistoryList& committed_histories() const noexcept { return committed_; }
+  // Sets the clock, the angles and the contact histories of a configuration
+  // read from a checkpoint; the solve and its history record follow on first use.
+  void restore(double time, std::int64_t step, const std::vector<Vec3>& angles, HistoryList histories) {
+    if (angles.size() != s_.size()) throw std::invalid_argument("angles: expected one per sphere");
+    if (!std::isfinite(time)) throw std::invalid_argument("time: must be finite");
+    for (std::size_t k = 0; k < histories.size(); ++k) {
+      const std::uint64_t i = histories[k].key >> 32, j = histories[k].key & 0xffffffffu;
+      if (i >= s_.size() || j >= s_.size() || (k > 0 && histories[k].key <= histories[k - 1].key))
+        throw std::invalid_argument("histories: pair keys must be valid and strictly increasing");
+    }
+    s_.time = time;
+    s_.step = step;
+    s_.angle = angles;
+    committed_ = std::move(histories);
+    fb_.reset_guess();
+    nl_ = NeighborList(nl_.params());
+    ready_ = false;
+    hist_.clear();
+  }
+  // Drops the recorded history (a long run's driver writes it out as it goes).
+  void clear_history() noexcept { hist_.clear(); }
+
   // Relative force/torque balance residual of the current configuration.
   double balance_residual() {
     current();

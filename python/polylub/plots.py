@@ -1,0 +1,109 @@
+"""Plots of runs and sweeps (matplotlib, Agg): rheology.png and flow_curve.png.
+
+Each ``plot_*`` takes an optional ``ax`` (or axes) to draw into and returns
+the figure; with ``path`` it also saves the PNG atomically.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+
+import numpy as np
+
+from ._atomic import atomic_path
+
+__all__ = ["plot_rheology", "plot_run", "plot_flow_curve", "plot_sweep"]
+
+
+def _mpl():
+    import matplotlib
+    matplotlib.use("Agg", force=False)
+    import matplotlib.pyplot as plt
+    return plt
+
+
+def _save(fig, path):
+    with atomic_path(path) as tmp:
+        fig.savefig(tmp, dpi=120, format="png", bbox_inches="tight")
+
+
+def plot_rheology(table: dict, steady: dict | None = None, axes=None, path=None, title=None):
+    """eta_r, N1/(mu gamma_dot) and N2/(mu gamma_dot) against strain, with the steady means."""
+    plt = _mpl()
+    if axes is None:
+        fig, axes = plt.subplots(3, 1, figsize=(7, 7.5), sharex=True)
+    else:
+        fig = axes[0].figure
+    g = table["strain"]
+    for ax, key, label in zip(axes, ("eta_r", "N1", "N2"), (r"$\eta_r$", r"$N_1/\mu\dot\gamma$",
+                                                             r"$N_2/\mu\dot\gamma$")):
+        ax.plot(g, table[key], lw=0.6, color="C0")
+        if steady:
+            m, e = steady.get(key), steady.get(f"{key}_err")
+            if m is not None and np.isfinite(m):
+                lo = steady["strain_window"][0]
+                ax.axhline(m, color="C3", lw=1.2, label=f"steady {m:.4g} ± {e:.2g}")
+                ax.axvspan(min(g[0], lo), lo, color="0.9", zorder=0)
+                ax.legend(loc="best", fontsize=8)
+        ax.set_ylabel(label)
+        ax.grid(alpha=0.3)
+    axes[-1].set_xlabel(r"strain $\gamma$")
+    if title:
+        axes[0].set_title(title)
+    if path:
+        _save(fig, path)
+    return fig
+
+
+def plot_run(out):
+    """Redraws DIR/rheology.png from DIR/rheology.csv and DIR/summary.json."""
+    from .table import read_table
+    t = read_table(os.path.join(out, "rheology.csv"))
+    steady, title = None, None
+    sp = os.path.join(out, "summary.json")
+    if os.path.exists(sp):
+        try:
+            with open(sp, encoding="utf-8") as f:
+                s = json.load(f)
+        except (OSError, ValueError) as e:
+            raise ValueError(f"{sp}: not readable ({e})") from None
+        steady = s.get("steady")
+        c = s.get("config", {}).get("system", {})
+        fr = s.get("config", {}).get("contact", {}).get("friction")
+        title = f"N = {c.get('n')}, φ = {c.get('phi')}, μ_s = {fr}"
+    fig = plot_rheology(t, steady, path=os.path.join(out, "rheology.png"), title=title)
+    _mpl().close(fig)
+
+
+def plot_flow_curve(rows: list, fit: dict | None = None, key="system.phi", ax=None, path=None):
+    """eta_r against the swept key on a log scale, with the fitted divergence."""
+    plt = _mpl()
+    if ax is None:
+        fig, ax = plt.subplots(figsize=(6, 4.5))
+    else:
+        fig = ax.figure
+    x = np.array([r[key] for r in rows], float)
+    y = np.array([r["eta_r"] for r in rows], float)
+    e = np.array([r["eta_r_err"] for r in rows], float)
+    ax.errorbar(x, y, yerr=np.nan_to_num(e), fmt="o", capsize=3, label="polylub")
+    if fit and fit.get("phi_J") is not None:
+        xs = np.linspace(x.min(), min(x.max(), fit["phi_J"] - 1e-3), 200)
+        ax.plot(xs, fit["C"] * (1.0 - xs / fit["phi_J"]) ** -2, "-", color="C3",
+                label=rf"$C(1-\phi/\phi_J)^{{-2}}$, $\phi_J$ = {fit['phi_J']:.4f} ± {fit['phi_J_err']:.4f}")
+    ax.set_yscale("log")
+    ax.set_xlabel(key.split(".")[-1])
+    ax.set_ylabel(r"$\eta_r$")
+    ax.grid(alpha=0.3, which="both")
+    ax.legend(fontsize=8)
+    if path:
+        _save(fig, path)
+    return fig
+
+
+def plot_sweep(out):
+    """Redraws DIR/flow_curve.png from DIR/flow_curve.csv (and the fit in DIR/flow_curve.json)."""
+    from .sweep import read_flow_curve
+    rows, fit, key = read_flow_curve(out)
+    fig = plot_flow_curve(rows, fit, key, path=os.path.join(out, "flow_curve.png"))
+    _mpl().close(fig)

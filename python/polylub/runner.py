@@ -1,0 +1,309 @@
+"""``polylub run`` / ``polylub resume``: a configured shear run with safe outputs.
+
+The run advances in segments that end on a fixed grid of strains (multiples of
+``output.progress_every``, ``trajectory_every`` and ``checkpoint_every`` from
+the starting strain, and the final strain).  At every segment end the engine
+is synchronised (Simulation.checkpoint: a cold re-solve with a fresh neighbour
+list), so a run resumed from any checkpoint takes exactly the steps that the
+uninterrupted run took: ``rheology.csv`` and the trajectory frames are bitwise
+identical (docs/cli.md §4).
+
+Outputs (DIR): ``config.toml`` (resolved), ``rheology.csv`` (table.py),
+``trajectory.gsd``, ``summary.json``, ``rheology.png``, ``checkpoint/state.npz``.
+Data files are extended and replaced atomically at each checkpoint, before the
+checkpoint itself; a resume first trims them back to the checkpoint's counts,
+so a ``kill -9`` at any moment loses at most one checkpoint interval.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+import signal
+import time
+
+import numpy as np
+
+from . import __version__
+from ._atomic import append_copy, atomic_path, write_text
+from .checkpoint import load_checkpoint, save_checkpoint
+from .config import ConfigError, dump_toml, load_config, simulation_kwargs
+from .progress import Progress
+from .rheology import Rheology
+from .simulation import ConvergenceError, Simulation
+from .suspension import Suspension
+from .table import header, history_from_table, read_table, rows_text
+
+__all__ = ["RunError", "Interrupted", "start_run", "resume_run", "summarize", "OUTPUTS"]
+
+OUTPUTS = ("config.toml", "rheology.csv", "trajectory.gsd", "summary.json", "rheology.png", "checkpoint")
+
+
+class RunError(RuntimeError):
+    """The simulation failed (no convergence, non-finite state): step, strain and diagnostic."""
+
+
+class Interrupted(Exception):
+    def __init__(self, signum, strain, out):
+        super().__init__(f"interrupted by {signal.Signals(signum).name} at strain {strain:.6g}: checkpoint written; "
+                         f"continue with: polylub resume {out}")
+        self.signum = signum
+
+
+def build_suspension(cfg) -> tuple:
+    """(Suspension, starting strain) of the [system] section."""
+    s = cfg["system"]
+    try:
+        if s["distribution"] == "bidisperse":
+            return Suspension.random(s["n"], s["phi"], s["size_ratio"], s["large_fraction"], s["seed"],
+                                     s["aspect"]), 0.0
+        if s["distribution"] == "lognormal":
+            return Suspension.lognormal(s["n"], s["phi"], s["polydispersity"], s["seed"], aspect=s["aspect"]), 0.0
+    except ValueError as e:
+        msg = str(e)
+        key = msg.split(":", 1)[0]
+        raise ConfigError(f"system.{key}: {msg.split(':', 1)[1].strip()}" if key in cfg["system"] else msg) from None
+    from .io import load
+    fr = load(s["file"])
+    return Suspension(fr.positions, fr.radii, fr.box), float(fr.strain)
+
+
+class _Run:
+    def __init__(self, cfg, out, sim, meta, quiet, log):
+        self.cfg, self.out, self.sim, self.meta = cfg, out, sim, meta
+        self.quiet, self.log = quiet, log
+        self.o = cfg["output"]
+        self.rows_pending, self.frames_pending = "", []
+        self.last_step = meta["last_step"]
+        self.signal = None
+
+    # -- paths
+    def path(self, name):
+        return os.path.join(self.out, name)
+
+    # -- grid of segment ends
+    def _next(self, every, s):
+        k = math.floor(s / every + 1e-9) + 1
+        return k * every
+
+    def next_target(self):
+        s0, end = self.meta["strain0"], self.meta["strain_end"]
+        sign = 1.0 if end >= s0 else -1.0
+        done = abs(self.sim.strain - s0)
+        nxt = min(self._next(self.o[k], done) for k in ("progress_every", "trajectory_every", "checkpoint_every"))
+        nxt = min(nxt, abs(end - s0))
+        return s0 + sign * nxt, nxt
+
+    def _hit(self, key, done):
+        every = self.o[key]
+        return abs(done / every - round(done / every)) < 1e-6
+
+    # -- data
+    def collect(self):
+        h = self.sim.stress_history()
+        new = np.nonzero(h.step > self.last_step)[0]
+        if new.size:
+            bad = ~np.isfinite(h.sigma[new]).all(axis=(1, 2))
+            if bad.any():
+                k = new[np.argmax(bad)]
+                raise RunError(f"the stress became non-finite at step {h.step[k]}, strain {h.strain[k]:.6g} "
+                               f"(largest overlap {h.max_overlap[k]:.3g}, residual {h.residual[k]:.3g}); "
+                               f"reduce run.max_displacement or stiffen contact.kn")
+            self.rows_pending += rows_text(h, int(new[0]))
+            sel = new[np.abs(h.strain[new] - self.meta["strain0"]) >= self.cfg["run"]["skip_strain"]]
+            acc = self.meta.setdefault("eta_acc", [0.0, 0])
+            acc[0] += float(np.sum(h.eta_r[sel]))
+            acc[1] += int(sel.size)
+            self.last_step = int(h.step[-1])
+        self.sim.clear_history()
+
+    def frame(self):
+        from .io import Frame
+        st = self.sim.state()
+        if not (np.isfinite(st["positions"]).all() and np.isfinite(st["velocities"]).all()):
+            raise RunError(f"non-finite positions or velocities at step {st['step']}, strain {st['strain']:.6g}")
+        c = self.sim.contacts()
+        n = st["radii"].size
+        counts = np.bincount(c["i"].astype(np.int64), minlength=n) + np.bincount(c["j"].astype(np.int64),
+                                                                                   minlength=n)
+        s = self.sim.compute_stress()
+        ps = self.sim.particle_stress()
+        log = {"eta_r": s.eta_r, "N1": s.N1, "N2": s.N2, "pressure": s.pressure, "shear_rate": st["shear_rate"],
+               "sigma": s.sigma[[0, 1, 2, 0, 0, 1], [0, 1, 2, 1, 2, 2]], "contacts_total": int(c["i"].size),
+               "particles/contacts": counts.astype(np.int32), "particles/angle": st["angles"]}
+        for k, v in ps.items():
+            log[f"particles/stresslet_{k}"] = v
+        self.frames_pending.append(Frame(positions=st["positions"], radii=st["radii"], box=st["box"],
+                                         strain=st["strain"], velocities=st["velocities"], omega=st["omega"],
+                                         step=int(st["step"]), time=float(st["time"]), log=log))
+
+    def flush(self, elapsed):
+        from .io import write_gsd
+        if self.rows_pending:
+            append_copy(self.path("rheology.csv"), self.rows_pending)
+            self.meta["rows"] += self.rows_pending.count("\n")
+            self.rows_pending = ""
+        if self.frames_pending:
+            with atomic_path(self.path("trajectory.gsd"), copy_existing=True) as tmp:
+                write_gsd(tmp, self.frames_pending, mode="a" if os.path.exists(self.path("trajectory.gsd")) else "w")
+            self.meta["frames"] += len(self.frames_pending)
+            self.frames_pending = []
+        self.meta["last_step"] = self.last_step
+        self.meta["wall_s"] = elapsed
+        state = self.sim.checkpoint()
+        save_checkpoint(self.path(os.path.join("checkpoint", "state.npz")), state, self.meta)
+
+    # -- loop
+    def loop(self):
+        t_start = time.perf_counter()
+        wall0 = self.meta["wall_s"]
+        end = self.meta["strain_end"]
+        total = abs(end - self.meta["strain0"])
+        prog = Progress(total, quiet=self.quiet, log=self.log, every_s=self.o["log_every"])
+        prog.update(abs(self.sim.strain - self.meta["strain0"]), self.sim.step, self._running_mean())
+        handlers = {s: signal.signal(s, self._on_signal) for s in (signal.SIGINT, signal.SIGTERM)}
+        try:
+            while abs(self.sim.strain - self.meta["strain0"]) < total - 1e-9 * max(1.0, total):
+                target, done = self.next_target()
+                try:
+                    self.sim.run_to(target)
+                except ConvergenceError as e:
+                    raise RunError(f"{e} (strain {self.sim.strain:.6g})") from None
+                done = abs(self.sim.strain - self.meta["strain0"])
+                last = done >= total - 1e-9 * max(1.0, total)
+                self.collect()
+                if self._hit("trajectory_every", done) or last:
+                    self.frame()
+                elapsed = wall0 + time.perf_counter() - t_start
+                if self._hit("checkpoint_every", done) or last or self.signal is not None:
+                    self.flush(elapsed)
+                else:
+                    self.sim._engine.synchronize()  # an exact-restart point (a SIGINT checkpoint may come here)
+                prog.update(done, self.sim.step, self._running_mean())
+                if self.signal is not None:
+                    raise Interrupted(self.signal, self.sim.strain, self.out)
+        finally:
+            prog.close()
+            for s, h in handlers.items():
+                signal.signal(s, h)
+        return wall0 + time.perf_counter() - t_start
+
+    def _on_signal(self, signum, _frame):
+        if self.signal is not None:  # a second signal: stop now, the last checkpoint stands
+            raise KeyboardInterrupt
+        self.signal = signum
+
+    def _running_mean(self):
+        acc = self.meta.get("eta_acc", [0.0, 0])
+        return acc[0] / acc[1] if acc[1] else None
+
+
+def _prepare_dir(out):
+    if os.path.exists(os.path.join(out, "checkpoint", "state.npz")) or os.path.exists(os.path.join(out, "rheology.csv")):
+        raise ConfigError(f"{out}: already holds a run; continue it with 'polylub resume {out}' or choose another --out")
+    os.makedirs(os.path.join(out, "checkpoint"), exist_ok=True)
+
+
+def start_run(config_path, overrides=(), out=None, quiet=False, log=None):
+    """Runs a config from scratch into ``out`` (default: the config's name beside it). Returns the summary."""
+    cfg = load_config(config_path, overrides)
+    if out is None:
+        out = os.path.splitext(os.path.basename(str(config_path)))[0] + "_run"
+    susp, strain0 = build_suspension(cfg)
+    try:
+        sim = Simulation(susp, **simulation_kwargs(cfg), strain=strain0)
+        sim.compute_stress()
+    except ConvergenceError as e:
+        raise RunError(f"{e} (initial configuration)") from None
+    except ValueError as e:
+        raise ConfigError(str(e)) from None
+    _prepare_dir(out)
+    write_text(os.path.join(out, "config.toml"), dump_toml(cfg))
+    write_text(os.path.join(out, "rheology.csv"), header())
+    meta = dict(config=cfg, strain0=strain0, strain_end=strain0 + math.copysign(cfg["run"]["strain"],
+                cfg["flow"]["stress"] if cfg["flow"]["control"] == "stress" else cfg["flow"]["shear_rate"]),
+                rows=0, frames=0, last_step=-1, wall_s=0.0, n=susp.n, segments=1)
+    r = _Run(cfg, out, sim, meta, quiet, log)
+    r.collect()
+    r.frame()
+    r.flush(0.0)
+    return _finish(r, r.loop())
+
+
+def resume_run(out, quiet=False, log=None, strain=None):
+    """Continues the run in ``out`` from its checkpoint (to ``strain`` in total if given)."""
+    state, meta = load_checkpoint(os.path.join(out, "checkpoint", "state.npz"))
+    _trim(out, meta)
+    cfg = meta["config"]
+    if strain is not None:
+        if not (strain > 0 and math.isfinite(strain)):
+            raise ConfigError(f"--strain: must be > 0, got {strain!r}")
+        cfg["run"]["strain"] = float(strain)
+        meta["strain_end"] = meta["strain0"] + math.copysign(float(strain), meta["strain_end"] - meta["strain0"] or 1.0)
+        write_text(os.path.join(out, "config.toml"), dump_toml(cfg))
+    try:
+        sim = Simulation.from_checkpoint(state)
+    except ValueError as e:
+        raise ConfigError(f"{out}/checkpoint/state.npz: {e}") from None
+    meta["segments"] = meta.get("segments", 1) + 1
+    r = _Run(cfg, out, sim, meta, quiet, log)
+    r.last_step = meta["last_step"]
+    return _finish(r, r.loop())
+
+
+def _trim(out, meta):
+    """Cuts rheology.csv and trajectory.gsd back to what the checkpoint counted."""
+    from .io import gsd_frame_count, truncate_gsd
+    path = os.path.join(out, "rheology.csv")
+    try:
+        with open(path, encoding="utf-8") as f:
+            lines = f.readlines()
+    except OSError as e:
+        raise ConfigError(f"{path}: cannot read ({e.strerror})") from None
+    keep = 1 + meta["rows"]
+    if len(lines) < keep:
+        raise ConfigError(f"{path}: has {len(lines) - 1} rows, the checkpoint expects {meta['rows']}")
+    if len(lines) > keep or (lines and not lines[-1].endswith("\n")):
+        write_text(path, "".join(lines[:keep]))
+    traj = os.path.join(out, "trajectory.gsd")
+    have = gsd_frame_count(traj) if os.path.exists(traj) else 0
+    if have < meta["frames"]:
+        raise ConfigError(f"{traj}: has {have} frames, the checkpoint expects {meta['frames']}")
+    if have > meta["frames"]:
+        truncate_gsd(traj, meta["frames"])
+
+
+def summarize(out, cfg=None, wall=None, completed=None) -> dict:
+    """Steady-state averages of DIR/rheology.csv (skipping run.skip_strain), as in summary.json."""
+    if cfg is None:
+        state, meta = load_checkpoint(os.path.join(out, "checkpoint", "state.npz"))
+        cfg = meta["config"]
+    t = read_table(os.path.join(out, "rheology.csv"))
+    n = cfg["system"]["n"] if cfg["system"]["distribution"] != "file" else None
+    h = history_from_table(t, n or 1, cfg["flow"]["viscosity"])
+    summary = dict(version=__version__, completed=completed, strain=float(h.strain[-1]) if len(h) else 0.0,
+                   steps=int(h.step[-1]) if len(h) else 0, config=cfg)
+    skip = cfg["run"]["skip_strain"]
+    try:
+        rh = Rheology.from_history(h, skip, cfg["flow"]["control"], cfg["flow"]["stress"])
+    except ValueError as e:
+        summary["steady"] = None
+        summary["steady_note"] = str(e)
+    else:
+        summary["steady"] = {k: (v if not isinstance(v, tuple) else list(v)) for k, v in rh.__dict__.items()}
+    if wall is not None:
+        steps = summary["steps"]
+        summary["timing"] = dict(wall_s=wall, steps_per_s=steps / wall if wall > 0 else None,
+                                 s_per_strain=wall / abs(summary["strain"] - h.strain[0]) if len(h) > 1 else None)
+    return summary
+
+
+def _finish(r, wall):
+    summary = summarize(r.out, r.cfg, wall, completed=True)
+    summary["timing"]["segments"] = r.meta.get("segments", 1)
+    write_text(r.path("summary.json"), json.dumps(summary, indent=2, default=float) + "\n")
+    if r.o["plots"]:
+        from .plots import plot_run
+        plot_run(r.out)
+    return summary

@@ -1,0 +1,215 @@
+"""``polylub sweep``: state points in parallel processes, a flow curve and its jamming fit.
+
+Each state point is an ordinary run directory ``DIR/<key>=<value>[,...]``
+(run with ``polylub run``, continued with ``polylub resume``), so a sweep that
+is interrupted resumes point by point: finished points are kept, checkpointed
+ones are resumed, the others start.  The flow curve is ``flow_curve.csv``; for
+a sweep of ``system.phi`` the divergence eta_r = C (1 - phi/phi_J)^-2 is
+fitted (weighted least squares on ln eta_r) into ``flow_curve.json`` and drawn
+in ``flow_curve.png``.
+"""
+
+from __future__ import annotations
+
+import concurrent.futures as cf
+import csv
+import io
+import itertools
+import json
+import os
+import subprocess
+import sys
+
+import numpy as np
+
+from ._atomic import write_text
+from .config import ConfigError, load_config, parse_override
+
+__all__ = ["parse_range", "run_sweep", "collect", "fit_divergence", "read_flow_curve"]
+
+CURVE_COLUMNS = ("eta_r", "eta_r_err", "N1", "N1_err", "N2", "N2_err", "pressure", "pressure_err",
+                 "contact_number", "n_particles", "strain", "completed")
+
+
+def parse_range(text):
+    """'section.key=start:stop:step' (stop included) or 'section.key=v1,v2,...' -> (key, values)."""
+    if "=" not in text:
+        raise ConfigError(f"--set-range {text}: expected section.key=start:stop:step or section.key=v1,v2,...")
+    key, spec = text.split("=", 1)
+    try:
+        if ":" in spec:
+            a, b, s = (float(x) for x in spec.split(":"))
+            if not s > 0 or b < a:
+                raise ValueError
+            k = int(np.floor((b - a) / s + 1e-9))
+            values = [round(a + i * s, 12) for i in range(k + 1)]
+        else:
+            values = [parse_override(f"{key}={v}")[2] for v in spec.split(",") if v.strip()]
+    except ValueError:
+        raise ConfigError(f"--set-range {text}: the range must be start:stop:step with step > 0 and stop >= start, "
+                          f"or a comma-separated list") from None
+    if not values:
+        raise ConfigError(f"--set-range {text}: no values")
+    return key.strip(), values
+
+
+def _points(ranges):
+    keys = [k for k, _ in ranges]
+    return keys, [dict(zip(keys, combo)) for combo in itertools.product(*[v for _, v in ranges])]
+
+
+def _name(point):
+    return ",".join(f"{k.split('.')[-1]}={v:g}" if isinstance(v, float) else f"{k.split('.')[-1]}={v}"
+                    for k, v in point.items())
+
+
+def _run_point(config, overrides, point, out, quiet, threads=1):
+    """One state point in a child process; returns (name, returncode, last stderr line)."""
+    sets = list(overrides) + [f"{k}={json.dumps(v)}" for k, v in point.items()]
+    if os.path.exists(os.path.join(out, "summary.json")) and _completed(out):
+        return out, 0, "done before"
+    if os.path.exists(os.path.join(out, "checkpoint", "state.npz")):
+        cmd = [sys.executable, "-m", "polylub", "resume", out, "--quiet"]
+    else:
+        cmd = [sys.executable, "-m", "polylub", "run", config, "--out", out, "--quiet"]
+        for s in sets:
+            cmd += ["--set", s]
+    env = dict(os.environ)
+    env.setdefault("OMP_NUM_THREADS", str(threads))
+    p = subprocess.run(cmd, capture_output=True, text=True, env=env)
+    last = (p.stderr.strip().splitlines() or [""])[-1]
+    return out, p.returncode, last
+
+
+def _completed(out):
+    try:
+        with open(os.path.join(out, "summary.json"), encoding="utf-8") as f:
+            return bool(json.load(f).get("completed"))
+    except (OSError, ValueError):
+        return False
+
+
+def run_sweep(config, ranges, overrides=(), out=None, jobs=1, quiet=False, log=print):
+    """Runs every state point (``jobs`` at a time), then writes the flow curve; returns its rows and fit."""
+    load_config(config, overrides)  # the fixed part must be valid
+    keys, points = _points(ranges)
+    for p in points:  # every point must be valid before anything runs
+        load_config(config, list(overrides) + [f"{k}={json.dumps(v)}" for k, v in p.items()])
+    if out is None:
+        out = os.path.splitext(os.path.basename(str(config)))[0] + "_sweep"
+    os.makedirs(out, exist_ok=True)
+    write_text(os.path.join(out, "sweep.json"), json.dumps(dict(config=os.path.abspath(config), keys=keys,
+                                                                points=points, overrides=list(overrides)),
+                                                           indent=2) + "\n")
+    failures = []
+    threads = max(1, (os.cpu_count() or 1) // max(1, int(jobs)))
+    with cf.ThreadPoolExecutor(max_workers=max(1, int(jobs))) as ex:
+        futs = [ex.submit(_run_point, config, overrides, p, os.path.join(out, _name(p)), quiet, threads)
+                for p in points]
+        for f in cf.as_completed(futs):
+            path, rc, last = f.result()
+            if rc != 0:
+                failures.append(f"{path}: {last}")
+            if not quiet:
+                log(f"{os.path.basename(path)}: {'ok' if rc == 0 else 'failed: ' + last}")
+    rows, fit = collect(out)
+    if failures:
+        raise ConfigError(f"{len(failures)} of {len(points)} state points failed; first: {failures[0]}")
+    return rows, fit
+
+
+def collect(out):
+    """Reads every point's summary.json into flow_curve.csv (+ fit, + plot)."""
+    with open(os.path.join(out, "sweep.json"), encoding="utf-8") as f:
+        sw = json.load(f)
+    keys, rows = sw["keys"], []
+    for p in sw["points"]:
+        sp = os.path.join(out, _name(p), "summary.json")
+        try:
+            with open(sp, encoding="utf-8") as f:
+                s = json.load(f)
+        except (OSError, ValueError):
+            continue
+        st = s.get("steady") or {}
+        row = dict(p)
+        for c in CURVE_COLUMNS:
+            row[c] = st.get(c, float("nan"))
+        row["n_particles"] = s["config"]["system"]["n"]
+        row["strain"] = s.get("strain")
+        row["completed"] = bool(s.get("completed"))
+        rows.append(row)
+    buf = io.StringIO()
+    w = csv.writer(buf, lineterminator="\n")
+    w.writerow(list(keys) + list(CURVE_COLUMNS))
+    for r in rows:
+        w.writerow([r[k] for k in keys] + [r[c] for c in CURVE_COLUMNS])
+    write_text(os.path.join(out, "flow_curve.csv"), buf.getvalue())
+    fit = None
+    if keys[0] == "system.phi" and len(keys) == 1:
+        ok = [r for r in rows if np.isfinite(r["eta_r"]) and r["eta_r"] > 0]
+        if len(ok) >= 3:
+            fit = fit_divergence([r["system.phi"] for r in ok], [r["eta_r"] for r in ok],
+                                 [r["eta_r_err"] for r in ok])
+    write_text(os.path.join(out, "flow_curve.json"), json.dumps(dict(key=keys[0], fit=fit), indent=2) + "\n")
+    if rows:
+        from .plots import plot_sweep
+        plot_sweep(out)
+    return rows, fit
+
+
+def fit_divergence(phi, eta, err=None):
+    """Fit eta = C (1 - phi/phi_J)^-2 by weighted least squares on ln eta.
+
+    For each phi_J the best C is linear; phi_J minimises chi^2 (a fine scan
+    above max(phi), refined by golden section).  The error of phi_J is where
+    chi^2 rises by max(1, chi^2_min/dof) (Delta chi^2 = 1 scaled by the
+    goodness of fit).  Returns dict(phi_J, phi_J_err, C, chi2, dof)."""
+    x = np.asarray(phi, float)
+    y = np.log(np.asarray(eta, float))
+    if err is None:
+        s = np.full_like(y, 0.05)
+    else:
+        e = np.asarray(err, float)
+        s = np.where(np.isfinite(e) & (e > 0), e / np.asarray(eta, float), np.nan)
+        s = np.where(np.isfinite(s), np.maximum(s, 0.01), 0.05)  # at least 1 % (systematics)
+    w = 1.0 / s ** 2
+
+    def chi2(pj):
+        z = -2.0 * np.log1p(-x / pj)
+        lnC = np.sum(w * (y - z)) / np.sum(w)
+        return float(np.sum(w * (y - z - lnC) ** 2)), lnC
+
+    lo = x.max() * (1 + 1e-6)
+    grid = lo + np.geomspace(1e-5, 1.0, 400)
+    vals = np.array([chi2(g)[0] for g in grid])
+    k = int(np.argmin(vals))
+    a, b = grid[max(k - 1, 0)], grid[min(k + 1, grid.size - 1)]
+    gr = (np.sqrt(5) - 1) / 2
+    for _ in range(80):
+        c, d = b - gr * (b - a), a + gr * (b - a)
+        if chi2(c)[0] < chi2(d)[0]:
+            b = d
+        else:
+            a = c
+    pj = 0.5 * (a + b)
+    c2, lnC = chi2(pj)
+    dof = max(x.size - 2, 1)
+    rise = max(1.0, c2 / dof)
+    fine = np.linspace(max(lo, pj - 0.2), pj + 0.2, 4001)
+    inside = fine[np.array([chi2(g)[0] for g in fine]) <= c2 + rise]
+    half = 0.5 * (inside.max() - inside.min()) if inside.size > 1 else float("nan")
+    return dict(phi_J=float(pj), phi_J_err=float(half), C=float(np.exp(lnC)), chi2=c2, dof=int(dof))
+
+
+def read_flow_curve(out):
+    """(rows, fit, key) of a sweep directory."""
+    path = os.path.join(out, "flow_curve.csv")
+    try:
+        with open(path, encoding="utf-8") as f:
+            rd = list(csv.DictReader(f))
+        with open(os.path.join(out, "flow_curve.json"), encoding="utf-8") as f:
+            meta = json.load(f)
+    except (OSError, ValueError) as e:
+        raise ValueError(f"{path}: not a readable flow curve ({e})") from None
+    rows = [{k: (float(v) if k != "completed" else v == "True") for k, v in r.items()} for r in rd]
+    return rows, meta.get("fit"), meta.get("key", "system.phi")

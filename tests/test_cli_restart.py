@@ -1,0 +1,180 @@
+"""Exact restart and crash safety of ``polylub run`` / ``polylub resume``.
+
+A run interrupted by SIGINT, or killed with SIGKILL at random moments, and
+then resumed, must write the same rheology.csv (byte for byte) and the same
+trajectory frames (every chunk bit for bit) as the uninterrupted run; after a
+kill every output must be readable.
+"""
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+
+import gsd.fl
+import numpy as np
+import pytest
+
+from polylub.checkpoint import load_checkpoint
+from polylub.table import read_table
+
+CONFIG = """
+[system]
+n = 100
+phi = 0.45
+seed = 2
+[contact]
+friction = 0.5
+[run]
+strain = {strain}
+skip_strain = 0.2
+[output]
+checkpoint_every = 0.2
+trajectory_every = 0.1
+progress_every = 0.05
+plots = false
+"""
+
+
+def _env():
+    return dict(os.environ, OMP_NUM_THREADS="1")
+
+
+def _cmd(*args):
+    return [sys.executable, "-m", "polylub", *args]
+
+
+def _config(tmp_path, strain):
+    p = tmp_path / f"c{strain}.toml"
+    p.write_text(CONFIG.format(strain=strain))
+    return p
+
+
+@pytest.fixture(scope="module")
+def reference(tmp_path_factory):
+    tmp = tmp_path_factory.mktemp("ref")
+    cfg = _config(tmp, 1.2)
+    out = tmp / "A"
+    p = subprocess.run(_cmd("run", str(cfg), "--out", str(out), "--quiet"), capture_output=True, text=True,
+                       env=_env(), timeout=600)
+    assert p.returncode == 0, p.stderr
+    return cfg, out
+
+
+def gsd_chunks(path):
+    out = []
+    with gsd.fl.open(str(path), "r") as f:
+        names = f.find_matching_chunk_names("")
+        for i in range(f.nframes):
+            out.append({n: np.array(f.read_chunk(i, n)) for n in names if f.chunk_exists(i, n)})
+    return out
+
+
+def assert_same_outputs(a, b):
+    assert (a / "rheology.csv").read_bytes() == (b / "rheology.csv").read_bytes()
+    fa, fb = gsd_chunks(a / "trajectory.gsd"), gsd_chunks(b / "trajectory.gsd")
+    assert len(fa) == len(fb) == 13  # strain 0, 0.1, ..., 1.2
+    for i, (x, y) in enumerate(zip(fa, fb)):
+        assert x.keys() == y.keys(), i
+        for k in x:
+            assert x[k].dtype == y[k].dtype and np.array_equal(x[k], y[k]), (i, k)
+    sa, _ = load_checkpoint(a / "checkpoint" / "state.npz")
+    sb, _ = load_checkpoint(b / "checkpoint" / "state.npz")
+    for k in ("positions", "angles", "history_i", "history_data"):
+        assert np.array_equal(sa[k], sb[k]), k
+    ja = json.loads((a / "summary.json").read_text())
+    jb = json.loads((b / "summary.json").read_text())
+    assert ja["steady"] == jb["steady"] and ja["steps"] == jb["steps"]
+    assert jb["timing"]["segments"] > 1
+
+
+def _wait_for_checkpoint(path, strain, proc, timeout=300):
+    t0 = time.time()
+    while time.time() - t0 < timeout:
+        if proc.poll() is not None:
+            return False
+        try:
+            _, meta = load_checkpoint(path)
+            if abs(meta["strain"]) >= strain - 1e-9:
+                return True
+        except Exception:  # not written yet
+            pass
+        time.sleep(0.02)
+    raise AssertionError("no checkpoint appeared")
+
+
+@pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM])
+def test_signal_writes_checkpoint_and_resume_is_bitwise(reference, tmp_path, sig):
+    cfg, ref = reference
+    out = tmp_path / "B"
+    p = subprocess.Popen(_cmd("run", str(cfg), "--out", str(out)), stdout=subprocess.PIPE,
+                         stderr=subprocess.PIPE, text=True, env=_env())
+    assert _wait_for_checkpoint(out / "checkpoint" / "state.npz", 0.2, p)
+    p.send_signal(sig)
+    _, err = p.communicate(timeout=300)
+    assert p.returncode == 128 + int(sig), err
+    assert "checkpoint written" in err and f"polylub resume {out}" in err and "Traceback" not in err
+    _, meta = load_checkpoint(out / "checkpoint" / "state.npz")
+    assert 0.2 <= meta["strain"] < 1.2  # stopped mid-run, between the regular checkpoints or on one
+    t = read_table(out / "rheology.csv")
+    assert len(t["step"]) == meta["rows"] and t["step"][-1] == meta["last_step"]
+    r = subprocess.run(_cmd("resume", str(out), "--quiet"), capture_output=True, text=True, env=_env(), timeout=600)
+    assert r.returncode == 0, r.stderr
+    assert_same_outputs(ref, out)
+
+
+def test_kill9_at_random_moments_loses_at_most_one_interval(reference, tmp_path):
+    cfg, ref = reference
+    out = tmp_path / "C"
+    rng = np.random.default_rng(7)
+    started = False
+    kills = 0
+    for attempt in range(8):
+        args = ("resume", str(out), "--quiet") if started else ("run", str(cfg), "--out", str(out), "--quiet")
+        p = subprocess.Popen(_cmd(*args), stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, env=_env())
+        ck = out / "checkpoint" / "state.npz"
+        if not started:
+            assert _wait_for_checkpoint(ck, 0.0, p)
+            started = True
+        time.sleep(float(rng.uniform(0.05, 0.6)))
+        if p.poll() is not None:  # finished before the kill
+            assert p.returncode == 0, p.stderr.read()
+            break
+        p.kill()
+        p.wait()
+        kills += 1
+        # every output is readable after the kill, and consistent with the last checkpoint
+        _, meta = load_checkpoint(ck)
+        t = read_table(out / "rheology.csv")
+        assert len(t["step"]) >= meta["rows"]
+        with gsd.fl.open(str(out / "trajectory.gsd"), "r") as f:
+            assert f.nframes >= meta["frames"]
+        # the checkpoint is the state after its last counted row: what follows it (at most one
+        # checkpoint interval, still in memory at the kill) is all that is lost
+        assert t["strain"][meta["rows"] - 1] == pytest.approx(meta["strain"], abs=1e-10)
+    else:
+        r = subprocess.run(_cmd("resume", str(out), "--quiet"), capture_output=True, text=True, env=_env(),
+                           timeout=600)
+        assert r.returncode == 0, r.stderr
+    if not (out / "summary.json").exists() or not json.loads((out / "summary.json").read_text())["completed"]:
+        r = subprocess.run(_cmd("resume", str(out), "--quiet"), capture_output=True, text=True, env=_env(),
+                           timeout=600)
+        assert r.returncode == 0, r.stderr
+    assert kills >= 1
+    assert_same_outputs(ref, out)
+
+
+def test_resume_extends_a_finished_run_exactly(tmp_path):
+    """run to 0.4 then resume --strain 0.8 == run to 0.8 (the grid is the same)."""
+    short, long_ = _config(tmp_path, 0.4), _config(tmp_path, 0.8)
+    a, b = tmp_path / "short", tmp_path / "long"
+    for cfg, out in ((short, a), (long_, b)):
+        p = subprocess.run(_cmd("run", str(cfg), "--out", str(out), "--quiet"), capture_output=True, text=True,
+                           env=_env(), timeout=600)
+        assert p.returncode == 0, p.stderr
+    p = subprocess.run(_cmd("resume", str(a), "--strain", "0.8", "--quiet"), capture_output=True, text=True,
+                       env=_env(), timeout=600)
+    assert p.returncode == 0, p.stderr
+    assert (a / "rheology.csv").read_bytes() == (b / "rheology.csv").read_bytes()
