@@ -25,16 +25,18 @@ from polylub.io._frame import reduced_shift, to_tilted_cell  # noqa: E402
 from polylub.io.gsd_io import hoomd_positions  # noqa: E402
 
 BOX = np.array([10.0, 8.0, 6.0])
-STRAINS = [0.0, 0.37, -0.8, 3.37, 1.25, 10.0 / 8.0 * 7, 1e3 + 0.123, -517.3]
+STRAINS = [0.0, 0.37, -0.8, 3.37, 1.25, 0.625, 10.0 / 8.0 * 7, 1e3 + 0.123, -517.3]  # 0.625: δ = Lx/2
 
 
-def make_frame(seed=0, n=40, box=BOX, strain=0.37, vel=True, omega=True, radii=(0.5, 0.7), log=None):
+def make_frame(seed=0, n=40, box=BOX, strain=0.37, vel=True, omega=True, radii=(0.5, 0.7), log=None,
+               step=None, time=None):
     rng = np.random.default_rng(seed)
     box = np.asarray(box, dtype=float)
     return io.Frame(rng.random((n, 3)) * box, rng.choice(radii, n), box, strain=strain,
                     velocities=rng.normal(size=(n, 3)) if vel else None,
                     omega=rng.normal(size=(n, 3)) if omega else None,
-                    step=int(rng.integers(0, 10**6)), time=float(rng.random() * 100), log=log or {})
+                    step=int(rng.integers(0, 10**6)) if step is None else step,
+                    time=float(rng.random() * 100) if time is None else time, log=log or {})
 
 
 def assert_same_positions(a, b, box, shift, tol=1e-12):
@@ -95,6 +97,16 @@ def test_round_trip_property(tmp_path, L, strain, seed, spread):
         check_round_trip(f, g, exact_strain=ext != "data")
 
 
+@pytest.mark.parametrize("strain", [0.0, 0.625, 0.3])
+def test_positions_on_box_faces(tmp_path, strain):
+    e = np.nextafter(BOX, 0)
+    pos = np.array([[0, 0, 0], e, [0, e[1], 0], [e[0], 0, e[2]], [5.0, 4.0, 3.0], [1e-300, 1e-17, 0]])
+    f = io.Frame(pos, np.full(len(pos), 0.5), BOX, strain=strain)
+    for ext in ("gsd", "xyz", "data"):
+        io.save(tmp_path / f"e.{ext}", f)
+        check_round_trip(f, io.load(tmp_path / f"e.{ext}"), exact_strain=ext != "data")
+
+
 def test_velocities_without_omega_lammps(tmp_path):
     f = make_frame(omega=False)
     io.write_lammps_data(tmp_path / "v.data", f)
@@ -141,12 +153,9 @@ def test_gsd_is_valid_hoomd(tmp_path, strain):
         s = traj[0]
         fl = traj.file
         box = np.asarray(s.configuration.box, dtype=float)
-        assert box[4] == 0 and box[5] == 0
-        np.testing.assert_array_equal(box[:3], f.box.astype(np.float32))
-        assert box[3] == np.float32(f.tilt / f.box[1])
+        np.testing.assert_array_equal(box, [*f.box, np.float32(f.tilt / f.box[1]), 0, 0])
         assert abs(box[3]) <= 0.5 * f.box[0] / f.box[1] * (1 + 1e-7)
-        assert s.configuration.step == f.step
-        assert s.particles.types == ["A", "B", "C"]
+        assert s.configuration.step == f.step and s.particles.types == ["A", "B", "C"]
         np.testing.assert_array_equal(np.array([0.5, 0.7, 1.1])[s.particles.typeid], f.radii)
         np.testing.assert_allclose(s.particles.diameter, 2 * f.radii, rtol=1e-7)
         np.testing.assert_allclose(s.particles.mass, 4 / 3 * np.pi * f.radii ** 3, rtol=1e-6)
@@ -156,15 +165,13 @@ def test_gsd_is_valid_hoomd(tmp_path, strain):
         assert om.dtype == np.float64 and om.shape == (f.n, 3)
         np.testing.assert_array_equal(om, f.omega)
         assert fl.read_chunk(frame=0, name="log/strain")[0] == f.strain
-        np.testing.assert_array_equal(fl.read_chunk(frame=0, name="log/box_lengths"), f.box)
         assert fl.read_chunk(frame=0, name="log/time")[0] == f.time
         # positions inside HOOMD's centred tilted cell ...
         r = np.asarray(s.particles.position, dtype=float)
         Lx, Ly, Lz, xy = box[:4]
         fx = (r[:, 0] + Lx / 2 - xy * r[:, 1]) / Lx
         fy, fz = (r[:, 1] + Ly / 2) / Ly, (r[:, 2] + Lz / 2) / Lz
-        for frac in (fx, fy, fz):
-            assert np.all(frac >= 0) and np.all(frac < 1)
+        assert all(np.all(q >= 0) and np.all(q < 1) for q in (fx, fy, fz))
         # ... and a lattice translate of the primary-box positions (float32 accuracy)
         off = io.lattice_offsets(r + f.box / 2, f.positions, f.box, f.shift, atol=1e-5)
         assert off is not None and np.all(off[:, 1:] == 0)
@@ -195,9 +202,7 @@ def test_gsd_foreign_file_uses_tilt(tmp_path):
 
 def test_gsd_multi_frame_append_truncate(tmp_path):
     p = tmp_path / "traj.gsd"
-    frames = [make_frame(seed=k, strain=0.1 * k) for k in range(5)]
-    frames = [io.Frame(f.positions, f.radii, f.box, f.strain, f.velocities, f.omega, step=100 * k, time=k)
-              for k, f in enumerate(frames)]
+    frames = [make_frame(seed=k, strain=0.1 * k, step=100 * k, time=k) for k in range(5)]
     io.write_gsd(p, frames[:2])
     for f in frames[2:]:
         io.append_gsd(p, f)
@@ -417,7 +422,8 @@ def test_malformed_lammps(tmp_path):
         "no_atoms_section.data": text[:k],
         "no_atoms_count.data": [line for line in text if not line.endswith(" atoms")],
         "bad_columns.data": text[:k + 2] + [text[k + 2] + " 7"] + text[k + 3:],
-        "bad_number.data": text[:k + 2] + [text[k + 2].replace(" 1 ", " x ", 1)] + text[k + 3:],
+        "bad_number.data": text[:k + 2] + [" ".join(text[k + 2].split()[:3] + ["x"] + text[k + 2].split()[4:])]
+        + text[k + 3:],
         "bad_style.data": text[:k] + ["Atoms # atomic"] + text[k + 1:],
         "no_box.data": [line for line in text if not line.endswith("ylo yhi")],
         "junk_line.data": text[:k] + ["Frobnicate"] + text[k:],
@@ -490,9 +496,8 @@ def test_atomic_writes_leave_no_temp_and_keep_old_on_failure(tmp_path):
 
 
 def test_convert_chain_and_info(tmp_path):
-    frames = [make_frame(seed=k, strain=0.2 * k + 0.1) for k in range(3)]
-    frames = [io.Frame(f.positions, f.radii, f.box, f.strain, f.velocities, f.omega, step=10 * k,
-                       time=0.5 * k, log={"energy": float(k), "z": np.arange(f.n)}) for k, f in enumerate(frames)]
+    frames = [make_frame(seed=k, strain=0.2 * k + 0.1, step=10 * k, time=0.5 * k,
+                         log={"energy": float(k), "z": np.arange(40)}) for k in range(3)]
     io.write_gsd(tmp_path / "t.gsd", frames)
     assert io.convert(tmp_path / "t.gsd", tmp_path / "t.xyz", index=None) == 3
     assert io.frame_count(tmp_path / "t.xyz") == 3

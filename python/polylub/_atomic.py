@@ -1,7 +1,7 @@
-"""Atomic file output: write to a temporary file beside the target, fsync, rename.
-
-A reader (or a run killed with ``kill -9`` at any moment) sees either the old
-file or the new one, never a partial one.
+"""Atomic file replacement: write to a temporary file in the target's directory,
+flush + fsync it, then ``os.replace`` it over the target (and fsync the
+directory), so a reader never sees a half-written file and a crash leaves
+either the old or the new file.
 """
 
 from __future__ import annotations
@@ -10,66 +10,94 @@ import contextlib
 import os
 import shutil
 import tempfile
+from typing import Iterator
 
-__all__ = ["atomic_path", "write_text", "write_bytes", "append_copy"]
-
-
-def _umask_mode():
-    mask = os.umask(0)
-    os.umask(mask)
-    return 0o666 & ~mask
+__all__ = ["atomic_path", "atomic_write_text", "write_text", "write_bytes", "append_copy", "fsync_path"]
 
 
-def _fsync_dir(path):
+def _default_mode() -> int:
+    """``0o666`` masked by the process umask (read from /proc when possible)."""
     try:
-        fd = os.open(os.path.dirname(os.path.abspath(path)) or ".", os.O_RDONLY)
+        with open("/proc/self/status", encoding="ascii") as fh:
+            for line in fh:
+                if line.startswith("Umask:"):
+                    return 0o666 & ~int(line.split()[1], 8)
+    except (OSError, ValueError, IndexError):
+        pass
+    return 0o644
+
+
+def fsync_path(path: str) -> None:
+    """fsync an existing file (or directory) by path; errors from directories are ignored."""
+    is_dir = os.path.isdir(path)
+    try:
+        fd = os.open(path, os.O_RDONLY)
     except OSError:
-        return
+        if is_dir:
+            return
+        raise
     try:
         os.fsync(fd)
     except OSError:
-        pass
+        if not is_dir:
+            raise
     finally:
         os.close(fd)
 
 
 @contextlib.contextmanager
-def atomic_path(path, copy_existing=False):
-    """Yields a temporary path beside ``path``; on success it replaces ``path``.
+def atomic_path(path, copy_existing: bool = False) -> Iterator[str]:
+    """Yield a temporary path next to ``path``; on success it replaces ``path``.
 
-    ``copy_existing``: the temporary file starts as a copy of ``path`` (for
-    appending).  On an exception the temporary file is removed and ``path``
-    is left as it was."""
+    The body writes a complete file at the yielded path (it exists, empty, or
+    with ``copy_existing`` a copy of ``path`` to append to).
+    On an exception the temporary file is removed and ``path`` is untouched.
+    The new file gets the mode of the file it replaces, or ``0o666 & ~umask``.
+    """
+    path = os.fspath(path)
     directory = os.path.dirname(os.path.abspath(path))
-    fd, tmp = tempfile.mkstemp(prefix="." + os.path.basename(path) + ".", suffix=".tmp", dir=directory)
+    base = os.path.basename(path)
+    fd, tmp = tempfile.mkstemp(prefix=f".{base}.", suffix=".tmp", dir=directory)
     os.close(fd)
-    os.chmod(tmp, _umask_mode())  # mkstemp makes 0600; a replaced output keeps the usual permissions
     try:
         if copy_existing and os.path.exists(path):
             shutil.copyfile(path, tmp)
         yield tmp
-        with open(tmp, "rb+") as f:
-            os.fsync(f.fileno())
+        fsync_path(tmp)
+        try:
+            mode = os.stat(path).st_mode & 0o7777
+        except OSError:
+            mode = _default_mode()
+        os.chmod(tmp, mode)
         os.replace(tmp, path)
-        _fsync_dir(path)
+        fsync_path(directory)
     except BaseException:
         with contextlib.suppress(OSError):
-            os.remove(tmp)
+            os.unlink(tmp)
         raise
 
 
-def write_bytes(path, data: bytes):
+def atomic_write_text(path, text: str) -> None:
+    """Write ``text`` (UTF-8) to ``path`` atomically."""
     with atomic_path(path) as tmp:
-        with open(tmp, "wb") as f:
-            f.write(data)
+        with open(tmp, "w", encoding="utf-8", newline="\n") as fh:
+            fh.write(text)
+            fh.flush()
+            os.fsync(fh.fileno())
 
 
-def write_text(path, text: str):
-    write_bytes(path, text.encode("utf-8"))
+write_text = atomic_write_text
 
 
-def append_copy(path, text: str):
-    """``path`` with ``text`` appended, replaced atomically."""
+def write_bytes(path, data: bytes) -> None:
+    """Write ``data`` to ``path`` atomically."""
+    with atomic_path(path) as tmp:
+        with open(tmp, "wb") as fh:
+            fh.write(data)
+
+
+def append_copy(path, text: str) -> None:
+    """``path`` with ``text`` appended, replaced atomically (a copy is extended, then renamed)."""
     with atomic_path(path, copy_existing=True) as tmp:
-        with open(tmp, "a", encoding="utf-8") as f:
-            f.write(text)
+        with open(tmp, "a", encoding="utf-8", newline="\n") as fh:
+            fh.write(text)

@@ -215,7 +215,7 @@ def start_run(config_path, overrides=(), out=None, quiet=False, log=None):
         sim = Simulation(susp, **simulation_kwargs(cfg), strain=strain0)
         sim.compute_stress()
     except ConvergenceError as e:
-        raise RunError(f"{e} (initial configuration)") from None
+        raise RunError(f"{e} (initial configuration, strain {strain0:g})") from None
     except ValueError as e:
         raise ConfigError(str(e)) from None
     _prepare_dir(out)

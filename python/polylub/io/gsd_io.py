@@ -31,6 +31,10 @@ Files from other programs (no ``log/particles/position64``) are read from the
 single-precision chunks: strain = ``xy`` (the reduced strain), positions
 ``r + L/2`` wrapped into the primary box.
 
+A frame written without velocities reads back with ``velocities=None``;
+note that HOOMD-schema readers (which take a chunk missing from a frame from
+frame 0) would show frame 0's ``particles/velocity`` for it.
+
 Writing: :func:`write_gsd` with ``mode="w"`` replaces the file atomically;
 ``mode="a"`` (and :func:`append_gsd`) appends in place — GSD's design keeps
 the frames already in the file intact if the writer is killed — then fsyncs.
@@ -43,7 +47,7 @@ from typing import Iterable, Iterator, Union
 
 import numpy as np
 
-from ._atomic import atomic_path, fsync_path
+from .._atomic import atomic_path, fsync_path
 from ._frame import Frame, centred_shift, radius_types, reduced_shift, split_log, wrap_primary
 
 #: Scalar log names written by this module (not allowed in ``Frame.log``).
@@ -265,7 +269,8 @@ def _read_frame(traj, idx: int, path) -> Frame:
     v64 = _chunk(fl, idx, "log/particles/velocity64")
     if v64 is not None and np.shape(v64) == (n, 3):
         vel = np.asarray(v64, dtype=np.float64)
-    elif fl.chunk_exists(frame=idx, name="particles/velocity") or fl.chunk_exists(frame=0, name="particles/velocity"):
+    elif p64 is None and (fl.chunk_exists(frame=idx, name="particles/velocity")
+                          or fl.chunk_exists(frame=0, name="particles/velocity")):
         vel = np.asarray(g.particles.velocity, dtype=np.float64)
     else:
         vel = None

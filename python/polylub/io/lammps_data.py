@@ -43,7 +43,7 @@ import re
 
 import numpy as np
 
-from ._atomic import atomic_write_text
+from .._atomic import atomic_write_text
 from ._frame import Frame, radius_types, to_tilted_cell, wrap_primary
 
 #: Section keywords of the LAMMPS data format (``read_data`` documentation).

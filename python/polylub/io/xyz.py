@@ -25,7 +25,7 @@ from typing import Iterable, Iterator, List, Tuple, Union
 
 import numpy as np
 
-from ._atomic import atomic_write_text
+from .._atomic import atomic_write_text
 from ._frame import Frame, centred_shift, radius_types, reduced_shift, split_log, to_tilted_cell, wrap_primary
 
 #: ``key=value`` names written by this module (not allowed in ``Frame.log``).

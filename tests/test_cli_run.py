@@ -1,0 +1,157 @@
+"""``polylub run`` outputs, the plot/info/convert commands, sweeps and the jamming fit."""
+
+import json
+import os
+import subprocess
+import sys
+
+import gsd.hoomd
+import numpy as np
+import pytest
+
+from polylub.sweep import fit_divergence, parse_range
+from polylub.table import COLUMNS, read_table
+
+CONFIG = """
+[system]
+n = 100
+phi = {phi}
+seed = 4
+[contact]
+friction = 0.5
+[run]
+strain = {strain}
+skip_strain = 0.1
+[output]
+checkpoint_every = 0.1
+trajectory_every = 0.1
+"""
+
+
+def run(*args, timeout=600):
+    env = dict(os.environ, OMP_NUM_THREADS="1")
+    return subprocess.run([sys.executable, "-m", "polylub", *args], capture_output=True, text=True, env=env,
+                          timeout=timeout)
+
+
+@pytest.fixture(scope="module")
+def finished(tmp_path_factory):
+    tmp = tmp_path_factory.mktemp("run")
+    cfg = tmp / "c.toml"
+    cfg.write_text(CONFIG.format(phi=0.45, strain=0.3))
+    out = tmp / "out"
+    p = run("run", str(cfg), "--out", str(out))
+    assert p.returncode == 0, p.stderr
+    return cfg, out, p
+
+
+def test_outputs(finished):
+    cfg, out, p = finished
+    for name in ("config.toml", "rheology.csv", "trajectory.gsd", "summary.json", "rheology.png",
+                 "checkpoint/state.npz"):
+        assert (out / name).stat().st_size > 0, name
+    assert "eta_r = " in p.stdout and "±" in p.stdout
+    assert "steps/s" in p.stderr and "ETA" in p.stderr  # periodic log lines off a terminal
+    t = read_table(out / "rheology.csv")
+    assert list(t) == COLUMNS
+    assert t["strain"][0] == 0 and t["strain"][-1] == pytest.approx(0.3, abs=1e-12)
+    assert np.all(np.diff(t["step"]) == 1)
+    comp = sum(t[f"{p}_xy"] for p in ("solvent", "einstein", "lubrication", "contact", "repulsion"))
+    assert np.allclose(comp, t["sigma_xy"], rtol=1e-10) and np.allclose(t["eta_r"], t["sigma_xy"])
+    assert np.allclose(t["N1"], t["sigma_xx"] - t["sigma_yy"], atol=1e-9)
+    s = json.loads((out / "summary.json").read_text())
+    st = s["steady"]
+    assert s["completed"] and s["version"] and s["config"]["system"]["n"] == 100
+    assert st["eta_r"] > 1 and np.isfinite(st["eta_r_err"]) and st["strain_window"][0] >= 0.1 - 1e-12
+    assert s["timing"]["wall_s"] > 0 and s["timing"]["steps_per_s"] > 0
+    sel = t["strain"] >= 0.1 - 1e-12
+    w = np.gradient(t["strain"][sel])
+    assert st["eta_r"] == pytest.approx(np.sum(w * t["eta_r"][sel]) / np.sum(w), rel=2e-3)
+    assert (out / "rheology.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_trajectory_schema(finished):
+    _, out, _ = finished
+    with gsd.hoomd.open(str(out / "trajectory.gsd"), "r") as traj:
+        assert len(traj) == 4  # strain 0, 0.1, 0.2, 0.3
+        f = traj[-1]
+        n = f.particles.N
+        L = f.configuration.box[:3]
+        strain = float(f.log["strain"][0])
+        shift = (strain * L[1]) % L[0]
+        shift = shift - L[0] if shift >= L[0] / 2 else shift
+        assert f.configuration.box[3] == pytest.approx(shift / L[1], abs=1e-6)
+        assert n == 100 and np.allclose(sorted(set(np.round(f.particles.diameter.astype(float), 5))), [2.0, 2.8])
+        assert f.particles.velocity.shape == (n, 3)
+        assert f.log["particles/omega"].shape == (n, 3)
+        assert f.log["particles/contacts"].sum() == 2 * int(f.log["contacts_total"][0])
+        V = float(np.prod(f.log["box_lengths"]))  # configuration/box is float32
+        ps = sum(f.log[f"particles/stresslet_{k}"] for k in ("einstein", "lubrication", "contact", "repulsion"))
+        sigma = ps.sum(axis=0) / V
+        sigma[3] += 1.0  # the solvent's 2 mu E_xy in units of mu gamma_dot
+        assert np.allclose(sigma, f.log["sigma"], rtol=1e-9, atol=1e-9)
+        assert float(f.log["eta_r"][0]) == pytest.approx(f.log["sigma"][3])
+
+
+def test_plot_info_convert_and_restart_from_converted(finished, tmp_path):
+    cfg, out, _ = finished
+    (out / "rheology.png").unlink()
+    p = run("plot", str(out))
+    assert p.returncode == 0 and (out / "rheology.png").exists(), p.stderr
+    p = run("info", str(out / "trajectory.gsd"))
+    assert p.returncode == 0 and "frames:" in p.stdout and "4" in p.stdout, p.stderr
+    for ext in ("data", "xyz"):
+        dst = tmp_path / f"conf.{ext}"
+        p = run("convert", str(out / "trajectory.gsd"), str(dst))
+        assert p.returncode == 0, p.stderr
+        back = tmp_path / f"back_{ext}.gsd"
+        assert run("convert", str(dst), str(back)).returncode == 0
+        with gsd.hoomd.open(str(back)) as a, gsd.hoomd.open(str(out / "trajectory.gsd")) as b:
+            pa = np.asarray(a[-1].log["particles/position64"])
+            pb = np.asarray(b[-1].log["particles/position64"])
+            assert np.allclose(pa, pb, atol=1e-8)
+    c2 = tmp_path / "file.toml"
+    c2.write_text(f'[system]\ndistribution = "file"\nfile = "conf.data"\n[run]\nstrain = 0.02\n'
+                  f'skip_strain = 0.0\n[output]\nplots = false\n')
+    p = run("run", str(c2), "--out", str(tmp_path / "from_file"), "--quiet")
+    assert p.returncode == 0, p.stderr
+
+
+def test_blow_up_is_a_clear_error(tmp_path):
+    cfg = tmp_path / "c.toml"
+    cfg.write_text(CONFIG.format(phi=0.45, strain=0.3))
+    p = run("run", str(cfg), "--set", "run.max_iter=2", "--out", str(tmp_path / "o"))
+    assert p.returncode == 1, p.stderr
+    line = p.stderr.strip().splitlines()[-1]
+    assert "simulation failed" in line and "did not converge" in line and "step" in line and "strain" in line
+    assert "Traceback" not in p.stderr
+
+
+def test_sweep_and_resume(tmp_path):
+    cfg = tmp_path / "s.toml"
+    cfg.write_text(CONFIG.format(phi=0.45, strain=0.2))
+    out = tmp_path / "sw"
+    p = run("sweep", str(cfg), "--set-range", "system.phi=0.40:0.50:0.05", "--jobs", "2", "--out", str(out),
+            "--set", "output.plots=false")
+    assert p.returncode == 0, p.stderr
+    lines = (out / "flow_curve.csv").read_text().splitlines()
+    assert lines[0].startswith("system.phi,eta_r,eta_r_err") and len(lines) == 4
+    eta = [float(l.split(",")[1]) for l in lines[1:]]
+    assert eta[0] < eta[1] < eta[2]  # the viscosity rises with phi
+    fit = json.loads((out / "flow_curve.json").read_text())["fit"]
+    assert fit["phi_J"] > 0.5
+    assert (out / "flow_curve.png").exists() and "phi_J" in p.stdout
+    p2 = run("sweep", str(cfg), "--set-range", "system.phi=0.40:0.50:0.05", "--out", str(out),
+             "--set", "output.plots=false")
+    assert p2.returncode == 0 and p2.stdout.count("eta_r") >= 3, p2.stderr
+    assert (out / "flow_curve.csv").read_text().splitlines() == lines  # resumed: nothing re-run
+
+
+def test_parse_range_and_fit():
+    assert parse_range("system.phi=0.45:0.60:0.05")[1] == [0.45, 0.5, 0.55, 0.6]
+    assert parse_range("contact.friction=0,0.5,1")[1] == [0, 0.5, 1]
+    phi = np.array([0.40, 0.45, 0.50, 0.52, 0.54, 0.56, 0.58])
+    eta = 1.3 * (1 - phi / 0.62) ** -2
+    f = fit_divergence(phi, eta * (1 + 0.01 * np.sin(7 * phi)), 0.02 * eta)
+    assert f["phi_J"] == pytest.approx(0.62, abs=3 * f["phi_J_err"] + 1e-3)
+    assert 0 < f["phi_J_err"] < 0.01 and f["C"] == pytest.approx(1.3, rel=0.05)
