@@ -1,0 +1,53 @@
+"""Smoke version of the suspension validation (issue 6): N = 200, phi = 0.45 and 0.52, both frictions.
+
+Loose physical bounds only (the full study is ``make validate``): the
+viscosity rises with phi, friction does not lower it, the values lie within a
+factor 3 of the Boyer-Guazzelli-Pouliquen (2011) law (frictional branch) and
+above the dilute Einstein value, and the normal stress differences are
+negative, the particle pressure positive (dense non-Brownian suspensions).
+"""
+
+import json
+import os
+import subprocess
+import sys
+
+import pytest
+
+HERE = os.path.dirname(__file__)
+VAL = os.path.join(HERE, "..", "validation")
+sys.path.insert(0, VAL)
+
+import literature  # noqa: E402
+
+
+@pytest.fixture(scope="module")
+def smoke(tmp_path_factory):
+    out = tmp_path_factory.mktemp("smoke")
+    env = dict(os.environ, OMP_NUM_THREADS="1")
+    p = subprocess.run([sys.executable, os.path.join(VAL, "run_validation.py"), "smoke", "--out", str(out)],
+                       capture_output=True, text=True, env=env, timeout=1200)
+    assert p.returncode == 0, p.stdout + p.stderr
+    res = {}
+    for name, mu in (("frictionless", 0.0), ("frictional", 1.0)):
+        for phi in (0.45, 0.52):
+            with open(out / name / f"phi={phi:g}" / "summary.json") as f:
+                res[mu, phi] = json.load(f)["steady"]
+    return res
+
+
+def test_viscosity_bounds(smoke):
+    for mu in (0.0, 1.0):
+        lo, hi = smoke[mu, 0.45]["eta_r"], smoke[mu, 0.52]["eta_r"]
+        assert 1 + 2.5 * 0.45 < lo < hi, (mu, lo, hi)
+    assert smoke[1.0, 0.52]["eta_r"] > 0.8 * smoke[0.0, 0.52]["eta_r"]
+    for phi in (0.45, 0.52):
+        ref = float(literature.boyer2011_eta_r(phi))
+        assert ref / 3 < smoke[1.0, phi]["eta_r"] < 3 * ref, (phi, smoke[1.0, phi]["eta_r"], ref)
+
+
+def test_normal_stresses_and_pressure(smoke):
+    for key, s in smoke.items():
+        assert s["pressure"] > 0, key
+        assert s["N2"] < 0, key
+        assert s["contact_number"] > 0, key

@@ -1,0 +1,104 @@
+"""Figures of the suspension validation (docs/validation.md), from run_validation.collect()."""
+
+from __future__ import annotations
+
+import os
+
+import numpy as np
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+IMG = os.path.join(HERE, "..", "docs", "img")
+
+
+def _plt():
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    return plt
+
+
+def plot_flow_curves(table, fits, path):
+    import literature as lit
+    plt = _plt()
+    fig, ax = plt.subplots(figsize=(6.5, 4.8))
+    for mu, color in ((0.0, "C0"), (1.0, "C3")):
+        rows = sorted((r for r in table if r["friction"] == mu), key=lambda r: r["phi"])
+        if not rows:
+            continue
+        x = np.array([r["phi"] for r in rows])
+        y = np.array([r["eta_r"] for r in rows])
+        e = np.array([r["eta_r_err"] for r in rows])
+        ax.errorbar(x, y, yerr=e, fmt="o", color=color, capsize=3, label=rf"polylub, $\mu_s$ = {mu:g}")
+        fit = fits.get(mu)
+        if fit:
+            xs = np.linspace(0.38, fit["phi_J"] - 2e-3, 300)
+            ax.plot(xs, fit["C"] * (1 - xs / fit["phi_J"]) ** -2, "-", color=color, lw=1,
+                    label=rf"fit $C(1-\phi/\phi_J)^{{-2}}$: $\phi_J$ = {fit['phi_J']:.3f} ± {fit['phi_J_err']:.3f}")
+    xs = np.linspace(0.38, 0.575, 300)
+    ax.plot(xs, lit.boyer2011_eta_r(xs), "k--", lw=1,
+            label=r"Boyer, Guazzelli & Pouliquen 2011 $\mu(J)$ law, $\phi_m$ = 0.585")
+    ax.set_yscale("log")
+    ax.set_xlabel(r"$\phi$")
+    ax.set_ylabel(r"$\eta_r$")
+    ax.grid(alpha=0.3, which="both")
+    ax.legend(fontsize=7, loc="upper left")
+    ax.set_title("Bidisperse 1:1.4, N = 500, h_min = 1e-3, kn = 1e5", fontsize=9)
+    fig.savefig(path, dpi=120, bbox_inches="tight")
+    plt.close(fig)
+
+
+def plot_normal_stresses(table, path):
+    plt = _plt()
+    fig, axes = plt.subplots(1, 3, figsize=(12, 3.8))
+    for mu, color in ((0.0, "C0"), (1.0, "C3")):
+        rows = sorted((r for r in table if r["friction"] == mu), key=lambda r: r["phi"])
+        if not rows:
+            continue
+        x = np.array([r["phi"] for r in rows])
+        for ax, q, lab in zip(axes, ("N1", "N2", "pressure"), (r"$N_1/\mu\dot\gamma$", r"$N_2/\mu\dot\gamma$",
+                                                               r"$\Pi/\mu\dot\gamma$")):
+            y = np.array([r[q] for r in rows])
+            e = np.array([r[q + "_err"] for r in rows])
+            ax.errorbar(x, y, yerr=e, fmt="o-", color=color, capsize=3, lw=0.8, label=rf"$\mu_s$ = {mu:g}")
+            ax.set_xlabel(r"$\phi$")
+            ax.set_ylabel(lab)
+            ax.grid(alpha=0.3)
+    for ax in axes:
+        ax.set_yscale("symlog", linthresh=1.0)
+    axes[0].legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(path, dpi=120, bbox_inches="tight")
+    plt.close(fig)
+
+
+def plot_stiffness(extra, path):
+    plt = _plt()
+    fig, ax = plt.subplots(figsize=(5.5, 4.2))
+    for name, mu, color in (("frictionless", 0.0, "C0"), ("frictional", 1.0, "C3")):
+        for phi, marker in ((0.50, "o"), (0.56, "s")):
+            ks, ys, es = [], [], []
+            for kn in (1e4, 1e5, 1e6):
+                for r in extra.get(f"stiffness_{name}_kn{kn:g}", []):
+                    if abs(r["phi"] - phi) < 1e-9:
+                        ks.append(kn), ys.append(r["eta_r"]), es.append(r["eta_r_err"])
+            if ks:
+                ax.errorbar(ks, ys, yerr=es, fmt=marker + "-", color=color, capsize=3,
+                            label=rf"$\mu_s$ = {mu:g}, $\phi$ = {phi:.2f}")
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_xlabel(r"$k_n$ (units of $\mu a \dot\gamma$)")
+    ax.set_ylabel(r"$\eta_r$")
+    ax.grid(alpha=0.3, which="both")
+    ax.legend(fontsize=8)
+    fig.savefig(path, dpi=120, bbox_inches="tight")
+    plt.close(fig)
+
+
+def plot_all(table, extra):
+    os.makedirs(IMG, exist_ok=True)
+    fits = {float(k): v for k, v in extra.get("fits", {}).items()}
+    if table:
+        plot_flow_curves(table, fits, os.path.join(IMG, "validation_flow_curves.png"))
+        plot_normal_stresses(table, os.path.join(IMG, "validation_normal_stresses.png"))
+    if any(k.startswith("stiffness_") for k in extra):
+        plot_stiffness(extra, os.path.join(IMG, "validation_stiffness.png"))
