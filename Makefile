@@ -11,13 +11,17 @@ export LD_LIBRARY_PATH := $(abspath $(VENV))/lib$(if $(LD_LIBRARY_PATH),:$(LD_LI
 SOURCES := $(shell find include src python -type f \( -name '*.hpp' -o -name '*.cpp' -o -name '*.py' \)) \
            CMakeLists.txt pyproject.toml
 
-.PHONY: run demo test bench pytest ctest build sysdeps clean lammps
+.PHONY: run demo validate test bench pytest ctest build sysdeps clean lammps
 
 # The main job: a 500-sphere frictional shear run (examples/bidisperse_shear.toml)
 # into runs/bidisperse_shear (replaced on every `make run`).
 run: build
 	rm -rf runs/bidisperse_shear
 	$(VENV)/bin/polylub run examples/bidisperse_shear.toml --out runs/bidisperse_shear
+
+# The suspension validation of docs/validation.md (hours; resumable; not in CI).
+validate: build
+	$(PY) validation/run_validation.py all --jobs $(or $(JOBS),2)
 
 # The note's section IV table (the pair physics at a glance).
 demo: build

@@ -163,3 +163,10 @@ def test_examples_resolve():
     assert (main["system"]["n"], main["system"]["phi"], main["system"]["size_ratio"],
             main["contact"]["friction"]) == (500, 0.52, 1.4, 0.5)
     assert polylub.__version__
+
+
+def test_every_key_is_documented():
+    from polylub.config import SCHEMA
+    doc = open(os.path.join(os.path.dirname(__file__), "..", "docs", "cli.md"), encoding="utf-8").read()
+    missing = [f"{s}.{k}" for s in SCHEMA for k in SCHEMA[s] if f"`{s}.{k}`" not in doc]
+    assert not missing

@@ -155,3 +155,57 @@ def test_parse_range_and_fit():
     f = fit_divergence(phi, eta * (1 + 0.01 * np.sin(7 * phi)), 0.02 * eta)
     assert f["phi_J"] == pytest.approx(0.62, abs=3 * f["phi_J_err"] + 1e-3)
     assert 0 < f["phi_J_err"] < 0.01 and f["C"] == pytest.approx(1.3, rel=0.05)
+
+
+def test_freud_reads_the_sheared_box(finished):
+    """freud (an independent reader of the HOOMD schema) sees the same contacts in the tilted box."""
+    freud = pytest.importorskip("freud")
+    _, out, _ = finished
+    with gsd.hoomd.open(str(out / "trajectory.gsd"), "r") as traj:
+        f = traj[-1]
+        box = freud.box.Box.from_box(f.configuration.box)
+        assert box.xy != 0.0  # sheared: the Lees-Edwards shift is a tilt
+        pos = np.asarray(f.particles.position)
+        frac = box.make_fractional(pos)
+        assert np.all((frac >= -1e-6) & (frac <= 1 + 1e-6))
+        r = 0.5 * np.asarray(f.particles.diameter, float)
+        q = freud.locality.AABBQuery(box, pos)
+        nl = q.query(pos, dict(r_max=2 * r.max() + 0.01, exclude_ii=True)).toNeighborList()
+        i, j = nl.query_point_indices, nl.point_indices
+        keep = i < j
+        gap = nl.distances[keep] - r[i[keep]] - r[j[keep]]
+        contacts = int(f.log["contacts_total"][0])
+        assert np.sum(gap < -1e-5) <= contacts <= np.sum(gap < 1e-5)
+        assert contacts > 0
+
+
+def test_terminal_progress_bar_and_log_level(tmp_path):
+    import pty
+    cfg = tmp_path / "c.toml"
+    cfg.write_text(CONFIG.format(phi=0.40, strain=0.1) + "\n")
+    master, slave = pty.openpty()
+    env = dict(os.environ, OMP_NUM_THREADS="1", COLUMNS="120")
+    p = subprocess.Popen([sys.executable, "-m", "polylub", "run", str(cfg), "--out", str(tmp_path / "tty")],
+                         stdout=subprocess.PIPE, stderr=slave, env=env)
+    os.close(slave)
+    chunks = []
+    while True:
+        try:
+            data = os.read(master, 4096)
+        except OSError:
+            break
+        if not data:
+            break
+        chunks.append(data)
+    p.wait(timeout=300)
+    os.close(master)
+    text = b"".join(chunks).decode("utf-8", "replace")
+    assert p.returncode == 0
+    assert "strain" in text and "steps/s" in text and "ETA" in text and "eta_r" in text
+    q = run("run", str(cfg), "--out", str(tmp_path / "quiet"), "--log-level", "WARNING")
+    assert q.returncode == 0 and "steps/s" not in q.stderr
+    bad = run("run", str(cfg), "--out", str(tmp_path / "bad"), "--log-level", "LOUD")
+    assert bad.returncode == 2 and "--log-level" in bad.stderr
+    exe = os.path.join(os.path.dirname(sys.executable), "polylub")
+    v = subprocess.run([exe, "--version"], capture_output=True, text=True)
+    assert v.returncode == 0 and v.stdout.startswith("polylub ")

@@ -94,11 +94,37 @@ def plot_stiffness(extra, path):
     plt.close(fig)
 
 
+def plot_thickening(rows, path):
+    plt = _plt()
+    fig, (ax, bx) = plt.subplots(1, 2, figsize=(10, 4))
+    for phi, color in ((0.50, "C0"), (0.54, "C3")):
+        r = [x for x in rows if abs(x["phi"] - phi) < 1e-9]
+        if not r:
+            continue
+        s = np.array([x["stress"] for x in r])
+        ax.errorbar(s, [x["eta_r"] for x in r], yerr=[x["eta_r_err"] for x in r], fmt="o-", color=color,
+                    capsize=3, label=rf"$\phi$ = {phi:.2f}")
+        bx.plot(s, [x["frictional_fraction"] for x in r], "o-", color=color, label=rf"$\phi$ = {phi:.2f}")
+    for a, lab in ((ax, r"$\eta_r$"), (bx, "fraction of contacts that are frictional")):
+        a.set_xscale("log")
+        a.set_xlabel(r"$\sigma a^2 / F_{CL}$")
+        a.set_ylabel(lab)
+        a.grid(alpha=0.3, which="both")
+        a.legend(fontsize=8)
+    ax.set_yscale("log")
+    fig.suptitle(r"critical load $F_{CL}$ + repulsion $0.5F_{CL}e^{-h/0.05a}$, $\mu_s$ = 1, stress control", fontsize=9)
+    fig.tight_layout()
+    fig.savefig(path, dpi=120, bbox_inches="tight")
+    plt.close(fig)
+
+
 def plot_all(table, extra):
     os.makedirs(IMG, exist_ok=True)
     fits = {float(k): v for k, v in extra.get("fits", {}).items()}
     if table:
         plot_flow_curves(table, fits, os.path.join(IMG, "validation_flow_curves.png"))
         plot_normal_stresses(table, os.path.join(IMG, "validation_normal_stresses.png"))
+    if extra.get("thickening"):
+        plot_thickening(extra["thickening"], os.path.join(IMG, "validation_thickening.png"))
     if any(k.startswith("stiffness_") for k in extra):
         plot_stiffness(extra, os.path.join(IMG, "validation_stiffness.png"))

@@ -3,12 +3,13 @@
     python validation/run_validation.py flow [--jobs 2]        # both frictions, 2 seeds (hours)
     python validation/run_validation.py lfdem [--jobs 2]       # phi = 0.50, 0.55 with LF_DEM's settings
     python validation/run_validation.py stiffness [--jobs 2]   # kn = 1e4, 1e5, 1e6 at phi = 0.50, 0.56
+    python validation/run_validation.py thickening [--jobs 2]  # critical load + repulsion, stress control
     python validation/run_validation.py collect                # -> validation/flow_curves.csv, docs/img/*.png
     python validation/run_validation.py smoke --out DIR        # N = 200, 2 phi, both frictions (make test)
 
 Every run is an ordinary ``polylub sweep`` state point under validation/runs/
 (resumable: run the same command again).  ``make validate`` = flow + lfdem +
-stiffness + collect.
+stiffness + thickening + collect (``all``).
 """
 
 from __future__ import annotations
@@ -65,6 +66,26 @@ def run_stiffness(jobs):
             rc |= sweep(f"{name}.toml", ["system.phi=0.50,0.56"], os.path.join(RUNS, f"stiffness_{name}_kn{kn:g}"),
                         jobs, sets=[f"contact.kn={kn:g}", f"contact.kt={kn / 2:g}", "run.strain=3.0"])
     return rc
+
+
+STRESSES = [0.01, 0.03, 0.1, 0.3, 1.0, 3.0, 10.0]
+
+
+def run_thickening(jobs):
+    return sweep("thickening.toml", ["system.phi=0.50,0.54", f"flow.stress={_csv(STRESSES)}"],
+                 os.path.join(RUNS, "thickening"), jobs)
+
+
+def thickening_table():
+    d = os.path.join(RUNS, "thickening")
+    if not os.path.exists(os.path.join(d, "sweep.json")):
+        return []
+    out = []
+    for p, s in load_points(d):
+        st = s["steady"]
+        out.append(dict(phi=p["system.phi"], stress=p["flow.stress"], eta_r=st["eta_r"], eta_r_err=st["eta_r_err"],
+                        frictional_fraction=st["frictional_fraction"], shear_rate=st["shear_rate"]))
+    return sorted(out, key=lambda r: (r["phi"], r["stress"]))
 
 
 def load_points(out):
@@ -134,6 +155,7 @@ def collect():
         d = os.path.join(RUNS, tag)
         if os.path.exists(os.path.join(d, "sweep.json")):
             extra[tag] = combine(load_points(d))
+    extra["thickening"] = thickening_table()
     with open(os.path.join(HERE, "validation_results.json"), "w") as f:
         json.dump(extra, f, indent=2)
     from plot_validation import plot_all
@@ -156,7 +178,7 @@ def smoke(out):
 
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("what", choices=("flow", "lfdem", "stiffness", "collect", "smoke", "all"))
+    ap.add_argument("what", choices=("flow", "lfdem", "stiffness", "thickening", "collect", "smoke", "all"))
     ap.add_argument("--jobs", type=int, default=2)
     ap.add_argument("--out", default=None, help="smoke: output directory")
     a = ap.parse_args(argv)
@@ -170,6 +192,8 @@ def main(argv=None):
         rc |= run_lfdem(a.jobs)
     if a.what in ("stiffness", "all"):
         rc |= run_stiffness(a.jobs)
+    if a.what in ("thickening", "all"):
+        rc |= run_thickening(a.jobs)
     if a.what in ("collect", "all"):
         rc |= collect()
     return rc
