@@ -179,7 +179,7 @@ class _Run:
                 if self._hit("checkpoint_every", done) or last or self.signal is not None:
                     self.flush(elapsed)
                 else:
-                    self.sim._engine.synchronize()  # an exact-restart point (a SIGINT checkpoint may come here)
+                    self.sim.synchronize()  # an exact-restart point (a SIGINT checkpoint may come here)
                 prog.update(done, self.sim.step, self._running_mean())
                 if self.signal is not None:
                     raise Interrupted(self.signal, self.sim.strain, self.out)

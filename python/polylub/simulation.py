@@ -311,6 +311,13 @@ class Simulation:
                             np.ascontiguousarray(np.asarray(data["history_data"], float).reshape(-1, 10)))
         return sim
 
+    def synchronize(self) -> "Simulation":
+        """Re-solve the current configuration from a cold start with a fresh
+        neighbour list (what :meth:`checkpoint` does first): after it, the run
+        takes the same steps as one restored from a checkpoint taken here."""
+        self._engine.synchronize()
+        return self
+
     def clear_history(self) -> None:
         """Forget the recorded stress history (drivers of long runs that write it out)."""
         self._engine.clear_history()
