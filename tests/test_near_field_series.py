@@ -18,6 +18,8 @@ import sys
 import numpy as np
 import pytest
 
+from reference.exact_two_sphere import rotlet_images
+
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), ".."))
 sys.path.insert(0, os.path.join(ROOT, "tools", "series"))
 import resistance_series as rs  # noqa: E402
@@ -253,24 +255,6 @@ def test_exchange_symmetry_of_12_constants(cpp_values, name, power, lam):
 
 
 # ------------------------------------------------------- independent X_C check
-def rotlet_images(lam, xi, tol=1e-18, itmax=10 ** 6):
-    """Exact X_C^11, X_C^21 (= X_C^12): sphere 1 (radius 1, centre 0) rotating
-    about the line of centres, sphere 2 (radius lam) fixed.  The image of an
-    axial rotlet in a sphere is an axial rotlet at the inverse point, of
-    strength -(radius/distance)^3; the torques are the summed strengths."""
-    R = (1 + lam) * (1 + xi / 2)
-    z, L, S1, S2 = 0.0, 1.0, 1.0, 0.0
-    for _ in range(itmax):
-        D = R - z
-        z = R - lam * lam / D
-        L = -L * (lam / D) ** 3
-        S2 += L
-        L = -L / z ** 3
-        z = 1 / z
-        S1 += L
-        if abs(L) < tol:
-            break
-    return S1, S2
 
 
 @pytest.mark.parametrize("lam", [0.25, 1.0, 2.0, 10.0])

@@ -164,22 +164,11 @@ def exact_XC(lam, xi, tol=1e-17):
 
 
 def rotlet_images_XC(lam, xi, tol=1e-18):
-    """Independent check of exact_XC: sum of axial rotlet images (the image of an
-    axial rotlet in a sphere is an axial rotlet at the inverse point, strength
-    -(radius/distance)^3).  Sphere 1 (radius 1) rotates, sphere 2 (radius lam) is fixed."""
-    R = (1 + lam) * (1 + xi / 2)
-    z, L, S1, S2 = 0.0, 1.0, 1.0, 0.0
-    for _ in range(10 ** 7):
-        D = R - z
-        z = R - lam * lam / D
-        L = -L * (lam / D) ** 3
-        S2 += L
-        L = -L / z ** 3
-        z = 1 / z
-        S1 += L
-        if abs(L) < tol:
-            break
-    return S1, S2
+    """Independent check of exact_XC: the axial rotlet-image sum (tests/reference/exact_two_sphere.py).
+    Sphere 1 (radius 1) rotates, sphere 2 (radius lam) is fixed."""
+    sys.path.insert(0, os.path.join(ROOT, "tests"))
+    from reference.exact_two_sphere import rotlet_images
+    return rotlet_images(lam, xi, tol=tol, itmax=10 ** 7)
 
 
 # ----------------------------------------------------------------------------

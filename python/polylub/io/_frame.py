@@ -16,6 +16,8 @@ box with a lattice translation.
 
 from __future__ import annotations
 
+import os
+
 import math
 from dataclasses import dataclass, field, replace
 from typing import Any, Dict, List, Optional, Tuple
@@ -239,3 +241,17 @@ def split_log(frame: Frame, reserved=()) -> Tuple[Dict[str, Any], Dict[str, np.n
         else:
             scalars[name] = arr
     return scalars, per_particle
+
+
+def read_lines(path):
+    """The lines of a text file; ValueError "<path>: ..." when it cannot be read."""
+    spath = os.fspath(path)
+    try:
+        with open(spath, encoding="utf-8") as fh:
+            return fh.read().splitlines()
+    except FileNotFoundError:
+        raise ValueError(f"{spath}: no such file") from None
+    except UnicodeDecodeError:
+        raise ValueError(f"{spath}: not a text file") from None
+    except OSError as exc:
+        raise ValueError(f"{spath}: {exc.strerror or exc}") from None

@@ -44,7 +44,7 @@ import re
 import numpy as np
 
 from .._atomic import atomic_write_text
-from ._frame import Frame, radius_types, to_tilted_cell, wrap_primary
+from ._frame import Frame, radius_types, read_lines, to_tilted_cell, wrap_primary
 
 #: Section keywords of the LAMMPS data format (``read_data`` documentation).
 SECTIONS = frozenset("""Atoms Velocities Masses Ellipsoids Lines Triangles Bodies Bonds Angles
@@ -176,15 +176,7 @@ def read_lammps_data(path) -> Frame:
     ordered by atom ID.  Malformed files raise ValueError naming file and line.
     """
     spath = os.fspath(path)
-    try:
-        with open(spath, encoding="utf-8") as fh:
-            lines = fh.read().splitlines()
-    except FileNotFoundError:
-        raise ValueError(f"{spath}: no such file") from None
-    except UnicodeDecodeError:
-        raise ValueError(f"{spath}: not a text file") from None
-    except OSError as exc:
-        raise ValueError(f"{spath}: {exc.strerror or exc}") from None
+    lines = read_lines(path)
     if not lines:
         raise ValueError(f"{spath}: empty file")
     P = _Parser(path, lines)

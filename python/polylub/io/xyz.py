@@ -26,7 +26,8 @@ from typing import Iterable, Iterator, List, Tuple, Union
 import numpy as np
 
 from .._atomic import atomic_write_text
-from ._frame import Frame, centred_shift, radius_types, reduced_shift, split_log, to_tilted_cell, wrap_primary
+from ._frame import (Frame, centred_shift, radius_types, read_lines, reduced_shift, split_log, to_tilted_cell,
+                     wrap_primary)
 
 #: ``key=value`` names written by this module (not allowed in ``Frame.log``).
 RESERVED = ("lattice", "properties", "strain", "step", "time", "pbc", "origin",
@@ -205,16 +206,7 @@ def _parse_frame(path: str, lines: List[str], start: int) -> Tuple[Frame, int]:
 
 
 def _lines(path) -> List[str]:
-    spath = os.fspath(path)
-    try:
-        with open(spath, encoding="utf-8") as fh:
-            return fh.read().splitlines()
-    except FileNotFoundError:
-        raise ValueError(f"{spath}: no such file") from None
-    except UnicodeDecodeError:
-        raise ValueError(f"{spath}: not a text file") from None
-    except OSError as exc:
-        raise ValueError(f"{spath}: {exc.strerror or exc}") from None
+    return read_lines(path)
 
 
 def iter_xyz(path) -> Iterator[Frame]:
