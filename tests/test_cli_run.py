@@ -111,8 +111,8 @@ def test_plot_info_convert_and_restart_from_converted(finished, tmp_path):
             pb = np.asarray(b[-1].log["particles/position64"])
             assert np.allclose(pa, pb, atol=1e-8)
     c2 = tmp_path / "file.toml"
-    c2.write_text(f'[system]\ndistribution = "file"\nfile = "conf.data"\n[run]\nstrain = 0.02\n'
-                  f'skip_strain = 0.0\n[output]\nplots = false\n')
+    c2.write_text('[system]\ndistribution = "file"\nfile = "conf.data"\n[run]\nstrain = 0.02\n'
+                  'skip_strain = 0.0\n[output]\nplots = false\n')
     p = run("run", str(c2), "--out", str(tmp_path / "from_file"), "--quiet")
     assert p.returncode == 0, p.stderr
 
