@@ -76,14 +76,10 @@ def plot_stiffness(extra, path):
     fig, ax = plt.subplots(figsize=(5.5, 4.2))
     for name, mu, color in (("frictionless", 0.0, "C0"), ("frictional", 1.0, "C3")):
         for phi, marker in ((0.50, "o"), (0.56, "s")):
-            ks, ys, es = [], [], []
-            for kn in (1e4, 1e5, 1e6):
-                for r in extra.get(f"stiffness_{name}_kn{kn:g}", []):
-                    if abs(r["phi"] - phi) < 1e-9:
-                        ks.append(kn), ys.append(r["eta_r"]), es.append(r["eta_r_err"])
-            if ks:
-                ax.errorbar(ks, ys, yerr=es, fmt=marker + "-", color=color, capsize=3,
-                            label=rf"$\mu_s$ = {mu:g}, $\phi$ = {phi:.2f}")
+            r = [x for x in extra.get(f"stiffness_{name}", []) if abs(x["phi"] - phi) < 1e-9]
+            if r:
+                ax.errorbar([x["kn"] for x in r], [x["eta_r"] for x in r], yerr=[x["eta_r_err"] for x in r],
+                            fmt=marker + "-", color=color, capsize=3, label=rf"$\mu_s$ = {mu:g}, $\phi$ = {phi:.2f}")
     ax.set_xscale("log")
     ax.set_yscale("log")
     ax.set_xlabel(r"$k_n$ (units of $\mu a \dot\gamma$)")
@@ -126,5 +122,5 @@ def plot_all(table, extra):
         plot_normal_stresses(table, os.path.join(IMG, "validation_normal_stresses.png"))
     if extra.get("thickening"):
         plot_thickening(extra["thickening"], os.path.join(IMG, "validation_thickening.png"))
-    if any(k.startswith("stiffness_") for k in extra):
+    if any(extra.get(f"stiffness_{n}") for n in ("frictionless", "frictional")):
         plot_stiffness(extra, os.path.join(IMG, "validation_stiffness.png"))

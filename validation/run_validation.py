@@ -2,7 +2,7 @@
 
     python validation/run_validation.py flow [--jobs 2]        # both frictions, 2 seeds (hours)
     python validation/run_validation.py lfdem [--jobs 2]       # phi = 0.50, 0.55 with LF_DEM's settings
-    python validation/run_validation.py stiffness [--jobs 2]   # kn = 1e4, 1e5, 1e6 at phi = 0.50, 0.56
+    python validation/run_validation.py stiffness [--jobs 2]   # kn = 1e4, 1e6 (and 1e5 from flow) at phi = 0.50, 0.56
     python validation/run_validation.py thickening [--jobs 2]  # critical load + repulsion, stress control
     python validation/run_validation.py collect                # -> validation/flow_curves.csv, docs/img/*.png
     python validation/run_validation.py smoke --out DIR        # N = 200, 2 phi, both frictions (make test)
@@ -28,6 +28,7 @@ RUNS = os.path.join(HERE, "runs")
 PHI = {0.0: [0.40, 0.45, 0.50, 0.52, 0.54, 0.56, 0.58, 0.60, 0.62],
        1.0: [0.40, 0.45, 0.50, 0.52, 0.54, 0.56, 0.58, 0.60]}
 SEEDS = [1, 2]
+FIT_MIN = 0.50  # the divergence C (1 - phi/phi_J)^-2 is fitted to phi >= FIT_MIN (the dense branch)
 COLUMNS = ["friction", "phi", "eta_r", "eta_r_err", "N1", "N2", "pressure", "n_particles", "strain"]
 
 
@@ -59,32 +60,55 @@ def run_lfdem(jobs):
                  os.path.join(RUNS, "lfdem_like"), jobs)
 
 
-def run_stiffness(jobs):
+STIFFNESS = (1e4, 1e6)  # kn = 1e5 is the main flow-curve runs (seed 1)
+
+
+def run_stiffness(jobs, names=("frictionless", "frictional")):
     rc = 0
-    for mu, name in ((0.0, "frictionless"), (1.0, "frictional")):
-        for kn in (1e4, 1e5, 1e6):
+    for name in names:
+        for kn in STIFFNESS:
             rc |= sweep(f"{name}.toml", ["system.phi=0.50,0.56"], os.path.join(RUNS, f"stiffness_{name}_kn{kn:g}"),
                         jobs, sets=[f"contact.kn={kn:g}", f"contact.kt={kn / 2:g}", "run.strain=3.0"])
     return rc
 
 
-STRESSES = [0.01, 0.03, 0.1, 0.3, 1.0, 3.0, 10.0]
+def stiffness_table(name):
+    """eta_r by (phi, kn): the stiffness runs plus the kn = 1e5 flow-curve runs of seed 1."""
+    rows = []
+    for kn in STIFFNESS:
+        d = os.path.join(RUNS, f"stiffness_{name}_kn{kn:g}")
+        if os.path.exists(os.path.join(d, "sweep.json")):
+            rows += [dict(r, kn=kn) for r in combine(load_points(d))]
+    d = os.path.join(RUNS, name)
+    if os.path.exists(os.path.join(d, "sweep.json")):
+        pts = [(p, s) for p, s in load_points(d) if p.get("system.seed") == 1 and
+               any(abs(p["system.phi"] - x) < 1e-9 for x in (0.50, 0.56))]
+        rows += [dict(r, kn=1e5) for r in combine(pts)]
+    return sorted(rows, key=lambda r: (r["phi"], r["kn"]))
 
 
-def run_thickening(jobs):
-    return sweep("thickening.toml", ["system.phi=0.50,0.54", f"flow.stress={_csv(STRESSES)}"],
-                 os.path.join(RUNS, "thickening"), jobs)
+STRESSES = [0.03, 0.1, 0.3, 1.0, 3.0, 10.0]
+
+
+def run_thickening(jobs, phis=(0.50, 0.54)):
+    rc = 0
+    for phi in phis:
+        rc |= sweep("thickening.toml", [f"flow.stress={_csv(STRESSES)}"], os.path.join(RUNS, f"thickening_phi{phi:g}"),
+                    jobs, sets=[f"system.phi={phi:g}"])
+    return rc
 
 
 def thickening_table():
-    d = os.path.join(RUNS, "thickening")
-    if not os.path.exists(os.path.join(d, "sweep.json")):
-        return []
     out = []
-    for p, s in load_points(d):
-        st = s["steady"]
-        out.append(dict(phi=p["system.phi"], stress=p["flow.stress"], eta_r=st["eta_r"], eta_r_err=st["eta_r_err"],
-                        frictional_fraction=st["frictional_fraction"], shear_rate=st["shear_rate"]))
+    for phi in (0.50, 0.54):
+        d = os.path.join(RUNS, f"thickening_phi{phi:g}")
+        if not os.path.exists(os.path.join(d, "sweep.json")):
+            continue
+        for p, s in load_points(d):
+            st = s["steady"]
+            out.append(dict(phi=phi, stress=p["flow.stress"], eta_r=st["eta_r"], eta_r_err=st["eta_r_err"],
+                            frictional_fraction=st["frictional_fraction"], shear_rate=st["shear_rate"],
+                            contact_number=st["contact_number"]))
     return sorted(out, key=lambda r: (r["phi"], r["stress"]))
 
 
@@ -136,7 +160,7 @@ def collect():
         rows = combine(load_points(d))
         for r in rows:
             table.append(dict(r, friction=mu))
-        ok = [r for r in rows if np.isfinite(r["eta_r"])]
+        ok = [r for r in rows if np.isfinite(r["eta_r"]) and r["phi"] >= FIT_MIN - 1e-9]
         if len(ok) >= 3:
             fits[mu] = sw.fit_divergence([r["phi"] for r in ok], [r["eta_r"] for r in ok],
                                          [r["eta_r_err"] for r in ok])
@@ -150,20 +174,62 @@ def collect():
                         f"{r['eta_r_err']:.3g}", f"{r['N1_err']:.3g}", f"{r['N2_err']:.3g}",
                         f"{r['pressure_err']:.3g}", f"{r['contact_number']:.4g}", r["seeds"]])
     extra = {"fits": {str(k): v for k, v in fits.items()}}
-    for tag in ("lfdem_like",) + tuple(f"stiffness_{n}_kn{kn:g}" for n in ("frictionless", "frictional")
-                                       for kn in (1e4, 1e5, 1e6)):
-        d = os.path.join(RUNS, tag)
-        if os.path.exists(os.path.join(d, "sweep.json")):
-            extra[tag] = combine(load_points(d))
+    d = os.path.join(RUNS, "lfdem_like")
+    if os.path.exists(os.path.join(d, "sweep.json")):
+        extra["lfdem_like"] = combine(load_points(d))
+    for name in ("frictionless", "frictional"):
+        extra[f"stiffness_{name}"] = stiffness_table(name)
     extra["thickening"] = thickening_table()
     with open(os.path.join(HERE, "validation_results.json"), "w") as f:
         json.dump(extra, f, indent=2)
     from plot_validation import plot_all
     plot_all(table, extra)
+    with open(os.path.join(HERE, "results.md"), "w") as f:
+        f.write(results_markdown(table, extra))
     print(f"wrote {path} ({len(table)} state points)")
     for mu, fit in fits.items():
         print(f"mu_s = {mu:g}: phi_J = {fit['phi_J']:.4f} ± {fit['phi_J_err']:.4f}")
     return 0
+
+
+def _pm(v, e, fmt=".3g"):
+    return f"{v:{fmt}} ± {e:.2g}"
+
+
+def results_markdown(table, extra):
+    """Tables of validation/results.md (pasted into docs/validation.md)."""
+    L = ["## Flow curves (seed means, N = 500, kn = 1e5)", "",
+         "| μ_s | φ | η_r | N1/μγ̇ | N2/μγ̇ | Π/μγ̇ | contacts/sphere | seeds |", "|---|---|---|---|---|---|---|---|"]
+    for r in sorted(table, key=lambda r: (r["friction"], r["phi"])):
+        L.append(f"| {r['friction']:g} | {r['phi']:.2f} | {_pm(r['eta_r'], r['eta_r_err'])} | "
+                 f"{_pm(r['N1'], r['N1_err'])} | {_pm(r['N2'], r['N2_err'])} | {_pm(r['pressure'], r['pressure_err'])} "
+                 f"| {r['contact_number']:.3g} | {r['seeds']} |")
+    L += ["", f"| μ_s | φ_J (fit C(1 − φ/φ_J)^−2 to φ ≥ {FIT_MIN:.2f}) | C | χ²/dof |", "|---|---|---|---|"]
+    for mu, f in extra.get("fits", {}).items():
+        L.append(f"| {mu} | {f['phi_J']:.4f} ± {f['phi_J_err']:.4f} | {f['C']:.3g} | {f['chi2'] / f['dof']:.2g} |")
+    if extra.get("lfdem_like"):
+        L += ["", "## LF_DEM-like settings against polylub's defaults (frictionless)", "",
+              "| φ | η_r, shift + no Einstein | η_r, floor + Einstein | ratio |", "|---|---|---|---|"]
+        ref = {round(r["phi"], 4): r for r in table if r["friction"] == 0.0}
+        for r in extra["lfdem_like"]:
+            d = ref.get(round(r["phi"], 4))
+            ratio = f"{r['eta_r'] / d['eta_r']:.3f}" if d else "–"
+            dd = _pm(d["eta_r"], d["eta_r_err"]) if d else "(not run)"
+            L.append(f"| {r['phi']:.2f} | {_pm(r['eta_r'], r['eta_r_err'])} | {dd} | {ratio} |")
+    for name in ("frictionless", "frictional"):
+        rows = extra.get(f"stiffness_{name}")
+        if rows:
+            L += ["", f"## Stiffness check, {name}", "", "| φ | kn | η_r | contacts/sphere |", "|---|---|---|---|"]
+            for r in rows:
+                L.append(f"| {r['phi']:.2f} | {r['kn']:g} | {_pm(r['eta_r'], r['eta_r_err'])} | "
+                         f"{r['contact_number']:.3g} |")
+    if extra.get("thickening"):
+        L += ["", "## Shear thickening (critical load + repulsion, stress control)", "",
+              "| φ | σa²/F_CL | η_r | frictional fraction of contacts | contacts/sphere |", "|---|---|---|---|---|"]
+        for r in extra["thickening"]:
+            L.append(f"| {r['phi']:.2f} | {r['stress']:g} | {_pm(r['eta_r'], r['eta_r_err'])} | "
+                     f"{r['frictional_fraction']:.3f} | {r['contact_number']:.3g} |")
+    return "\n".join(L) + "\n"
 
 
 def smoke(out):
@@ -181,6 +247,8 @@ def main(argv=None):
     ap.add_argument("what", choices=("flow", "lfdem", "stiffness", "thickening", "collect", "smoke", "all"))
     ap.add_argument("--jobs", type=int, default=2)
     ap.add_argument("--out", default=None, help="smoke: output directory")
+    ap.add_argument("--only", choices=("frictionless", "frictional"), help="flow/stiffness: one friction only")
+    ap.add_argument("--phi", type=float, nargs="*", help="thickening: these phi only (default 0.50 0.54)")
     a = ap.parse_args(argv)
     sys.path.insert(0, HERE)
     if a.what == "smoke":
@@ -191,9 +259,9 @@ def main(argv=None):
     if a.what in ("lfdem", "all"):
         rc |= run_lfdem(a.jobs)
     if a.what in ("stiffness", "all"):
-        rc |= run_stiffness(a.jobs)
+        rc |= run_stiffness(a.jobs, (a.only,) if a.only else ("frictionless", "frictional"))
     if a.what in ("thickening", "all"):
-        rc |= run_thickening(a.jobs)
+        rc |= run_thickening(a.jobs, tuple(a.phi) if a.phi else (0.50, 0.54))
     if a.what in ("collect", "all"):
         rc |= collect()
     return rc
