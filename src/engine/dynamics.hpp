@@ -199,10 +199,15 @@ class ForceBalance {
              const std::vector<NearPair>& near, Evaluation& ev) {
     if (x.size() != b.size()) x.assign(b.size(), 0.0);
     std::vector<double>& prev = prev_[&x == &guess_ ? 0 : (&x == &guess0_ ? 1 : 2)];
-    std::vector<double> last = x;
-    if (extrapolate_ && prev.size() == x.size())
-      for (std::size_t k = 0; k < x.size(); ++k) x[k] = 2.0 * x[k] - prev[k];
-    prev.swap(last);
+    if (extrapolate_ && prev.size() == x.size()) {
+      for (std::size_t k = 0; k < x.size(); ++k) {  // x ← 2x − prev, prev ← x
+        const double xk = x[k];
+        x[k] = 2.0 * xk - prev[k];
+        prev[k] = xk;
+      }
+    } else {
+      prev = x;
+    }
     const SolveReport rep = solver_.solve(b, x);
     ev.reports[ev.solves < 2 ? ev.solves : 1] = rep;
     ++ev.solves;

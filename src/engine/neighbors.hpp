@@ -133,7 +133,7 @@ class NeighborList {
         // Δs: displacement in the frame convected by the strain increment G,
         // reduced on the lattice of the build (exact for |Δs| < min(L)/2).
         const Vec3 s{x[i].x - G * x[i].y, x[i].y, x[i].z};
-        const double ds = norm(box0_.min_image(s - x0_[i]).d);
+        const double ds = norm(near_image(box0_, s - x0_[i]).d);
         if (!(ds <= d1)) {  // NaN lands here and forces a rebuild
           d2 = d1;
           d1 = ds;
@@ -169,7 +169,7 @@ class NeighborList {
       throw std::logic_error("NeighborList::interacting: box lengths changed since the build");
     out.clear();
     for (const VerletPair& p : pairs_) {
-      const LeesEdwardsBox::Image im = box.min_image(x[p.j] - x[p.i]);
+      const LeesEdwardsBox::Image im = near_image(box, x[p.j] - x[p.i]);
       const double r2 = dot(im.d, im.d), c = cutoff(a[p.i], a[p.j]);
       if (r2 < c * c) {
         const double r = std::sqrt(r2);
@@ -197,6 +197,18 @@ class NeighborList {
   }
 
  private:
+  // box.min_image(d), bit for bit, with a fast path for the common case:
+  // every component well inside half a box (its rounding to the nearest image
+  // is then 0 and reduce() exact) and the ky = ±1 images farther
+  // (min_image's own stopping test, same expression).
+  static LeesEdwardsBox::Image near_image(const LeesEdwardsBox& box, const Vec3& d) noexcept {
+    const Vec3 L = box.lengths();
+    const double ady = std::fabs(d.y), lb = L.y - ady;
+    if (std::fabs(d.x) < 0.49 * L.x && std::fabs(d.z) < 0.49 * L.z && ady < 0.49 * L.y &&
+        lb * lb + d.z * d.z > dot(d, d) + 1e-12 * L.y * L.y)
+      return {d, 0};
+    return box.min_image(d);
+  }
   static void check_sizes(const std::vector<Vec3>& x, const std::vector<double>& a) {
     if (x.size() != a.size()) throw std::invalid_argument("NeighborList: positions and radii differ in length");
   }

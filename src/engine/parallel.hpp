@@ -71,6 +71,47 @@ T det_sum(std::size_t n, int threads, F&& f) {
   return s;
 }
 
+// Σ_k u[k] v[k] (v null: Σ_k u[k]) over the chunks of det_sum, each chunk
+// summed in four interleaved partial sums (k mod 4) combined as
+// (s0 + s1) + (s2 + s3): a shorter dependency chain than det_sum's, the same
+// result for any thread count.
+inline double det_dot(const double* u, const double* v, std::size_t n, int threads) {
+  auto chunk = [&](std::size_t c) {
+    const std::size_t k0 = c * kChunk, k1 = std::min(n, k0 + kChunk);
+    double s[4] = {0.0, 0.0, 0.0, 0.0};
+    std::size_t k = k0;
+    for (; k + 4 <= k1; k += 4)
+      for (int l = 0; l < 4; ++l) s[l] += v ? u[k + l] * v[k + l] : u[k + l];
+    for (int l = 0; k < k1; ++k, ++l) s[l] += v ? u[k] * v[k] : u[k];
+    return (s[0] + s[1]) + (s[2] + s[3]);
+  };
+  const std::size_t nchunks = (n + kChunk - 1) / kChunk;
+  if (nchunks <= 1 || threads <= 1 || n <= 16 * par_threshold()) {
+    double s = 0.0;
+    for (std::size_t c = 0; c < nchunks; ++c) s = s + chunk(c);
+    return s;
+  }
+  std::vector<double> part(nchunks, 0.0);
+  const long long nc = static_cast<long long>(nchunks);
+#pragma omp parallel for schedule(static) num_threads(threads)
+  for (long long c = 0; c < nc; ++c) part[static_cast<std::size_t>(c)] = chunk(static_cast<std::size_t>(c));
+  double s = 0.0;
+  for (double t : part) s = s + t;
+  return s;
+}
+
+// for k in [0, n): f(k), with disjoint writes; parallel when the loop's
+// total work (in rows) exceeds par_threshold().
+template <class F>
+void par_for_work(std::size_t n, std::size_t work, int threads, F&& f) {
+  if (threads <= 1 || work <= par_threshold()) {
+    for (std::size_t k = 0; k < n; ++k) f(k);
+    return;
+  }
+  const long long nn = static_cast<long long>(n);
+#pragma omp parallel for schedule(static) num_threads(threads)
+  for (long long k = 0; k < nn; ++k) f(static_cast<std::size_t>(k));
+}
 
 // for k in [0, n): f(k), with disjoint writes.
 template <class F>

@@ -13,20 +13,24 @@
 //  * Internally the bodies are renumbered: by colour, and within a colour in
 //    the caller's spatial order (a Morton key), so that the sweeps stream
 //    through the block storage and touch nearby vector entries.  Every
-//    reduction is deterministic (parallel.hpp): bit-identical results for any
-//    thread count.
+//    reduction is deterministic (parallel.hpp, colour_blocks): bit-identical
+//    results for any thread count.
+//  * Compact rows (the simplified form) are stored as groups of four entries
+//    evaluated in SIMD lanes (block_kernels.hpp, CompactGroup); the CG vector
+//    updates ride along with the forward sweep, and the diagonal products of
+//    the textbook Eisenstat iteration are eliminated (backward_step).
 #pragma once
 
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
-#include <cstring>
 #include <numeric>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "engine/block_kernels.hpp"
 #include "engine/parallel.hpp"
 #include "engine/resistance_matrix.hpp"
 
@@ -48,96 +52,6 @@ struct SolveReport {
   std::size_t worst_body = 0;  // body with the largest residual block
 };
 
-// 6×6 block factor: Cholesky for SPD blocks, partial-pivot LU otherwise.
-struct BlockFactor {
-  double L[36] = {};
-  int piv[6] = {0, 1, 2, 3, 4, 5};
-  bool lu = false;
-
-  bool factor(const Block6& A, bool symmetric) noexcept {
-    if (symmetric && cholesky(A)) return true;
-    return lu_factor(A);
-  }
-  // y = C v and y = Cᵀ v for the Cholesky factor C (D = C Cᵀ).
-  void mul_C(const double* v, double* y) const noexcept {
-    for (int i = 0; i < 6; ++i) {
-      double s = 0.0;
-      for (int k = 0; k <= i; ++k) s += L[6 * i + k] * v[k];
-      y[i] = s;
-    }
-  }
-  void mul_Ct(const double* v, double* y) const noexcept {
-    for (int i = 0; i < 6; ++i) {
-      double s = 0.0;
-      for (int k = i; k < 6; ++k) s += L[6 * k + i] * v[k];
-      y[i] = s;
-    }
-  }
-  void solve(const double* b, double* x) const noexcept {
-    if (!lu) {
-      double y[6];
-      for (int i = 0; i < 6; ++i) {
-        double s = b[i];
-        for (int k = 0; k < i; ++k) s -= L[6 * i + k] * y[k];
-        y[i] = s / L[6 * i + i];
-      }
-      for (int i = 5; i >= 0; --i) {
-        double s = y[i];
-        for (int k = i + 1; k < 6; ++k) s -= L[6 * k + i] * x[k];
-        x[i] = s / L[6 * i + i];
-      }
-      return;
-    }
-    double y[6];
-    for (int i = 0; i < 6; ++i) y[i] = b[piv[i]];
-    for (int i = 0; i < 6; ++i)
-      for (int k = 0; k < i; ++k) y[i] -= L[6 * i + k] * y[k];
-    for (int i = 5; i >= 0; --i) {
-      double s = y[i];
-      for (int k = i + 1; k < 6; ++k) s -= L[6 * i + k] * x[k];
-      x[i] = s / L[6 * i + i];
-    }
-  }
-
- private:
-  bool cholesky(const Block6& A) noexcept {
-    lu = false;
-    for (int j = 0; j < 6; ++j) {
-      double d = A[6 * j + j];
-      for (int k = 0; k < j; ++k) d -= L[6 * j + k] * L[6 * j + k];
-      if (!(d > 0.0)) return false;
-      L[6 * j + j] = std::sqrt(d);
-      for (int i = j + 1; i < 6; ++i) {
-        double s = A[6 * i + j];
-        for (int k = 0; k < j; ++k) s -= L[6 * i + k] * L[6 * j + k];
-        L[6 * i + j] = s / L[6 * j + j];
-      }
-    }
-    return true;
-  }
-  bool lu_factor(const Block6& A) noexcept {
-    lu = true;
-    for (int t = 0; t < 36; ++t) L[t] = A[t];
-    for (int i = 0; i < 6; ++i) piv[i] = i;
-    for (int c = 0; c < 6; ++c) {
-      int p = c;
-      for (int r = c + 1; r < 6; ++r)
-        if (std::fabs(L[6 * r + c]) > std::fabs(L[6 * p + c])) p = r;
-      if (!(std::fabs(L[6 * p + c]) > 0.0)) return false;
-      if (p != c) {
-        for (int t = 0; t < 6; ++t) std::swap(L[6 * p + t], L[6 * c + t]);
-        std::swap(piv[p], piv[c]);
-      }
-      for (int r = c + 1; r < 6; ++r) {
-        const double f = L[6 * r + c] / L[6 * c + c];
-        L[6 * r + c] = f;
-        for (int t = c + 1; t < 6; ++t) L[6 * r + t] -= f * L[6 * c + t];
-      }
-    }
-    return true;
-  }
-};
-
 class Solver {
  public:
   explicit Solver(SolverParams p = {}) : p_(p) {
@@ -153,26 +67,17 @@ class Solver {
     A_ = &A;
     threads_ = threads;
     const std::size_t n = A.bodies();
-    std::vector<BlockFactor> fac(n);
-    std::vector<unsigned char> bad(n, 0);
-    par_for(n, threads, [&](std::size_t b) { bad[b] = fac[b].factor(A.diag(b), A.symmetric()) ? 0 : 1; });
+    fac_.resize(n);
+    bad_.assign(n, 0);
+    par_for(n, threads, [&](std::size_t b) { bad_[b] = fac_[b].factor(A.diag(b), A.symmetric()) ? 0 : 1; });
     for (std::size_t b = 0; b < n; ++b)
-      if (bad[b]) return b;
+      if (bad_[b]) return b;
     sgs_ = A.symmetric() && p_.preconditioner == Preconditioner::sgs;
-    for (const BlockFactor& f : fac) sgs_ = sgs_ && !f.lu;
+    for (const BlockFactor& f : fac_) sgs_ = sgs_ && !f.lu;
     number(A, key);
-    pre_.resize(n);
-    for (std::size_t p = 0; p < n; ++p) pre_[p] = fac[order_[p]];
     build_rows(A);
     inv_.resize(n);
-    par_for(n, threads, [&](std::size_t p) {  // explicit inverses, column-major
-      for (int c = 0; c < 6; ++c) {
-        double e[6] = {0, 0, 0, 0, 0, 0}, col[6];
-        e[c] = 1.0;
-        pre_[p].solve(e, col);
-        for (int r = 0; r < 6; ++r) inv_[p][6 * c + r] = col[r];
-      }
-    });
+    par_for(n, threads, [&](std::size_t p) { fac_[order_[p]].inverse(inv_[p]); });  // column-major
     return n;
   }
   int colors() const noexcept { return sgs_ ? static_cast<int>(color_start_.size()) - 1 : 0; }
@@ -193,10 +98,13 @@ class Solver {
       return rep;
     }
     for (int pass = 0; pass < 3; ++pass) {  // resume if the recurrence drifted from the true residual
-      if (sgs_) sgs_cg(bi_, xi_, bnorm, rep);
-      else if (A_->symmetric()) cg(bi_, xi_, bnorm, rep);
-      else bicgstab(bi_, xi_, bnorm, rep);
-      rep.residual = residual_internal(bi_, xi_, bnorm, rep.worst_body);
+      if (sgs_) {
+        sgs_cg(bi_, xi_, bnorm, rep);  // ends with the true residual of its last iterate
+      } else {
+        if (A_->symmetric()) cg(bi_, xi_, bnorm, rep);
+        else bicgstab(bi_, xi_, bnorm, rep);
+        rep.residual = residual_internal(bi_, xi_, bnorm, rep.worst_body);
+      }
       rep.converged = rep.residual <= p_.tol;
       if (rep.converged || rep.iterations >= p_.max_iter || rep.indefinite) break;
     }
@@ -220,11 +128,18 @@ class Solver {
   // rank); without SGS a single "colour".
   void number(const BlockMatrix& A, const std::vector<std::uint64_t>* key) {
     const std::size_t n = A.bodies();
-    std::vector<std::size_t> sp(n);
+    std::vector<std::size_t>& sp = sp_;
+    sp.resize(n);
     std::iota(sp.begin(), sp.end(), std::size_t{0});
-    if (key && key->size() == n)
-      std::stable_sort(sp.begin(), sp.end(), [&](std::size_t u, std::size_t v) { return (*key)[u] < (*key)[v]; });
-    std::vector<int> col(n, 0);
+    if (key && key->size() == n) {  // by (key, index): the stable order by key
+      std::vector<std::pair<std::uint64_t, std::size_t>>& kb = kb_;
+      kb.resize(n);
+      for (std::size_t b = 0; b < n; ++b) kb[b] = {(*key)[b], b};
+      std::sort(kb.begin(), kb.end());
+      for (std::size_t b = 0; b < n; ++b) sp[b] = kb[b].second;
+    }
+    std::vector<int>& col = col_;
+    col.assign(n, 0);
     int ncol = 1;
     if (sgs_) {
       std::fill(col.begin(), col.end(), -1);
@@ -249,6 +164,10 @@ class Solver {
     color_start_.assign(ncol + 1, 0);
     for (std::size_t b = 0; b < n; ++b) ++color_start_[col[b] + 1];
     for (int q = 0; q < ncol; ++q) color_start_[q + 1] += color_start_[q];
+    bbase_.assign(ncol + 1, 0);  // reduction blocks of the sweeps, colour by colour
+    for (int q = 0; q < ncol; ++q)
+      bbase_[q + 1] = bbase_[q] + (color_start_[q + 1] - color_start_[q] + kBlock - 1) / kBlock;
+    bsum_.resize(bbase_[ncol]);
     order_.resize(n);
     pos_.resize(n);
     std::vector<std::size_t> fill(color_start_.begin(), color_start_.end() - 1);
@@ -267,139 +186,108 @@ class Solver {
   }
 
   // Row storage in internal numbering: per row its blocks (column-major,
-  // oriented for the row), the neighbours of an earlier colour first.
+  // oriented for the row), the neighbours of an earlier colour first (slots
+  // [row_, mid_)), then those of a later colour ([mid_, row_+1)).  Compact
+  // rows store groups of four entries (CompactGroup; slot e is lane e % 4 of
+  // group e / 4), each half padded with zero entries pointing at the row.
   void build_rows(const BlockMatrix& A) {
     const std::size_t n = A.bodies();
-    row_.assign(n + 1, 0);
-    mid_.assign(n, 0);
-    for (std::size_t p = 0; p < n; ++p) {
-      const std::size_t b = order_[p];
-      row_[p + 1] = row_[p] + (A.entries_end(b) - A.entries_begin(b));
-    }
     compact_ = A.compact();
+    const std::size_t w = compact_ ? 4 : 1;
+    row_.assign(n + 1, 0);
+    mid_.resize(n);
+    par_for(n, threads_, [&](std::size_t p) {  // halves' lengths, padded
+      const std::size_t b = order_[p];
+      std::size_t lo = 0, all = A.entries_end(b) - A.entries_begin(b);
+      for (std::size_t e = A.entries_begin(b); e < A.entries_end(b); ++e) {
+        std::size_t kp, c;
+        bool lower;
+        A.entry_pair(e, kp, lower, c);
+        lo += pos_[c] < p;
+      }
+      mid_[p] = (lo + w - 1) / w * w;
+      row_[p + 1] = mid_[p] + (all - lo + w - 1) / w * w;
+    });
+    for (std::size_t p = 0; p < n; ++p) {
+      mid_[p] += row_[p];
+      row_[p + 1] += row_[p];
+    }
     rcol_.resize(row_[n]);
     blk_.resize(compact_ ? 0 : row_[n]);
-    crow_.resize(compact_ ? row_[n] : 0);
+    cgrp_.resize(compact_ ? row_[n] / 4 : 0);
     dcm_.resize(n);
     par_for(n, threads_, [&](std::size_t p) {
       const std::size_t b = order_[p];
       const Block6& D = A.diag(b);
       for (int r = 0; r < 6; ++r)
         for (int c = 0; c < 6; ++c) dcm_[p][6 * c + r] = D[6 * r + c];
-      std::size_t k = row_[p];
-      for (int pass = 0; pass < 2; ++pass) {
-        if (pass == 1) mid_[p] = k;
-        for (std::size_t e = A.entries_begin(b); e < A.entries_end(b); ++e) {
-          std::size_t kp, c;
-          bool lower;
-          A.entry_pair(e, kp, lower, c);
-          if ((pos_[c] < p) != (pass == 0)) continue;
-          rcol_[k] = static_cast<std::uint32_t>(pos_[c]);
-          if (compact_) {
-            const CompactPair& cp = A.compact_pair(kp);
-            crow_[k] = {cp.n.x, cp.n.y, cp.n.z, cp.XA - cp.YA, cp.YA, lower ? -cp.YB11 : cp.YB21,
-                        lower ? -cp.YB21 : cp.YB11, lower ? cp.YC21 : cp.YC12};
-          } else {
-            const Block6* blk; bool tr;
-            A.entry_block(e, blk, tr, c);
-            Block6& o = blk_[k];
-            for (int r = 0; r < 6; ++r)
-              for (int q = 0; q < 6; ++q) o[6 * q + r] = tr ? (*blk)[6 * q + r] : (*blk)[6 * r + q];
-          }
-          ++k;
+      std::size_t k[2] = {row_[p], mid_[p]};  // next slot of the lower and the upper half
+      for (std::size_t e = A.entries_begin(b); e < A.entries_end(b); ++e) {
+        std::size_t kp, c;
+        bool lower;
+        A.entry_pair(e, kp, lower, c);
+        const std::size_t q = pos_[c], slot = k[q < p ? 0 : 1]++;
+        rcol_[slot] = static_cast<std::uint32_t>(q);
+        if (compact_) {
+          const CompactPair& cp = A.compact_pair(kp);
+          cgrp_[slot / 4].set(static_cast<int>(slot % 4),
+                              {cp.n.x, cp.n.y, cp.n.z, cp.XA - cp.YA, cp.YA, lower ? -cp.YB11 : cp.YB21,
+                               lower ? -cp.YB21 : cp.YB11, lower ? cp.YC21 : cp.YC12});
+        } else {
+          const Block6* blk; bool tr;
+          A.entry_block(e, blk, tr, c);
+          Block6& o = blk_[slot];
+          for (int r = 0; r < 6; ++r)
+            for (int t = 0; t < 6; ++t) o[6 * t + r] = tr ? (*blk)[6 * t + r] : (*blk)[6 * r + t];
         }
       }
+      if (!compact_) return;
+      for (int h = 0; h < 2; ++h)  // padding: zero entries pointing at the row
+        for (const std::size_t end = h == 0 ? mid_[p] : row_[p + 1]; k[h] < end; ++k[h]) {
+          rcol_[k[h]] = static_cast<std::uint32_t>(p);
+          cgrp_[k[h] / 4].set(static_cast<int>(k[h] % 4), RowCompact{0, 0, 0, 0, 0, 0, 0, 0});
+        }
     });
   }
 
-  // acc += B x, B stored column-major (rows 0–3 and 4–5 are two SIMD lanes;
-  // GCC/Clang vector extensions, a plain loop otherwise).
-  static inline void colmajor_madd(const Block6& B, const double* x, double* acc) noexcept {
-#if defined(__GNUC__) || defined(__clang__)
-    typedef double v4 __attribute__((vector_size(32)));
-    typedef double v2 __attribute__((vector_size(16)));
-    v4 lo;
-    v2 hi;
-    std::memcpy(&lo, acc, sizeof lo);
-    std::memcpy(&hi, acc + 4, sizeof hi);
-    for (int c = 0; c < 6; ++c) {
-      v4 bl;
-      v2 bh;
-      std::memcpy(&bl, B.data() + 6 * c, sizeof bl);
-      std::memcpy(&bh, B.data() + 6 * c + 4, sizeof bh);
-      lo += bl * x[c];
-      hi += bh * x[c];
-    }
-    std::memcpy(acc, &lo, sizeof lo);
-    std::memcpy(acc + 4, &hi, sizeof hi);
-#else
-    for (int c = 0; c < 6; ++c) {
-      const double xc = x[c];
-      for (int r = 0; r < 6; ++r) acc[r] += B[6 * c + r] * xc;
-    }
-#endif
+  // acc + Σ_{e ∈ [e0, e1)} (block of e) x_col(e)
+  R6 row_madd(std::size_t e0, std::size_t e1, const double* x, R6 acc) const noexcept {
+    if (compact_) return compact_groups_madd(cgrp_.data(), e0 / 4, e1 / 4, rcol_.data(), x, acc);
+    for (std::size_t e = e0; e < e1; ++e) acc = colmajor_madd(blk_[e], load6(x + 6 * rcol_[e]), acc);
+    return acc;
   }
-
-  // A compact pair entry of a row: n, X_A − Y_A, Y_A and the three coefficients
-  // (b1, b2, c) of the row's orientation (resistance_matrix.hpp, CompactPair).
-  struct RowCompact {
-    double nx, ny, nz, xa, ya, b1, b2, c;
-  };
-  // acc += [[−A, b1 [n]×], [b2 [n]×, c P]] x
-  static inline void compact_madd(const RowCompact& q, const double* x, double* acc) noexcept {
-    const double ux = x[0], uy = x[1], uz = x[2], wx = x[3], wy = x[4], wz = x[5];
-    const double nu = q.nx * ux + q.ny * uy + q.nz * uz, nw = q.nx * wx + q.ny * wy + q.nz * wz;
-    const double s = q.xa * nu;
-    acc[0] += -s * q.nx - q.ya * ux + q.b1 * (q.ny * wz - q.nz * wy);
-    acc[1] += -s * q.ny - q.ya * uy + q.b1 * (q.nz * wx - q.nx * wz);
-    acc[2] += -s * q.nz - q.ya * uz + q.b1 * (q.nx * wy - q.ny * wx);
-    acc[3] += q.b2 * (q.ny * uz - q.nz * uy) + q.c * (wx - nw * q.nx);
-    acc[4] += q.b2 * (q.nz * ux - q.nx * uz) + q.c * (wy - nw * q.ny);
-    acc[5] += q.b2 * (q.nx * uy - q.ny * ux) + q.c * (wz - nw * q.nz);
-  }
-  // acc += Σ_{e ∈ [e0, e1)} (block of e) x_col(e)
-  void row_madd(std::size_t e0, std::size_t e1, const double* x, double* acc) const noexcept {
-    if (compact_) {
-      for (std::size_t e = e0; e < e1; ++e) compact_madd(crow_[e], x + 6 * rcol_[e], acc);
-    } else {
-      for (std::size_t e = e0; e < e1; ++e) colmajor_madd(blk_[e], x + 6 * rcol_[e], acc);
-    }
+  R6 row_product(std::size_t p, const double* x) const noexcept {
+    return row_madd(row_[p], row_[p + 1], x, colmajor_mul(dcm_[p], load6(x + 6 * p)));
   }
 
   // y = A x (internal numbering).
   void multiply(const double* x, double* y) const {
-    par_for(order_.size(), threads_, [&](std::size_t p) {
-      double acc[6] = {0, 0, 0, 0, 0, 0};
-      colmajor_madd(dcm_[p], x + 6 * p, acc);
-      row_madd(row_[p], row_[p + 1], x, acc);
-      for (int t = 0; t < 6; ++t) y[6 * p + t] = acc[t];
-    });
+    par_for(order_.size(), threads_, [&](std::size_t p) { store6(y + 6 * p, row_product(p, x)); });
   }
+  // r_ = b − A x; returns ‖r_‖/bnorm and the body with the largest residual block.
   double residual_internal(const std::vector<double>& b, const std::vector<double>& x, double bnorm,
                            std::size_t& worst) {
-    const std::size_t m = b.size();
-    q_.resize(m);
-    r_.resize(m);
-    multiply(x.data(), q_.data());
-    for (std::size_t k = 0; k < m; ++k) r_[k] = b[k] - q_[k];
+    const std::size_t n = order_.size();
+    r_.resize(b.size());
+    row_sum_.resize(n);
+    par_for(n, threads_, [&](std::size_t p) {
+      const R6 r = load6(b.data() + 6 * p) - row_product(p, x.data());
+      store6(r_.data() + 6 * p, r);
+      row_sum_[p] = dot6(r, r);
+    });
     double best = -1.0;
     worst = 0;
-    for (std::size_t p = 0; p < m / 6; ++p) {
-      double s = 0.0;
-      for (int t = 0; t < 6; ++t) s += r_[6 * p + t] * r_[6 * p + t];
-      if (s > best) { best = s; worst = order_[p]; }
-    }
-    return std::sqrt(dot(r_, r_)) / bnorm;
+    for (std::size_t p = 0; p < n; ++p)
+      if (row_sum_[p] > best) { best = row_sum_[p]; worst = order_[p]; }
+    return std::sqrt(det_dot(row_sum_.data(), nullptr, n, threads_)) / bnorm;
   }
   double dot(const std::vector<double>& u, const std::vector<double>& v) const {
-    return det_sum(u.size(), threads_, [&](std::size_t k) { return u[k] * v[k]; });
+    return det_dot(u.data(), v.data(), u.size(), threads_);
   }
+  double row_total() const { return det_dot(row_sum_.data(), nullptr, order_.size(), threads_); }
   void precondition(const std::vector<double>& r, std::vector<double>& z) const {
-    par_for(pre_.size(), threads_, [&](std::size_t p) {
-      double o[6] = {0, 0, 0, 0, 0, 0};
-      colmajor_madd(inv_[p], r.data() + 6 * p, o);
-      for (int t = 0; t < 6; ++t) z[6 * p + t] = o[t];
-    });
+    par_for(inv_.size(), threads_,
+            [&](std::size_t p) { store6(z.data() + 6 * p, colmajor_mul(inv_[p], load6(r.data() + 6 * p))); });
   }
 
   // ---- symmetric block Gauss–Seidel, Eisenstat's form ----------------------
@@ -416,87 +304,142 @@ class Solver {
               [&](std::size_t k) { sweep_row(color_start_[q + 1] - 1 - k, u, t, false); });
   }
   void sweep_row(std::size_t p, const double* r, double* y, bool lower) const {
-    double acc[6] = {0, 0, 0, 0, 0, 0};
-    row_madd(lower ? row_[p] : mid_[p], lower ? mid_[p] : row_[p + 1], y, acc);
-    double s[6], o[6] = {0, 0, 0, 0, 0, 0};
-    for (int t = 0; t < 6; ++t) s[t] = r[6 * p + t] - acc[t];
-    colmajor_madd(inv_[p], s, o);
-    for (int t = 0; t < 6; ++t) y[6 * p + t] = o[t];
+    const R6 acc = row_madd(lower ? row_[p] : mid_[p], lower ? mid_[p] : row_[p + 1], y, zero6());
+    store6(y + 6 * p, colmajor_mul(inv_[p], load6(r + 6 * p) - acc));
   }
-  // out = Â v with Â = F A Fᵀ, F = (D + L)⁻¹ (symmetric positive definite):
-  // by Eisenstat's identity, Â v = t + F (v − D t) with t = Fᵀ v.  Two fused
-  // sweeps; also returns v·out (row sums reduced in row order: deterministic).
-  double eisenstat(const std::vector<double>& v, std::vector<double>& out) {
-    for (std::size_t q = color_start_.size() - 1; q-- > 0;)  // t = Fᵀ v, s = v − D t
-      par_for(color_start_[q + 1] - color_start_[q], threads_, [&](std::size_t k) {
-        const std::size_t p = color_start_[q + 1] - 1 - k;
-        sweep_row(p, v.data(), t_.data(), false);
-        double dt[6] = {0, 0, 0, 0, 0, 0};
-        colmajor_madd(dcm_[p], t_.data() + 6 * p, dt);
-        for (int c = 0; c < 6; ++c) s_[6 * p + c] = v[6 * p + c] - dt[c];
+  // One CG iteration around one Eisenstat product (Eisenstat 1981).  Â =
+  // F Ã Fᵀ with F = (D̃ + L)⁻¹, where D̃ = (inv_)⁻¹ is the (symmetric)
+  // diagonal the sweeps actually invert, D up to rounding, and Ã = L + D̃ + Lᵀ.
+  // With t = Fᵀ p (backward sweep), p − D̃ t = u, the sum of the upper blocks
+  // times t that the sweep has just formed, so
+  //     Â p = t + F u,   p·Â p = p·t + t·u   (as pᵀ F = tᵀ),
+  //     D̃ Â p = p − Σ_lower L F u            (D̃ F u = u − Σ_lower L F u).
+  // p·Âp is thus known after the backward sweep, and the forward sweep that
+  // forms F u also applies the CG update of its row: y += α p, r −= α Â p,
+  // z −= α D̃ Â p (z = D̃ r, the preconditioned residual).  Symmetric for Ã
+  // without a product with D; the refinement in sgs_cg corrects for Ã ≠ A.
+  // The dot products are summed in fixed blocks of rows (colour_blocks):
+  // deterministic.
+  //
+  // backward_step: p ← z + β p, t = Fᵀ p, y_ ← u; returns p·Â p.
+  double backward_step(double beta) {
+    double *pv = p_vec_.data(), *t = t_.data(), *y = y_.data();
+    const double* z = z_.data();
+    for (std::size_t c = color_start_.size() - 1; c-- > 0;)
+      colour_blocks(c, true, [&](std::size_t p) {
+        const R6 u = row_madd(mid_[p], row_[p + 1], t, zero6());
+        const R6 v = load6(z + 6 * p) + beta * load6(pv + 6 * p), tp = colmajor_mul(inv_[p], v - u);
+        store6(pv + 6 * p, v);
+        store6(t + 6 * p, tp);
+        store6(y + 6 * p, u);
+        return mul6(v + u, tp);
       });
-    for (std::size_t q = 0; q + 1 < color_start_.size(); ++q)  // y = F s, out = t + y
-      par_for(color_start_[q + 1] - color_start_[q], threads_, [&](std::size_t k) {
-        const std::size_t p = color_start_[q] + k;
-        sweep_row(p, s_.data(), y_.data(), true);
-        double d = 0.0;
-        for (int c = 0; c < 6; ++c) {
-          const double o = t_[6 * p + c] + y_[6 * p + c];
-          out[6 * p + c] = o;
-          d += v[6 * p + c] * o;
-        }
-        row_sum_[p] = d;
+    return blocks_total();
+  }
+  // forward_step: y_ ← F u, the update with α; returns r·z.
+  double forward_step(double alpha) {
+    const double *pv = p_vec_.data(), *t = t_.data();
+    double *y = y_.data(), *yt = yt_.data(), *r = r_.data(), *z = z_.data();
+    for (std::size_t c = 0; c + 1 < color_start_.size(); ++c)
+      colour_blocks(c, false, [&](std::size_t p) {
+        const std::size_t o = 6 * p;
+        const R6 l = row_madd(row_[p], mid_[p], y, zero6());
+        const R6 fu = colmajor_mul(inv_[p], load6(y + o) - l), v = load6(pv + o);
+        store6(y + o, fu);
+        store6(yt + o, load6(yt + o) + alpha * v);
+        const R6 rn = load6(r + o) - alpha * (load6(t + o) + fu), zn = load6(z + o) - alpha * (v - l);
+        store6(r + o, rn);
+        store6(z + o, zn);
+        return mul6(rn, zn);
       });
-    return det_sum(order_.size(), threads_, [&](std::size_t p) { return row_sum_[p]; });
+    return blocks_total();
+  }
+  // The rows of colour c (in reverse when `reverse`) in fixed blocks of
+  // kBlock rows, parallel over the blocks; f(p) returns a row's six products,
+  // summed per block in row order into bsum_.  The blocks do not depend on
+  // the thread count, nor does blocks_total(): deterministic.
+  static constexpr std::size_t kBlock = 32;
+  template <class F>
+  void colour_blocks(std::size_t c, bool reverse, F&& f) {
+    const std::size_t c0 = color_start_[c], len = color_start_[c + 1] - c0, nb = (len + kBlock - 1) / kBlock;
+    R6* out = bsum_.data() + bbase_[c];
+    par_for_work(nb, len, threads_, [&](std::size_t j) {
+      R6 s = zero6();
+      for (std::size_t k = j * kBlock, k1 = std::min(len, k + kBlock); k < k1; ++k)
+        s = s + f(reverse ? c0 + len - 1 - k : c0 + k);
+      out[j] = s;
+    });
+  }
+  double blocks_total() const {
+    double s = 0.0;
+    for (const R6& b : bsum_) s += hsum6(b);
+    return s;
   }
 
+  // ‖(D̃ + L) r̂‖ = ‖z + L r̂‖: the residual b − A x of the current iterate as
+  // the CG recurrence has it (r_ = r̂, z_ = D̃ r̂).
+  double recurrence_residual() {
+    par_for(order_.size(), threads_, [&](std::size_t p) {
+      const R6 v = row_madd(row_[p], mid_[p], r_.data(), load6(z_.data() + 6 * p));
+      row_sum_[p] = dot6(v, v);
+    });
+    return std::sqrt(row_total());
+  }
+  static constexpr double kAim = 0.4;  // inner target, a fraction of tol (the true residual is checked after)
+
   // SGS-preconditioned CG in Eisenstat's form: with x = Fᵀ y, CG on
-  // Â y = F b preconditioned by D (z = D r̂) has the spectrum of SGS-PCG on A
-  // (D F A Fᵀ is similar to Fᵀ D F A = M_SGS⁻¹ A), and each iteration costs one
-  // forward and one backward sweep.  Wrapped in iterative refinement: each
-  // pass solves A δ = b − A x for the correction from δ = 0 (the sweeps use the
-  // explicit inverses of the 6×6 diagonal blocks, which perturbs the operator
-  // at the level of rounding × cond(D_b); refining against the true residual
-  // removes that).
+  // Â y = F b preconditioned by D̃ (z = D̃ r̂) has the spectrum of SGS-PCG on
+  // Ã (D̃ F Ã Fᵀ is similar to Fᵀ D̃ F Ã = M_SGS⁻¹ Ã), and each iteration
+  // costs one forward and one backward sweep.  Wrapped in iterative refinement:
+  // each pass solves A δ = b − A x for the correction from δ = 0 (Ã differs
+  // from A at the level of rounding × cond(D_b), the explicit inverses of the
+  // 6×6 diagonal blocks; refining against the true residual removes that).
+  // Ends with rep.residual, rep.worst_body of the returned x.
   void sgs_cg(const std::vector<double>& b, std::vector<double>& x, double bnorm, SolveReport& rep) {
-    const std::size_t m = b.size(), n = m / 6;
-    t_.resize(m); s_.resize(m); y_.resize(m); z_.resize(m); p_vec_.resize(m); q_.resize(m);
-    r_.resize(m); yt_.resize(m); res_.resize(m); row_sum_.resize(n);
-    // yt += α p, r −= α q, z = D r; returns r·z
-    auto update = [&](double alpha) {
-      par_for(n, threads_, [&](std::size_t p) {
-        double o[6] = {0, 0, 0, 0, 0, 0}, d = 0.0;
-        for (std::size_t k = 6 * p; k < 6 * p + 6; ++k) { yt_[k] += alpha * p_vec_[k]; r_[k] -= alpha * q_[k]; }
-        colmajor_madd(dcm_[p], r_.data() + 6 * p, o);
-        for (int c = 0; c < 6; ++c) { z_[6 * p + c] = o[c]; d += r_[6 * p + c] * o[c]; }
-        row_sum_[p] = d;
-      });
-      return det_sum(n, threads_, [&](std::size_t p) { return row_sum_[p]; });
-    };
-    for (int pass = 0; pass < 10 && rep.iterations < p_.max_iter && !rep.indefinite; ++pass) {
-      multiply(x.data(), q_.data());
-      for (std::size_t k = 0; k < m; ++k) res_[k] = b[k] - q_[k];
-      const double rn = std::sqrt(dot(res_, res_));
-      if (rn <= p_.tol * bnorm) return;
-      forward(res_.data(), r_.data());  // r̂ = F res
+    const std::size_t m = b.size();
+    t_.resize(m); y_.resize(m); z_.resize(m); p_vec_.resize(m); yt_.resize(m); row_sum_.resize(m / 6);
+    for (int pass = 0;; ++pass) {
+      rep.residual = residual_internal(b, x, bnorm, rep.worst_body);  // r_ = b − A x
+      if (rep.residual <= p_.tol || pass == 10 || rep.iterations >= p_.max_iter || rep.indefinite) return;
+      const double rn = rep.residual * bnorm;
+      // r̂ = F (b − A x) in place (a row reads only its own entry of r), z = D̃ r̂
+      for (std::size_t c = 0; c + 1 < color_start_.size(); ++c)
+        par_for(color_start_[c + 1] - color_start_[c], threads_, [&](std::size_t k) {
+          const std::size_t p = color_start_[c] + k;
+          const R6 v = load6(r_.data() + 6 * p) - row_madd(row_[p], mid_[p], r_.data(), zero6()),
+                   rh = colmajor_mul(inv_[p], v);
+          store6(r_.data() + 6 * p, rh);
+          store6(z_.data() + 6 * p, v);
+          row_sum_[p] = dot6(rh, v);
+        });
       std::fill(yt_.begin(), yt_.end(), 0.0);
-      std::fill(q_.begin(), q_.end(), 0.0);
-      double rz = update(0.0);          // z = D r̂
-      const double target = std::sqrt(rz) * std::min(0.5, 0.2 * p_.tol * bnorm / rn);
-      p_vec_ = z_;
-      while (std::sqrt(rz) > target && rep.iterations < p_.max_iter) {
-        const double pq = eisenstat(p_vec_, q_);
+      std::fill(p_vec_.begin(), p_vec_.end(), 0.0);
+      double rz = row_total();
+      // Stop when the recurrence's D̃-norm has fallen by the factor the true
+      // residual needs; there, measure the true residual the recurrence
+      // stands for, (D̃ + L) r̂ = z + L r̂ (half a sweep), and go on to the
+      // D̃-norm that puts it at kAim·tol.
+      double target = std::sqrt(rz) * std::min(0.5, p_.tol * bnorm / rn);
+      bool measured = false;
+      double beta = 0.0;
+      while (rep.iterations < p_.max_iter) {
+        if (!(std::sqrt(rz) > target)) {
+          if (measured) break;
+          measured = true;
+          const double est = recurrence_residual(), aim = kAim * p_.tol * bnorm;
+          if (!(est > aim)) break;
+          target = std::sqrt(rz) * aim / est;
+          continue;
+        }
+        const double pq = backward_step(beta);  // p = z + β p, p·Â p
         if (!(pq > 0.0)) {
           rep.indefinite = pq <= 0.0 || !std::isfinite(pq);
           break;
         }
         ++rep.iterations;
-        const double rz_new = update(rz / pq);
-        const double beta = rz_new / rz;
+        const double rz_new = forward_step(rz / pq);
+        beta = rz_new / rz;
         rz = rz_new;
-        par_for(n, threads_, [&](std::size_t i) {
-          for (std::size_t k = 6 * i; k < 6 * i + 6; ++k) p_vec_[k] = z_[k] + beta * p_vec_[k];
-        });
       }
       backward(yt_.data(), z_.data());  // δ = Fᵀ y
       for (std::size_t k = 0; k < m; ++k) x[k] += z_[k];
@@ -581,14 +524,19 @@ class Solver {
   const BlockMatrix* A_ = nullptr;
   int threads_ = 1;
   bool sgs_ = false;
-  std::vector<BlockFactor> pre_;                 // internal numbering
+  std::vector<BlockFactor> fac_;                 // caller's numbering
+  std::vector<unsigned char> bad_;
+  std::vector<std::size_t> sp_;  // numbering scratch
+  std::vector<std::pair<std::uint64_t, std::size_t>> kb_;
+  std::vector<int> col_;
   std::vector<std::size_t> color_start_, order_, pos_;  // order_[p] = body, pos_[body] = p
-  std::vector<std::size_t> row_, mid_;
+  std::vector<std::size_t> row_, mid_, bbase_;
+  std::vector<R6> bsum_;
   std::vector<std::uint32_t> rcol_;
   std::vector<Block6> blk_, dcm_, inv_;
   bool compact_ = false;
-  std::vector<RowCompact> crow_;
-  std::vector<double> bi_, xi_, r_, z_, p_vec_, q_, t_, s_, y_, yt_, res_, row_sum_;
+  std::vector<CompactGroup> cgrp_;
+  std::vector<double> bi_, xi_, r_, z_, p_vec_, q_, t_, y_, yt_, row_sum_;
 };
 
 }  // namespace polylub::engine

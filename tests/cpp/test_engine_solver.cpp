@@ -1,0 +1,220 @@
+// The solver's kernels and the SGS-CG solve (src/engine/block_kernels.hpp,
+// src/engine/solver.hpp): the four-lane compact kernel against the scalar
+// one, the block inverse, the solve of an engine matrix against a dense
+// reference solve, SGS against block Jacobi, thread-count independence, and
+// the neighbour list's fast minimum image against LeesEdwardsBox::min_image.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+#include <vector>
+
+#include "engine/drag.hpp"
+#include "engine/packing.hpp"
+#include "engine/solver.hpp"
+#include "engine/contact_term.hpp"
+#include "engine/lubrication.hpp"
+
+using namespace polylub;
+using namespace polylub::engine;
+
+namespace {
+// The resistance matrix and right-hand side of a dense random packing
+// (φ = 0.5, slightly swollen so that some pairs overlap), compact storage.
+struct EngineSystem {
+  BlockMatrix A;
+  std::vector<double> b;
+  std::vector<std::uint64_t> key;
+};
+void engine_system(std::size_t n, std::uint64_t seed, EngineSystem& s) {
+  PackingResult pk = random_bidisperse_packing(n, 0.5, 1.4, 0.5, seed);
+  for (double& a : pk.radii) a *= 1.002;
+  const LeesEdwardsBox box(pk.box[0], pk.box[1], pk.box[2]);
+  NeighborList nl(NeighborParams{0.5, 0.2, 0.0});
+  nl.build(box, pk.positions, pk.radii);
+  const std::vector<NearPair> near = nl.interacting(box, pk.positions, pk.radii);
+  LubricationTerm lub{LubricationParams{}};
+  lub.prepare(near, pk.radii.data(), 1);
+  contact::ContactParams cp;
+  cp.kn = 1e4;
+  cp.gamma_n = 5.0;
+  ContactTerm ct(cp);
+  ct.prepare(near, pk.radii.data(), HistoryList{}, nullptr, 0.0, 1);
+  s.A.reset(n, near.size(), true, true);
+  for (std::size_t k = 0; k < near.size(); ++k) {
+    s.A.set_pair(k, near[k].i, near[k].j);
+    s.A.compact_pair(k).n = (1.0 / near[k].r) * near[k].d;
+  }
+  s.A.finalize();
+  std::vector<double> b0(6 * n, 0.0);
+  s.b.assign(6 * n, 0.0);
+  DragTerm{1.0}.add_to(s.A, pk.radii.data(), 1);
+  lub.add_to(s.A, s.b.data(), 1);
+  ct.add_to(s.A, b0.data(), s.b.data(), 1);
+  for (std::size_t k = 0; k < b0.size(); ++k) s.b[k] += b0[k];
+  s.key.resize(n);
+  for (std::size_t i = 0; i < n; ++i) s.key[i] = (i * 2654435761u) % 1000003;  // any spatial order will do
+}
+
+// Dense Gaussian elimination with partial pivoting (the reference solve).
+std::vector<double> dense_solve(std::vector<double> M, std::vector<double> x) {
+  const std::size_t m = x.size();
+  for (std::size_t c = 0; c < m; ++c) {
+    std::size_t piv = c;
+    for (std::size_t r = c + 1; r < m; ++r)
+      if (std::fabs(M[r * m + c]) > std::fabs(M[piv * m + c])) piv = r;
+    if (piv != c) {
+      for (std::size_t t = 0; t < m; ++t) std::swap(M[c * m + t], M[piv * m + t]);
+      std::swap(x[c], x[piv]);
+    }
+    for (std::size_t r = c + 1; r < m; ++r) {
+      const double f = M[r * m + c] / M[c * m + c];
+      if (f == 0.0) continue;
+      for (std::size_t t = c; t < m; ++t) M[r * m + t] -= f * M[c * m + t];
+      x[r] -= f * x[c];
+    }
+  }
+  for (std::size_t r = m; r-- > 0;) {
+    double s = x[r];
+    for (std::size_t t = r + 1; t < m; ++t) s -= M[r * m + t] * x[t];
+    x[r] = s / M[r * m + r];
+  }
+  return x;
+}
+}  // namespace
+
+TEST(BlockKernels, FourLaneCompactKernelMatchesTheScalarOne) {
+  std::mt19937_64 g(5);
+  std::uniform_real_distribution<double> U(-1.0, 1.0);
+  for (int entries : {1, 3, 4, 5, 9}) {
+    const std::size_t groups = (entries + 3) / 4;
+    std::vector<CompactGroup> grp(groups);
+    std::vector<std::uint32_t> col(4 * groups);
+    std::vector<double> x(6 * 20);
+    for (double& v : x) v = U(g);
+    double ref[6] = {0.5, -1, 2, 0, 1, 3}, init[6] = {0.5, -1, 2, 0, 1, 3};
+    for (std::size_t k = 0; k < 4 * groups; ++k) {
+      RowCompact e{0, 0, 0, 0, 0, 0, 0, 0};
+      col[k] = 7;  // padding: a zero entry pointing anywhere
+      if (static_cast<int>(k) < entries) {
+        Vec3 n{U(g), U(g), U(g)};
+        n = (1.0 / norm(n)) * n;
+        e = {n.x, n.y, n.z, 50 * U(g), U(g), U(g), U(g), 3 * U(g)};
+        col[k] = static_cast<std::uint32_t>(1 + (k * 5) % 19);
+        compact_madd(e, x.data() + 6 * col[k], ref);
+      }
+      grp[k / 4].set(static_cast<int>(k % 4), e);
+    }
+    const R6 got = compact_groups_madd(grp.data(), 0, groups, col.data(), x.data(), load6(init));
+    for (int t = 0; t < 6; ++t) EXPECT_NEAR(got[t], ref[t], 1e-13 * (1 + std::fabs(ref[t]))) << entries << " " << t;
+  }
+}
+
+TEST(BlockKernels, CholeskyInverseIsSymmetricAndInverts) {
+  std::mt19937_64 g(9);
+  std::uniform_real_distribution<double> U(-1.0, 1.0);
+  for (int rep = 0; rep < 20; ++rep) {
+    Block6 M{}, D{};
+    for (double& v : M) v = U(g);
+    for (int r = 0; r < 6; ++r)  // D = M Mᵀ + 0.1 I, condition up to ~1e3
+      for (int c = 0; c < 6; ++c) {
+        double s = r == c ? 0.1 : 0.0;
+        for (int k = 0; k < 6; ++k) s += M[6 * r + k] * M[6 * c + k];
+        D[6 * r + c] = s;
+      }
+    BlockFactor f;
+    ASSERT_TRUE(f.factor(D, true));
+    EXPECT_FALSE(f.lu);
+    Block6 inv{};
+    f.inverse(inv);
+    for (int r = 0; r < 6; ++r)
+      for (int c = 0; c < 6; ++c) {
+        EXPECT_EQ(inv[6 * c + r], inv[6 * r + c]);  // symmetric bit for bit
+        double s = 0.0;
+        for (int k = 0; k < 6; ++k) s += D[6 * r + k] * inv[6 * c + k];  // (D · inv)_rc, inv column-major
+        EXPECT_NEAR(s, r == c ? 1.0 : 0.0, 1e-10);
+      }
+  }
+}
+
+TEST(EngineSolver, SgsSolveOfAnEngineMatrixMatchesADenseReferenceSolve) {
+  EngineSystem s;
+  engine_system(80, 3, s);
+  ASSERT_TRUE(s.A.compact());
+  const std::size_t m = s.b.size();
+  std::vector<double> M(m * m, 0.0), e(m, 0.0), col(m);
+  for (std::size_t c = 0; c < m; ++c) {  // the dense matrix, column by column
+    e[c] = 1.0;
+    s.A.multiply(e.data(), col.data(), 1);
+    for (std::size_t r = 0; r < m; ++r) M[r * m + c] = col[r];
+    e[c] = 0.0;
+  }
+  const std::vector<double> ref = dense_solve(M, s.b);
+  Solver sv;
+  ASSERT_EQ(sv.set_matrix(s.A, 1, &s.key), s.A.bodies());
+  EXPECT_GT(sv.colors(), 1);
+  std::vector<double> x(m, 0.0);
+  const SolveReport r = sv.solve(s.b, x);
+  EXPECT_TRUE(r.converged);
+  EXPECT_LE(r.residual, 1e-10);
+  // the reported residual is the true one
+  s.A.multiply(x.data(), col.data(), 1);
+  double rr = 0.0, bb = 0.0, diff = 0.0, scale = 0.0;
+  for (std::size_t k = 0; k < m; ++k) {
+    rr += (s.b[k] - col[k]) * (s.b[k] - col[k]);
+    bb += s.b[k] * s.b[k];
+    diff = std::max(diff, std::fabs(x[k] - ref[k]));
+    scale = std::max(scale, std::fabs(ref[k]));
+  }
+  EXPECT_LE(std::sqrt(rr / bb), 1.5e-10);
+  EXPECT_LT(diff, 1e-6 * scale);
+}
+
+TEST(EngineSolver, SgsNeedsFewerIterationsThanJacobiAndIsThreadIndependent) {
+  EngineSystem s;
+  engine_system(150, 4, s);
+  const std::size_t saved = par_threshold();
+  int its[2] = {0, 0};
+  std::vector<double> sol[3];
+  int k = 0;
+  for (Preconditioner pc : {Preconditioner::sgs, Preconditioner::jacobi}) {
+    SolverParams sp;
+    sp.preconditioner = pc;
+    for (int threads : {1, 2}) {
+      if (pc == Preconditioner::jacobi && threads == 2) continue;
+      par_threshold() = threads == 2 ? 0 : saved;  // every loop parallel, the sweeps' blocks included
+      Solver sv(sp);
+      ASSERT_EQ(sv.set_matrix(s.A, threads, &s.key), s.A.bodies());
+      std::vector<double> x(s.b.size(), 0.0);
+      const SolveReport r = sv.solve(s.b, x);
+      EXPECT_TRUE(r.converged) << r.residual;
+      EXPECT_LE(r.residual, 1e-10);
+      its[pc == Preconditioner::sgs ? 0 : 1] = r.iterations;
+      sol[k++] = x;
+    }
+  }
+  par_threshold() = saved;
+  EXPECT_EQ(sol[0], sol[1]);  // bit-identical for 1 and 2 threads
+  EXPECT_LT(its[0], its[1]);
+  EXPECT_GT(its[0], 0);
+}
+
+TEST(EngineNeighbors, InteractingPairsUseTheMinimumImageBitForBit) {
+  PackingResult pk = random_bidisperse_packing(300, 0.45, 1.4, 0.5, 6);
+  LeesEdwardsBox box(pk.box[0], pk.box[1], pk.box[2]);
+  box.set_strain(0.37);  // sliding images across y
+  NeighborList nl(NeighborParams{0.5, 0.3, 0.0});
+  nl.build(box, pk.positions, pk.radii);
+  const std::vector<NearPair> near = nl.interacting(box, pk.positions, pk.radii);
+  ASSERT_GT(near.size(), 300u);
+  int across = 0;
+  for (const NearPair& q : near) {
+    const LeesEdwardsBox::Image im = box.min_image(pk.positions[q.j] - pk.positions[q.i]);
+    EXPECT_EQ(im.d.x, q.d.x);
+    EXPECT_EQ(im.d.y, q.d.y);
+    EXPECT_EQ(im.d.z, q.d.z);
+    EXPECT_EQ(im.ky, q.ky);
+    across += q.ky != 0;
+  }
+  EXPECT_GT(across, 0);  // the slow path was taken too
+}
