@@ -209,3 +209,31 @@ def test_terminal_progress_bar_and_log_level(tmp_path):
     exe = os.path.join(os.path.dirname(sys.executable), "polylub")
     v = subprocess.run([exe, "--version"], capture_output=True, text=True)
     assert v.returncode == 0 and v.stdout.startswith("polylub ")
+
+
+def test_sweep_interrupted_then_resumed(tmp_path):
+    import signal
+    import time
+    cfg = tmp_path / "s.toml"
+    cfg.write_text(CONFIG.format(phi=0.45, strain=0.6))
+    out = tmp_path / "sw"
+    args = [sys.executable, "-m", "polylub", "sweep", str(cfg), "--set-range", "system.phi=0.40,0.45,0.50",
+            "--out", str(out), "--set", "output.plots=false", "--set", "output.checkpoint_every=0.1"]
+    env = dict(os.environ, OMP_NUM_THREADS="1")
+    p = subprocess.Popen(args, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env)
+    first = out / "phi=0.4" / "checkpoint" / "state.npz"
+    t0 = time.time()
+    while not first.exists() and time.time() - t0 < 120:
+        time.sleep(0.05)
+    time.sleep(0.3)
+    p.send_signal(signal.SIGINT)
+    _, err = p.communicate(timeout=300)
+    assert p.returncode == 130, err
+    assert "sweep interrupted" in err and "Traceback" not in err
+    assert not (out / "phi=0.5" / "rheology.csv").exists()  # not started
+    r = run("sweep", str(cfg), "--set-range", "system.phi=0.40,0.45,0.50", "--out", str(out),
+            "--set", "output.plots=false", "--set", "output.checkpoint_every=0.1")
+    assert r.returncode == 0, r.stderr
+    for phi in ("0.4", "0.45", "0.5"):
+        s = json.loads((out / f"phi={phi}" / "summary.json").read_text())
+        assert s["completed"] and s["strain"] == pytest.approx(0.6)

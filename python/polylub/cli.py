@@ -158,9 +158,10 @@ def main(argv=None) -> int:
     logger.propagate = False
     from .config import ConfigError
     from .runner import Interrupted, RunError
+    from .sweep import SweepInterrupted
     try:
         _dispatch(a)
-    except Interrupted as e:
+    except (Interrupted, SweepInterrupted) as e:
         sys.stderr.write(f"polylub: {e}\n")
         return 128 + int(e.signum)
     except KeyboardInterrupt:

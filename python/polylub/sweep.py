@@ -17,15 +17,59 @@ import io
 import itertools
 import json
 import os
+import signal
 import subprocess
 import sys
+import threading
 
 import numpy as np
 
 from ._atomic import write_text
 from .config import ConfigError, load_config, parse_override
 
-__all__ = ["parse_range", "run_sweep", "collect", "fit_divergence", "read_flow_curve"]
+__all__ = ["parse_range", "run_sweep", "collect", "fit_divergence", "read_flow_curve", "SweepInterrupted"]
+
+
+class SweepInterrupted(Exception):
+    """SIGINT/SIGTERM during a sweep: the running points were checkpointed, the others not started."""
+
+    def __init__(self, signum, out):
+        super().__init__(f"sweep interrupted by {signal.Signals(signum).name}: the running state points wrote "
+                         f"checkpoints; run the same command again to resume ({out})")
+        self.signum = signum
+
+
+class _Children:
+    """The state points' processes, so that an interrupted sweep can stop them cleanly."""
+
+    def __init__(self):
+        self.lock = threading.Lock()
+        self.live = set()
+        self.stop = threading.Event()
+
+    def run(self, cmd, env):
+        with self.lock:
+            if self.stop.is_set():
+                return None, "not started"
+            # own session: a terminal's ^C reaches the sweep only, which forwards one SIGINT
+            p = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True, env=env,
+                                 start_new_session=True)
+            self.live.add(p)
+        try:
+            _, err = p.communicate()
+        finally:
+            with self.lock:
+                self.live.discard(p)
+        return p.returncode, (err.strip().splitlines() or [""])[-1]
+
+    def interrupt(self):
+        with self.lock:
+            self.stop.set()
+            procs = list(self.live)
+        for p in procs:
+            p.send_signal(signal.SIGINT)
+        for p in procs:
+            p.wait()
 
 CURVE_COLUMNS = ("eta_r", "eta_r_err", "N1", "N1_err", "N2", "N2_err", "pressure", "pressure_err",
                  "contact_number", "n_particles", "strain", "completed")
@@ -63,7 +107,7 @@ def _name(point):
                     for k, v in point.items())
 
 
-def _run_point(config, overrides, point, out, quiet, threads=1):
+def _run_point(children, config, overrides, point, out, quiet, threads=1):
     """One state point in a child process; returns (name, returncode, last stderr line)."""
     sets = list(overrides) + [f"{k}={json.dumps(v)}" for k, v in point.items()]
     if os.path.exists(os.path.join(out, "summary.json")) and _completed(out):
@@ -76,9 +120,8 @@ def _run_point(config, overrides, point, out, quiet, threads=1):
             cmd += ["--set", s]
     env = dict(os.environ)
     env.setdefault("OMP_NUM_THREADS", str(threads))
-    p = subprocess.run(cmd, capture_output=True, text=True, env=env)
-    last = (p.stderr.strip().splitlines() or [""])[-1]
-    return out, p.returncode, last
+    rc, last = children.run(cmd, env)
+    return out, rc, last
 
 
 def _completed(out):
@@ -103,15 +146,34 @@ def run_sweep(config, ranges, overrides=(), out=None, jobs=1, quiet=False, log=p
                                                            indent=2) + "\n")
     failures = []
     threads = max(1, (os.cpu_count() or 1) // max(1, int(jobs)))
-    with cf.ThreadPoolExecutor(max_workers=max(1, int(jobs))) as ex:
-        futs = [ex.submit(_run_point, config, overrides, p, os.path.join(out, _name(p)), quiet, threads)
+    children = _Children()
+    caught = []
+
+    def on_signal(signum, _frame):
+        caught.append(signum)
+        raise KeyboardInterrupt
+
+    old = {s: signal.signal(s, on_signal) for s in (signal.SIGINT, signal.SIGTERM)}
+    ex = cf.ThreadPoolExecutor(max_workers=max(1, int(jobs)))
+    try:
+        futs = [ex.submit(_run_point, children, config, overrides, p, os.path.join(out, _name(p)), quiet, threads)
                 for p in points]
         for f in cf.as_completed(futs):
             path, rc, last = f.result()
+            if rc is None:
+                continue
             if rc != 0:
                 failures.append(f"{path}: {last}")
             if not quiet:
                 log(f"{os.path.basename(path)}: {'ok' if rc == 0 else 'failed: ' + last}")
+    except KeyboardInterrupt:
+        children.interrupt()
+        ex.shutdown(wait=True, cancel_futures=True)
+        raise SweepInterrupted(caught[0] if caught else signal.SIGINT, out) from None
+    finally:
+        for s, h in old.items():
+            signal.signal(s, h)
+    ex.shutdown(wait=True)
     rows, fit = collect(out)
     if failures:
         raise ConfigError(f"{len(failures)} of {len(points)} state points failed; first: {failures[0]}")
