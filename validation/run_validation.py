@@ -56,8 +56,11 @@ def run_flow(jobs):
 
 
 def run_lfdem(jobs):
-    return sweep("lfdem_like.toml", ["system.phi=0.50,0.55", f"system.seed={_csv(SEEDS)}"],
-                 os.path.join(RUNS, "lfdem_like"), jobs)
+    rc = sweep("lfdem_like.toml", ["system.phi=0.50,0.55", f"system.seed={_csv(SEEDS)}"],
+               os.path.join(RUNS, "lfdem_like"), jobs)
+    # polylub's defaults at phi = 0.55 (0.50 is on the flow curve), the other side of the comparison
+    return rc | sweep("frictionless.toml", ["system.phi=0.55", f"system.seed={_csv(SEEDS)}"],
+                      os.path.join(RUNS, "frictionless_phi0.55"), jobs)
 
 
 STIFFNESS = (1e4, 1e6)  # kn = 1e5 is the main flow-curve runs (seed 1)
@@ -177,6 +180,9 @@ def collect():
     d = os.path.join(RUNS, "lfdem_like")
     if os.path.exists(os.path.join(d, "sweep.json")):
         extra["lfdem_like"] = combine(load_points(d))
+    d = os.path.join(RUNS, "frictionless_phi0.55")
+    if os.path.exists(os.path.join(d, "sweep.json")):
+        extra["frictionless_phi0.55"] = combine(load_points(d))
     for name in ("frictionless", "frictional"):
         extra[f"stiffness_{name}"] = stiffness_table(name)
     extra["thickening"] = thickening_table()
@@ -211,6 +217,7 @@ def results_markdown(table, extra):
         L += ["", "## LF_DEM-like settings against polylub's defaults (frictionless)", "",
               "| φ | η_r, shift + no Einstein | η_r, floor + Einstein | ratio |", "|---|---|---|---|"]
         ref = {round(r["phi"], 4): r for r in table if r["friction"] == 0.0}
+        ref.update({round(r["phi"], 4): r for r in extra.get("frictionless_phi0.55", [])})
         for r in extra["lfdem_like"]:
             d = ref.get(round(r["phi"], 4))
             ratio = f"{r['eta_r'] / d['eta_r']:.3f}" if d else "–"
