@@ -17,7 +17,7 @@ def _plt():
     return plt
 
 
-def plot_flow_curves(table, fits, path):
+def plot_flow_curves(table, fits, path, extra=None):
     import literature as lit
     plt = _plt()
     fig, ax = plt.subplots(figsize=(6.5, 4.8))
@@ -31,13 +31,19 @@ def plot_flow_curves(table, fits, path):
         ax.errorbar(x, y, yerr=e, fmt="o", color=color, capsize=3, label=rf"polylub, $\mu_s$ = {mu:g}")
         fit = fits.get(mu)
         if fit:
-            xs = np.linspace(0.38, fit["phi_J"] - 2e-3, 300)
+            xs = np.linspace(0.49, min(fit["phi_J"] - 2e-3, 0.66), 300)
             ax.plot(xs, fit["C"] * (1 - xs / fit["phi_J"]) ** -2, "-", color=color, lw=1,
-                    label=rf"fit $C(1-\phi/\phi_J)^{{-2}}$: $\phi_J$ = {fit['phi_J']:.3f} ± {fit['phi_J_err']:.3f}")
+                    label=rf"fit $C(1-\phi/\phi_J)^{{-2}}$ ($\phi \geq 0.5$): $\phi_J$ = {fit['phi_J']:.3f} ± "
+                          rf"{fit['phi_J_err']:.3f}")
+    stiff = sorted(extra.get("frictional_kn1e6", []), key=lambda r: r["phi"]) if extra else []
+    if stiff:
+        ax.errorbar([r["phi"] for r in stiff], [r["eta_r"] for r in stiff], yerr=[r["eta_r_err"] for r in stiff],
+                    fmt="s", mfc="none", color="C3", capsize=3, label=r"polylub, $\mu_s$ = 1, $k_n$ = 1e6 (seed 1)")
     xs = np.linspace(0.38, 0.575, 300)
     ax.plot(xs, lit.boyer2011_eta_r(xs), "k--", lw=1,
             label=r"Boyer, Guazzelli & Pouliquen 2011 $\mu(J)$ law, $\phi_m$ = 0.585")
     ax.set_yscale("log")
+    ax.set_ylim(3, 5 * max(r["eta_r"] for r in table + (extra or {}).get("frictional_kn1e6", [])))
     ax.set_xlabel(r"$\phi$")
     ax.set_ylabel(r"$\eta_r$")
     ax.grid(alpha=0.3, which="both")
@@ -118,7 +124,7 @@ def plot_all(table, extra):
     os.makedirs(IMG, exist_ok=True)
     fits = {float(k): v for k, v in extra.get("fits", {}).items()}
     if table:
-        plot_flow_curves(table, fits, os.path.join(IMG, "validation_flow_curves.png"))
+        plot_flow_curves(table, fits, os.path.join(IMG, "validation_flow_curves.png"), extra)
         plot_normal_stresses(table, os.path.join(IMG, "validation_normal_stresses.png"))
     if extra.get("thickening"):
         plot_thickening(extra["thickening"], os.path.join(IMG, "validation_thickening.png"))

@@ -1,6 +1,7 @@
 """Suspension-rheology validation (issue 6): flow curves, LF_DEM-like runs, stiffness check.
 
     python validation/run_validation.py flow [--jobs 2]        # both frictions, 2 seeds (hours)
+    python validation/run_validation.py stiff [--jobs 2]       # the frictional branch at kn = 1e6 (seed 1)
     python validation/run_validation.py lfdem [--jobs 2]       # phi = 0.50, 0.55 with LF_DEM's settings
     python validation/run_validation.py stiffness [--jobs 2]   # kn = 1e4, 1e6 (and 1e5 from flow) at phi = 0.50, 0.56
     python validation/run_validation.py thickening [--jobs 2]  # critical load + repulsion, stress control
@@ -53,6 +54,13 @@ def run_flow(jobs):
         rc |= sweep(f"{name}.toml", [f"system.phi={_csv(PHI[mu])}", f"system.seed={_csv(SEEDS)}"],
                     os.path.join(RUNS, name), jobs)
     return rc
+
+
+def run_stiff_branch(jobs):
+    """The frictional branch at kn = 1e6 (seed 1): the frictional stiffness check shows kn = 1e5 is not yet
+    the hard-sphere limit."""
+    return sweep("frictional.toml", [f"system.phi={_csv(PHI[1.0])}"], os.path.join(RUNS, "frictional_kn1e6"), jobs,
+                 sets=["contact.kn=1e6", "contact.kt=5e5", "run.strain=3.0"])
 
 
 def run_lfdem(jobs):
@@ -177,6 +185,22 @@ def collect():
                         f"{r['eta_r_err']:.3g}", f"{r['N1_err']:.3g}", f"{r['N2_err']:.3g}",
                         f"{r['pressure_err']:.3g}", f"{r['contact_number']:.4g}", r["seeds"]])
     extra = {"fits": {str(k): v for k, v in fits.items()}}
+    d = os.path.join(RUNS, "frictional_kn1e6")
+    if os.path.exists(os.path.join(d, "sweep.json")):
+        stiff = combine([(p, s) for p, s in load_points(d)])
+        extra["frictional_kn1e6"] = stiff
+        ok = [r for r in stiff if r["phi"] >= FIT_MIN - 1e-9]
+        if len(ok) >= 3:
+            extra["fit_frictional_kn1e6"] = sw.fit_divergence([r["phi"] for r in ok], [r["eta_r"] for r in ok],
+                                                              [r["eta_r_err"] for r in ok])
+        with open(os.path.join(HERE, "flow_curves_frictional_kn1e6.csv"), "w", newline="") as f:
+            w = csv.writer(f, lineterminator="\n")
+            w.writerow(COLUMNS + ["N1_err", "N2_err", "pressure_err", "contact_number", "seeds", "kn"])
+            for r in stiff:
+                w.writerow([1.0, r["phi"], f"{r['eta_r']:.6g}", f"{r['eta_r_err']:.3g}", f"{r['N1']:.6g}",
+                            f"{r['N2']:.6g}", f"{r['pressure']:.6g}", r["n_particles"], r["strain"],
+                            f"{r['N1_err']:.3g}", f"{r['N2_err']:.3g}", f"{r['pressure_err']:.3g}",
+                            f"{r['contact_number']:.4g}", r["seeds"], "1e6"])
     d = os.path.join(RUNS, "lfdem_like")
     if os.path.exists(os.path.join(d, "sweep.json")):
         extra["lfdem_like"] = combine(load_points(d))
@@ -213,6 +237,17 @@ def results_markdown(table, extra):
     L += ["", f"| μ_s | φ_J (fit C(1 − φ/φ_J)^−2 to φ ≥ {FIT_MIN:.2f}) | C | χ²/dof |", "|---|---|---|---|"]
     for mu, f in extra.get("fits", {}).items():
         L.append(f"| {mu} | {f['phi_J']:.4f} ± {f['phi_J_err']:.4f} | {f['C']:.3g} | {f['chi2'] / f['dof']:.2g} |")
+    if extra.get("frictional_kn1e6"):
+        L += ["", "## Frictional branch at kn = 1e6 (seed 1, 3 strains)", "",
+              "| φ | η_r | N1/μγ̇ | N2/μγ̇ | Π/μγ̇ | contacts/sphere |", "|---|---|---|---|---|---|"]
+        for r in extra["frictional_kn1e6"]:
+            L.append(f"| {r['phi']:.2f} | {_pm(r['eta_r'], r['eta_r_err'])} | {_pm(r['N1'], r['N1_err'])} | "
+                     f"{_pm(r['N2'], r['N2_err'])} | {_pm(r['pressure'], r['pressure_err'])} | "
+                     f"{r['contact_number']:.3g} |")
+        f = extra.get("fit_frictional_kn1e6")
+        if f:
+            L += ["", f"Fit to φ ≥ {FIT_MIN:.2f}: φ_J = {f['phi_J']:.4f} ± {f['phi_J_err']:.4f}, C = {f['C']:.3g}, "
+                      f"χ²/dof = {f['chi2'] / f['dof']:.2g}."]
     if extra.get("lfdem_like"):
         L += ["", "## LF_DEM-like settings against polylub's defaults (frictionless)", "",
               "| φ | η_r, shift + no Einstein | η_r, floor + Einstein | ratio |", "|---|---|---|---|"]
@@ -251,7 +286,7 @@ def smoke(out):
 
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("what", choices=("flow", "lfdem", "stiffness", "thickening", "collect", "smoke", "all"))
+    ap.add_argument("what", choices=("flow", "stiff", "lfdem", "stiffness", "thickening", "collect", "smoke", "all"))
     ap.add_argument("--jobs", type=int, default=2)
     ap.add_argument("--out", default=None, help="smoke: output directory")
     ap.add_argument("--only", choices=("frictionless", "frictional"), help="flow/stiffness: one friction only")
@@ -263,6 +298,8 @@ def main(argv=None):
     rc = 0
     if a.what in ("flow", "all"):
         rc |= run_flow(a.jobs)
+    if a.what in ("stiff", "all"):
+        rc |= run_stiff_branch(a.jobs)
     if a.what in ("lfdem", "all"):
         rc |= run_lfdem(a.jobs)
     if a.what in ("stiffness", "all"):
