@@ -17,38 +17,42 @@ def _plt():
     return plt
 
 
-def plot_flow_curves(table, fits, path, extra=None):
+def _branch(ax, rows, color, fmt, label, **kw):
+    rows = sorted(rows, key=lambda r: r["phi"])
+    if rows:
+        ax.errorbar([r["phi"] for r in rows], [r["eta_r"] for r in rows], yerr=[r["eta_r_err"] for r in rows],
+                    fmt=fmt, color=color, capsize=3, label=label, **kw)
+
+
+def _fit_line(ax, fit, color, ls, label):
+    if fit:
+        xs = np.linspace(fit["phi_range"][0] - 0.01, min(fit["phi_J"] - 2e-3, 0.66), 300)
+        ax.plot(xs, fit["C"] * (1 - xs / fit["phi_J"]) ** -2, ls, color=color, lw=1,
+                label=rf"{label}: $\phi_J$ = {fit['phi_J']:.3f} ± {fit['phi_J_err']:.3f}")
+
+
+def plot_flow_curves(table, fits, path, extra):
+    """eta_r(phi): frictionless (kn = 1e5), frictional (kn = 1e6; kn = 1e5 open), fits, Boyer et al. 2011."""
     import literature as lit
     plt = _plt()
-    fig, ax = plt.subplots(figsize=(6.5, 4.8))
-    for mu, color in ((0.0, "C0"), (1.0, "C3")):
-        rows = sorted((r for r in table if r["friction"] == mu), key=lambda r: r["phi"])
-        if not rows:
-            continue
-        x = np.array([r["phi"] for r in rows])
-        y = np.array([r["eta_r"] for r in rows])
-        e = np.array([r["eta_r_err"] for r in rows])
-        ax.errorbar(x, y, yerr=e, fmt="o", color=color, capsize=3, label=rf"polylub, $\mu_s$ = {mu:g}")
-        fit = fits.get(mu)
-        if fit:
-            xs = np.linspace(0.49, min(fit["phi_J"] - 2e-3, 0.66), 300)
-            ax.plot(xs, fit["C"] * (1 - xs / fit["phi_J"]) ** -2, "-", color=color, lw=1,
-                    label=rf"fit $C(1-\phi/\phi_J)^{{-2}}$ ($\phi \geq 0.5$): $\phi_J$ = {fit['phi_J']:.3f} ± "
-                          rf"{fit['phi_J_err']:.3f}")
-    stiff = sorted(extra.get("frictional_kn1e6", []), key=lambda r: r["phi"]) if extra else []
-    if stiff:
-        ax.errorbar([r["phi"] for r in stiff], [r["eta_r"] for r in stiff], yerr=[r["eta_r_err"] for r in stiff],
-                    fmt="s", mfc="none", color="C3", capsize=3, label=r"polylub, $\mu_s$ = 1, $k_n$ = 1e6 (seed 1)")
-    xs = np.linspace(0.38, 0.575, 300)
+    fig, ax = plt.subplots(figsize=(6.8, 5.0))
+    _branch(ax, [r for r in table if r["friction"] == 0.0], "C0", "o", r"polylub $\mu_s$ = 0, $k_n$ = 1e5")
+    _branch(ax, [r for r in table if r["friction"] == 1.0], "C3", "s", r"polylub $\mu_s$ = 1, $k_n$ = 1e6")
+    _branch(ax, extra.get("frictional_kn1e5", []), "C3", "s", r"polylub $\mu_s$ = 1, $k_n$ = 1e5", mfc="none",
+            alpha=0.6)
+    _fit_line(ax, fits.get("0"), "C0", "-", r"fit $C(1-\phi/\phi_J)^{-2}$, $\mu_s$ = 0")
+    _fit_line(ax, fits.get("1"), "C3", "-", r"fit, $\mu_s$ = 1, $k_n$ = 1e6")
+    xs = np.linspace(0.38, 0.578, 300)
     ax.plot(xs, lit.boyer2011_eta_r(xs), "k--", lw=1,
-            label=r"Boyer, Guazzelli & Pouliquen 2011 $\mu(J)$ law, $\phi_m$ = 0.585")
+            label=r"experiments: Boyer, Guazzelli & Pouliquen, PRL 107, 188301 (2011), $\mu(J)$ law")
+    allrows = table + extra.get("frictional_kn1e5", [])
     ax.set_yscale("log")
-    ax.set_ylim(3, 5 * max(r["eta_r"] for r in table + (extra or {}).get("frictional_kn1e6", [])))
+    ax.set_ylim(3, 3 * max(r["eta_r"] for r in allrows))
     ax.set_xlabel(r"$\phi$")
     ax.set_ylabel(r"$\eta_r$")
     ax.grid(alpha=0.3, which="both")
-    ax.legend(fontsize=7, loc="upper left")
-    ax.set_title("Bidisperse 1:1.4, N = 500, h_min = 1e-3, kn = 1e5", fontsize=9)
+    ax.legend(fontsize=6.5, loc="upper left")
+    ax.set_title("polylub: bidisperse 1:1.4, N = 500, h_min = 1e-3, rate control", fontsize=9)
     fig.savefig(path, dpi=120, bbox_inches="tight")
     plt.close(fig)
 
@@ -122,7 +126,7 @@ def plot_thickening(rows, path):
 
 def plot_all(table, extra):
     os.makedirs(IMG, exist_ok=True)
-    fits = {float(k): v for k, v in extra.get("fits", {}).items()}
+    fits = extra.get("fits", {})
     if table:
         plot_flow_curves(table, fits, os.path.join(IMG, "validation_flow_curves.png"), extra)
         plot_normal_stresses(table, os.path.join(IMG, "validation_normal_stresses.png"))

@@ -30,6 +30,7 @@ PHI = {0.0: [0.40, 0.45, 0.50, 0.52, 0.54, 0.56, 0.58, 0.60, 0.62],
        1.0: [0.40, 0.45, 0.50, 0.52, 0.54, 0.56, 0.58, 0.60]}
 SEEDS = [1, 2]
 FIT_MIN = 0.50  # the divergence C (1 - phi/phi_J)^-2 is fitted to phi >= FIT_MIN (the dense branch)
+FRICTIONAL_FIT_MAX = 0.56  # above, rate control of the frictional branch meets soft jammed states (eta ~ kn)
 COLUMNS = ["friction", "phi", "eta_r", "eta_r_err", "N1", "N2", "pressure", "n_particles", "strain"]
 
 
@@ -56,11 +57,18 @@ def run_flow(jobs):
     return rc
 
 
+STIFF_SETS = ["contact.kn=1e6", "contact.kt=5e5", "run.strain=3.0"]
+STIFF_SEED2_MAX = 0.56  # the second seed below the frictional jamming point only
+
+
 def run_stiff_branch(jobs):
-    """The frictional branch at kn = 1e6 (seed 1): the frictional stiffness check shows kn = 1e5 is not yet
-    the hard-sphere limit."""
-    return sweep("frictional.toml", [f"system.phi={_csv(PHI[1.0])}"], os.path.join(RUNS, "frictional_kn1e6"), jobs,
-                 sets=["contact.kn=1e6", "contact.kt=5e5", "run.strain=3.0"])
+    """The frictional branch at kn = 1e6: the frictional stiffness check shows that kn = 1e5 is not yet the
+    hard-sphere limit.  Seed 1 over the whole range, seed 2 up to STIFF_SEED2_MAX."""
+    rc = sweep("frictional.toml", [f"system.phi={_csv(PHI[1.0])}"], os.path.join(RUNS, "frictional_kn1e6"), jobs,
+               sets=STIFF_SETS)
+    phis = [p for p in PHI[1.0] if p <= STIFF_SEED2_MAX + 1e-9]
+    return rc | sweep("frictional.toml", [f"system.phi={_csv(phis)}"], os.path.join(RUNS, "frictional_kn1e6_seed2"),
+                      jobs, sets=STIFF_SETS + ["system.seed=2"])
 
 
 def run_lfdem(jobs):
@@ -71,7 +79,7 @@ def run_lfdem(jobs):
                       os.path.join(RUNS, "frictionless_phi0.55"), jobs)
 
 
-STIFFNESS = (1e4, 1e6)  # kn = 1e5 is the main flow-curve runs (seed 1)
+STIFFNESS = (1e4, 1e6, 1e7)  # kn = 1e5 is the main flow-curve runs (seed 1)
 
 
 def run_stiffness(jobs, names=("frictionless", "frictional")):
@@ -161,46 +169,48 @@ def combine(points, key="system.phi"):
     return out
 
 
-def collect():
-    import polylub.sweep as sw
-    table, fits = [], {}
-    for mu, name in ((0.0, "frictionless"), (1.0, "frictional")):
-        d = os.path.join(RUNS, name)
-        if not os.path.exists(os.path.join(d, "sweep.json")):
-            continue
-        rows = combine(load_points(d))
-        for r in rows:
-            table.append(dict(r, friction=mu))
-        ok = [r for r in rows if np.isfinite(r["eta_r"]) and r["phi"] >= FIT_MIN - 1e-9]
-        if len(ok) >= 3:
-            fits[mu] = sw.fit_divergence([r["phi"] for r in ok], [r["eta_r"] for r in ok],
-                                         [r["eta_r_err"] for r in ok])
-    path = os.path.join(HERE, "flow_curves.csv")
+def _points_of(*dirs):
+    pts = []
+    for d in dirs:
+        if os.path.exists(os.path.join(d, "sweep.json")):
+            pts += load_points(d)
+    return pts
+
+
+def _write_curve(path, rows):
     with open(path, "w", newline="") as f:
         w = csv.writer(f, lineterminator="\n")
-        w.writerow(COLUMNS + ["eta_r_seed_err", "N1_err", "N2_err", "pressure_err", "contact_number", "seeds"])
-        for r in table:
+        w.writerow(COLUMNS + ["N1_err", "N2_err", "pressure_err", "contact_number", "seeds", "kn"])
+        for r in rows:
             w.writerow([r["friction"], r["phi"], f"{r['eta_r']:.6g}", f"{r['eta_r_err']:.3g}", f"{r['N1']:.6g}",
                         f"{r['N2']:.6g}", f"{r['pressure']:.6g}", r["n_particles"], r["strain"],
-                        f"{r['eta_r_err']:.3g}", f"{r['N1_err']:.3g}", f"{r['N2_err']:.3g}",
-                        f"{r['pressure_err']:.3g}", f"{r['contact_number']:.4g}", r["seeds"]])
-    extra = {"fits": {str(k): v for k, v in fits.items()}}
-    d = os.path.join(RUNS, "frictional_kn1e6")
-    if os.path.exists(os.path.join(d, "sweep.json")):
-        stiff = combine([(p, s) for p, s in load_points(d)])
-        extra["frictional_kn1e6"] = stiff
-        ok = [r for r in stiff if r["phi"] >= FIT_MIN - 1e-9]
-        if len(ok) >= 3:
-            extra["fit_frictional_kn1e6"] = sw.fit_divergence([r["phi"] for r in ok], [r["eta_r"] for r in ok],
-                                                              [r["eta_r_err"] for r in ok])
-        with open(os.path.join(HERE, "flow_curves_frictional_kn1e6.csv"), "w", newline="") as f:
-            w = csv.writer(f, lineterminator="\n")
-            w.writerow(COLUMNS + ["N1_err", "N2_err", "pressure_err", "contact_number", "seeds", "kn"])
-            for r in stiff:
-                w.writerow([1.0, r["phi"], f"{r['eta_r']:.6g}", f"{r['eta_r_err']:.3g}", f"{r['N1']:.6g}",
-                            f"{r['N2']:.6g}", f"{r['pressure']:.6g}", r["n_particles"], r["strain"],
-                            f"{r['N1_err']:.3g}", f"{r['N2_err']:.3g}", f"{r['pressure_err']:.3g}",
-                            f"{r['contact_number']:.4g}", r["seeds"], "1e6"])
+                        f"{r['N1_err']:.3g}", f"{r['N2_err']:.3g}", f"{r['pressure_err']:.3g}",
+                        f"{r['contact_number']:.4g}", r["seeds"], f"{r['kn']:g}"])
+
+
+def _fit(rows, hi=1.0):
+    import polylub.sweep as sw
+    ok = [r for r in rows if np.isfinite(r["eta_r"]) and FIT_MIN - 1e-9 <= r["phi"] <= hi + 1e-9]
+    if len(ok) < 3:
+        return None
+    f = sw.fit_divergence([r["phi"] for r in ok], [r["eta_r"] for r in ok], [r["eta_r_err"] for r in ok])
+    return dict(f, phi_range=[min(r["phi"] for r in ok), max(r["phi"] for r in ok)])
+
+
+def collect():
+    """validation/flow_curves.csv: the stiffness-converged branches, frictionless at kn = 1e5 and frictional
+    at kn = 1e6 (the stiffness check: docs/validation.md §2.3); the frictional branch at kn = 1e5 goes to
+    flow_curves_frictional_kn1e5.csv."""
+    frictionless = [dict(r, friction=0.0, kn=1e5) for r in combine(_points_of(os.path.join(RUNS, "frictionless")))]
+    soft = [dict(r, friction=1.0, kn=1e5) for r in combine(_points_of(os.path.join(RUNS, "frictional")))]
+    stiff = [dict(r, friction=1.0, kn=1e6) for r in combine(_points_of(os.path.join(RUNS, "frictional_kn1e6"),
+                                                                        os.path.join(RUNS, "frictional_kn1e6_seed2")))]
+    table = frictionless + stiff
+    path = os.path.join(HERE, "flow_curves.csv")
+    _write_curve(path, table)
+    _write_curve(os.path.join(HERE, "flow_curves_frictional_kn1e5.csv"), soft)
+    fits = {"0": _fit(frictionless), "1": _fit(stiff, FRICTIONAL_FIT_MAX), "1_kn1e5": _fit(soft)}
+    extra = {"fits": {k: v for k, v in fits.items() if v}, "frictional_kn1e5": soft}
     d = os.path.join(RUNS, "lfdem_like")
     if os.path.exists(os.path.join(d, "sweep.json")):
         extra["lfdem_like"] = combine(load_points(d))
@@ -214,11 +224,13 @@ def collect():
         json.dump(extra, f, indent=2)
     from plot_validation import plot_all
     plot_all(table, extra)
-    with open(os.path.join(HERE, "results.md"), "w") as f:
+    with open(os.path.join(HERE, "..", "docs", "validation_results.md"), "w") as f:
+        f.write("# Suspension validation: the measured tables\n\nGenerated by `python validation/run_validation.py "
+                "collect` from the runs under validation/runs/ (docs/validation.md explains them).\n\n")
         f.write(results_markdown(table, extra))
     print(f"wrote {path} ({len(table)} state points)")
-    for mu, fit in fits.items():
-        print(f"mu_s = {mu:g}: phi_J = {fit['phi_J']:.4f} ± {fit['phi_J_err']:.4f}")
+    for k, fit in extra["fits"].items():
+        print(f"{k}: phi_J = {fit['phi_J']:.4f} ± {fit['phi_J_err']:.4f} (phi {fit['phi_range']})")
     return 0
 
 
@@ -226,30 +238,28 @@ def _pm(v, e, fmt=".3g"):
     return f"{v:{fmt}} ± {e:.2g}"
 
 
-def results_markdown(table, extra):
-    """Tables of validation/results.md (pasted into docs/validation.md)."""
-    L = ["## Flow curves (seed means, N = 500, kn = 1e5)", "",
-         "| μ_s | φ | η_r | N1/μγ̇ | N2/μγ̇ | Π/μγ̇ | contacts/sphere | seeds |", "|---|---|---|---|---|---|---|---|"]
-    for r in sorted(table, key=lambda r: (r["friction"], r["phi"])):
-        L.append(f"| {r['friction']:g} | {r['phi']:.2f} | {_pm(r['eta_r'], r['eta_r_err'])} | "
+def _curve_rows(L, rows):
+    L += ["| μ_s | kn | φ | η_r | N1/μγ̇ | N2/μγ̇ | Π/μγ̇ | contacts/sphere | seeds |",
+          "|---|---|---|---|---|---|---|---|---|"]
+    for r in sorted(rows, key=lambda r: (r["friction"], r["kn"], r["phi"])):
+        L.append(f"| {r['friction']:g} | {r['kn']:g} | {r['phi']:.2f} | {_pm(r['eta_r'], r['eta_r_err'])} | "
                  f"{_pm(r['N1'], r['N1_err'])} | {_pm(r['N2'], r['N2_err'])} | {_pm(r['pressure'], r['pressure_err'])} "
                  f"| {r['contact_number']:.3g} | {r['seeds']} |")
-    L += ["", f"| μ_s | φ_J (fit C(1 − φ/φ_J)^−2 to φ ≥ {FIT_MIN:.2f}) | C | χ²/dof |", "|---|---|---|---|"]
-    for mu, f in extra.get("fits", {}).items():
-        L.append(f"| {mu} | {f['phi_J']:.4f} ± {f['phi_J_err']:.4f} | {f['C']:.3g} | {f['chi2'] / f['dof']:.2g} |")
-    if extra.get("frictional_kn1e6"):
-        L += ["", "## Frictional branch at kn = 1e6 (seed 1, 3 strains)", "",
-              "| φ | η_r | N1/μγ̇ | N2/μγ̇ | Π/μγ̇ | contacts/sphere |", "|---|---|---|---|---|---|"]
-        for r in extra["frictional_kn1e6"]:
-            L.append(f"| {r['phi']:.2f} | {_pm(r['eta_r'], r['eta_r_err'])} | {_pm(r['N1'], r['N1_err'])} | "
-                     f"{_pm(r['N2'], r['N2_err'])} | {_pm(r['pressure'], r['pressure_err'])} | "
-                     f"{r['contact_number']:.3g} |")
-        f = extra.get("fit_frictional_kn1e6")
-        if f:
-            L += ["", f"Fit to φ ≥ {FIT_MIN:.2f}: φ_J = {f['phi_J']:.4f} ± {f['phi_J_err']:.4f}, C = {f['C']:.3g}, "
-                      f"χ²/dof = {f['chi2'] / f['dof']:.2g}."]
+
+
+def results_markdown(table, extra):
+    """Tables of docs/validation_results.md."""
+    L = ["## Flow curves (validation/flow_curves.csv; N = 500; seed means)", ""]
+    _curve_rows(L, table)
+    L += ["", "## The frictional branch at kn = 1e5 (not the hard-sphere limit; flow_curves_frictional_kn1e5.csv)", ""]
+    _curve_rows(L, extra.get("frictional_kn1e5", []))
+    L += ["", "## Fits η_r = C (1 − φ/φ_J)^−2", "", "| branch | φ range | φ_J | C | χ²/dof |", "|---|---|---|---|---|"]
+    names = {"0": "μ_s = 0, kn = 1e5", "1": "μ_s = 1, kn = 1e6", "1_kn1e5": "μ_s = 1, kn = 1e5"}
+    for k, f in extra.get("fits", {}).items():
+        L.append(f"| {names[k]} | {f['phi_range'][0]:.2f}–{f['phi_range'][1]:.2f} | {f['phi_J']:.4f} ± "
+                 f"{f['phi_J_err']:.4f} | {f['C']:.3g} | {f['chi2'] / f['dof']:.2g} |")
     if extra.get("lfdem_like"):
-        L += ["", "## LF_DEM-like settings against polylub's defaults (frictionless)", "",
+        L += ["", "## LF_DEM-like settings against polylub's defaults (frictionless, kn = 1e5)", "",
               "| φ | η_r, shift + no Einstein | η_r, floor + Einstein | ratio |", "|---|---|---|---|"]
         ref = {round(r["phi"], 4): r for r in table if r["friction"] == 0.0}
         ref.update({round(r["phi"], 4): r for r in extra.get("frictionless_phi0.55", [])})
@@ -261,7 +271,8 @@ def results_markdown(table, extra):
     for name in ("frictionless", "frictional"):
         rows = extra.get(f"stiffness_{name}")
         if rows:
-            L += ["", f"## Stiffness check, {name}", "", "| φ | kn | η_r | contacts/sphere |", "|---|---|---|---|"]
+            L += ["", f"## Stiffness check, {name} (seed 1)", "", "| φ | kn | η_r | contacts/sphere |",
+                  "|---|---|---|---|"]
             for r in rows:
                 L.append(f"| {r['phi']:.2f} | {r['kn']:g} | {_pm(r['eta_r'], r['eta_r_err'])} | "
                          f"{r['contact_number']:.3g} |")
