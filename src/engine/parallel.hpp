@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cstddef>
+#include <utility>
 #include <vector>
 
 #ifdef _OPENMP
@@ -116,13 +117,7 @@ void par_for_work(std::size_t n, std::size_t work, int threads, F&& f) {
 // for k in [0, n): f(k), with disjoint writes.
 template <class F>
 void par_for(std::size_t n, int threads, F&& f) {
-  if (threads <= 1 || n <= par_threshold()) {
-    for (std::size_t k = 0; k < n; ++k) f(k);
-    return;
-  }
-  const long long nn = static_cast<long long>(n);
-#pragma omp parallel for schedule(static) num_threads(threads)
-  for (long long k = 0; k < nn; ++k) f(static_cast<std::size_t>(k));
+  par_for_work(n, n, threads, std::forward<F>(f));
 }
 
 }  // namespace polylub::engine
