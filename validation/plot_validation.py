@@ -100,7 +100,8 @@ def plot_stiffness(extra, path):
     plt.close(fig)
 
 
-def plot_thickening(rows, path):
+def plot_thickening(rows, path, refs=None):
+    """eta_r and the frictional fraction against stress; refs: {phi: (eta_frictionless, eta_frictional)}."""
     plt = _plt()
     fig, (ax, bx) = plt.subplots(1, 2, figsize=(10, 4))
     for phi, color in ((0.50, "C0"), (0.54, "C3")):
@@ -111,6 +112,11 @@ def plot_thickening(rows, path):
         ax.errorbar(s, [x["eta_r"] for x in r], yerr=[x["eta_r_err"] for x in r], fmt="o-", color=color,
                     capsize=3, label=rf"$\phi$ = {phi:.2f}")
         bx.plot(s, [x["frictional_fraction"] for x in r], "o-", color=color, label=rf"$\phi$ = {phi:.2f}")
+        for k, ls in enumerate((":", "--")):
+            ref = (refs or {}).get(round(phi, 4))
+            if ref and ref[k]:
+                name = r"$\mu_s$ = 0" if k == 0 else r"$\mu_s$ = 1, $k_n$ = 1e5"
+                ax.axhline(ref[k], color=color, ls=ls, lw=0.8, label=rf"rate control, {name}, $\phi$ = {phi:.2f}")
     for a, lab in ((ax, r"$\eta_r$"), (bx, "fraction of contacts that are frictional")):
         a.set_xscale("log")
         a.set_xlabel(r"$\sigma a^2 / F_{CL}$")
@@ -131,6 +137,11 @@ def plot_all(table, extra):
         plot_flow_curves(table, fits, os.path.join(IMG, "validation_flow_curves.png"), extra)
         plot_normal_stresses(table, os.path.join(IMG, "validation_normal_stresses.png"))
     if extra.get("thickening"):
-        plot_thickening(extra["thickening"], os.path.join(IMG, "validation_thickening.png"))
+        refs = {}
+        for phi in (0.50, 0.54):
+            f0 = [r["eta_r"] for r in table if r["friction"] == 0.0 and abs(r["phi"] - phi) < 1e-9]
+            f1 = [r["eta_r"] for r in extra.get("frictional_kn1e5", []) if abs(r["phi"] - phi) < 1e-9]
+            refs[round(phi, 4)] = (f0[0] if f0 else None, f1[0] if f1 else None)
+        plot_thickening(extra["thickening"], os.path.join(IMG, "validation_thickening.png"), refs)
     if any(extra.get(f"stiffness_{n}") for n in ("frictionless", "frictional")):
         plot_stiffness(extra, os.path.join(IMG, "validation_stiffness.png"))
