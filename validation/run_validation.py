@@ -4,6 +4,7 @@
     python validation/run_validation.py stiff [--jobs 2]       # the frictional branch at kn = 1e6 (seed 1)
     python validation/run_validation.py lfdem [--jobs 2]       # phi = 0.50, 0.55 with LF_DEM's settings
     python validation/run_validation.py stiffness [--jobs 2]   # kn = 1e4, 1e6 (and 1e5 from flow) at phi = 0.50, 0.56
+    python validation/run_validation.py dtcheck [--jobs 2]     # the frictional stiffness check with 4x shorter steps
     python validation/run_validation.py thickening [--jobs 2]  # critical load + repulsion, stress control
     python validation/run_validation.py collect                # -> validation/flow_curves.csv, docs/img/*.png
     python validation/run_validation.py smoke --out DIR        # N = 200, 2 phi, both frictions (make test)
@@ -69,6 +70,30 @@ def run_stiff_branch(jobs):
     phis = [p for p in PHI[1.0] if p <= STIFF_SEED2_MAX + 1e-9]
     return rc | sweep("frictional.toml", [f"system.phi={_csv(phis)}"], os.path.join(RUNS, "frictional_kn1e6_seed2"),
                       jobs, sets=STIFF_SETS + ["system.seed=2"])
+
+
+DTCHECK = ((1e6, 3.0), (1e7, 2.0))  # (kn, strain): the frictional phi = 0.50 run at max_displacement 0.25
+
+
+def run_dtcheck(jobs):
+    """The frictional stiffness check repeated with steps 4 times shorter (run.max_displacement = 0.25)."""
+    rc = 0
+    for kn, strain in DTCHECK:
+        rc |= sweep("frictional.toml", ["system.phi=0.50"], os.path.join(RUNS, f"dtcheck_frictional_kn{kn:.0e}".replace("+0", "")),
+                    jobs, sets=[f"contact.kn={kn:.0e}".replace("+0", ""), f"contact.kt={kn / 2:.0e}".replace("+0", ""),
+                                f"run.strain={strain}", "run.max_displacement=0.25"])
+    return rc
+
+
+def dtcheck_table():
+    rows = []
+    for kn, _ in DTCHECK:
+        d = os.path.join(RUNS, f"dtcheck_frictional_kn{kn:.0e}".replace("+0", ""))
+        for p, s in _points_of(d):
+            st = s["steady"]
+            rows.append(dict(kn=kn, phi=p["system.phi"], eta_r=st["eta_r"], eta_r_err=st["eta_r_err"],
+                             sliding_fraction=st["sliding_fraction"], steps=s["steps"], strain=s["strain"]))
+    return rows
 
 
 def run_lfdem(jobs):
@@ -158,7 +183,7 @@ def combine(points, key="system.phi"):
         ss = by[phi]
         row = dict(phi=phi, seeds=len(ss), n_particles=ss[0]["config"]["system"]["n"],
                    strain=min(s["strain"] for s in ss))
-        for q in ("eta_r", "N1", "N2", "pressure", "contact_number"):
+        for q in ("eta_r", "N1", "N2", "pressure", "contact_number", "sliding_fraction"):
             v = np.array([s["steady"][q] for s in ss])
             e = np.array([s["steady"].get(q + "_err", np.nan) for s in ss], float)
             prop = np.sqrt(np.nansum(e ** 2)) / len(v)
@@ -220,6 +245,7 @@ def collect():
     for name in ("frictionless", "frictional"):
         extra[f"stiffness_{name}"] = stiffness_table(name)
     extra["thickening"] = thickening_table()
+    extra["dtcheck"] = dtcheck_table()
     with open(os.path.join(HERE, "validation_results.json"), "w") as f:
         json.dump(extra, f, indent=2)
     from plot_validation import plot_all
@@ -271,11 +297,17 @@ def results_markdown(table, extra):
     for name in ("frictionless", "frictional"):
         rows = extra.get(f"stiffness_{name}")
         if rows:
-            L += ["", f"## Stiffness check, {name} (seed 1)", "", "| φ | kn | η_r | contacts/sphere |",
-                  "|---|---|---|---|"]
+            L += ["", f"## Stiffness check, {name} (seed 1)", "",
+                  "| φ | kn | η_r | contacts/sphere | sliding fraction of contacts |", "|---|---|---|---|---|"]
             for r in rows:
                 L.append(f"| {r['phi']:.2f} | {r['kn']:g} | {_pm(r['eta_r'], r['eta_r_err'])} | "
-                         f"{r['contact_number']:.3g} |")
+                         f"{r['contact_number']:.3g} | {r['sliding_fraction']:.3f} |")
+    if extra.get("dtcheck"):
+        L += ["", "## Time-step check, frictional, φ = 0.50, seed 1 (run.max_displacement = 0.25 instead of 1)", "",
+              "| kn | η_r | sliding fraction of contacts | steps | strain |", "|---|---|---|---|---|"]
+        for r in extra["dtcheck"]:
+            L.append(f"| {r['kn']:g} | {_pm(r['eta_r'], r['eta_r_err'])} | {r['sliding_fraction']:.3f} | {r['steps']} "
+                     f"| {r['strain']:g} |")
     if extra.get("thickening"):
         L += ["", "## Shear thickening (critical load + repulsion, stress control)", "",
               "| φ | σa²/F_CL | η_r | frictional fraction of contacts | contacts/sphere |", "|---|---|---|---|---|"]
@@ -297,7 +329,8 @@ def smoke(out):
 
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("what", choices=("flow", "stiff", "lfdem", "stiffness", "thickening", "collect", "smoke", "all"))
+    ap.add_argument("what", choices=("flow", "stiff", "lfdem", "stiffness", "dtcheck", "thickening", "collect", "smoke",
+                                     "all"))
     ap.add_argument("--jobs", type=int, default=2)
     ap.add_argument("--out", default=None, help="smoke: output directory")
     ap.add_argument("--only", choices=("frictionless", "frictional"), help="flow/stiffness: one friction only")
@@ -315,6 +348,8 @@ def main(argv=None):
         rc |= run_lfdem(a.jobs)
     if a.what in ("stiffness", "all"):
         rc |= run_stiffness(a.jobs, (a.only,) if a.only else ("frictionless", "frictional"))
+    if a.what in ("dtcheck", "all"):
+        rc |= run_dtcheck(a.jobs)
     if a.what in ("thickening", "all"):
         rc |= run_thickening(a.jobs, tuple(a.phi) if a.phi else (0.50, 0.54))
     if a.what in ("collect", "all"):
