@@ -248,7 +248,6 @@ def resume_run(out, quiet=False, log=None, strain=None):
         raise ConfigError(f"{out}/checkpoint/state.npz: {e}") from None
     meta["segments"] = meta.get("segments", 1) + 1
     r = _Run(cfg, out, sim, meta, quiet, log)
-    r.last_step = meta["last_step"]
     return _finish(r, r.loop())
 
 
@@ -277,8 +276,7 @@ def _trim(out, meta):
 def summarize(out, cfg=None, wall=None, completed=None) -> dict:
     """Steady-state averages of DIR/rheology.csv (skipping run.skip_strain), as in summary.json."""
     if cfg is None:
-        state, meta = load_checkpoint(os.path.join(out, "checkpoint", "state.npz"))
-        cfg = meta["config"]
+        cfg = load_checkpoint(os.path.join(out, "checkpoint", "state.npz"))[1]["config"]
     t = read_table(os.path.join(out, "rheology.csv"))
     n = cfg["system"]["n"] if cfg["system"]["distribution"] != "file" else None
     h = history_from_table(t, n or 1, cfg["flow"]["viscosity"])
