@@ -84,7 +84,9 @@ engine::SimulationParams parse_params(const nb::dict& o) {
                                 "lubrication", "form", "order", "regularization", "in_contact", "h_min", "h_max",
                                 "strain_correction", "viscosity", "kn", "kt", "dashpot", "friction", "rolling", "kr",
                                 "critical_load", "critical_load_shifted", "repulsion", "debye_length",
-                                "repulsion_derjaguin", "scheme", "dt", "max_displacement", "max_strain_step", "skin"};
+                                "repulsion_derjaguin", "scheme", "dt", "max_displacement", "max_strain_step", "skin",
+                                "contact_scheme", "tangential_dashpot", "overlap", "overlap_memory", "overlap_relax",
+                                "set_tol", "max_passes"};
   for (auto item : o) {
     const std::string k = nb::cast<std::string>(item.first);
     bool ok = false;
@@ -124,6 +126,15 @@ engine::SimulationParams parse_params(const nb::dict& o) {
   c.F_R = opt_num(o, "repulsion", 0.0);
   c.lambda_R = opt_num(o, "debye_length", 0.02);
   c.repulsion_derjaguin = opt_bool(o, "repulsion_derjaguin", false);
+  c.gamma_t = opt_num(o, "tangential_dashpot", 0.0);
+  const int cs = opt_int(o, "contact_scheme", 0);
+  if (cs < 0 || cs > 1) throw std::invalid_argument("contact_scheme: expected 0..1");
+  p.contact_solve.scheme = static_cast<engine::ContactScheme>(cs);
+  p.contact_solve.set_tol = opt_num(o, "set_tol", p.contact_solve.set_tol);
+  p.contact_solve.max_passes = opt_int(o, "max_passes", p.contact_solve.max_passes);
+  p.stiffness.overlap = opt_num(o, "overlap", 0.0);
+  p.stiffness.memory = opt_num(o, "overlap_memory", p.stiffness.memory);
+  p.stiffness.relax = opt_num(o, "overlap_relax", p.stiffness.relax);
   p.integrator.scheme = static_cast<engine::Scheme>(opt_int(o, "scheme", 0));
   p.integrator.dt = opt_num(o, "dt", 0.0);
   p.integrator.max_displacement = opt_num(o, "max_displacement", 1.0);
@@ -202,6 +213,12 @@ class Engine {
     d["sliding"] = ev->contacts.sliding;
     d["bodies_in_contact"] = ev->contacts.bodies_in_contact;
     d["max_overlap"] = ev->contacts.max_overlap;
+    d["overlap_max"] = ev->contacts.max_overlap_a;
+    d["overlap_p99"] = ev->contacts.p99_overlap_a;
+    d["passes"] = ev->contacts.passes;
+    d["kn"] = sim_->balance().contacts().params().kn;
+    d["kt"] = sim_->balance().contacts().params().kt;
+    d["dt_next"] = sim_->next_dt();
     return d;
   }
 
@@ -209,7 +226,7 @@ class Engine {
     const auto& h = sim_->history();
     const size_t n = h.size();
     std::vector<double> step(n), strain(n), time(n), rate(n), dt(n), res(n), it(n), pairs(n), con(n), fr(n), sl(n),
-        bic(n), ov(n);
+        bic(n), ov(n), ova(n), ovp(n), kn(n), kt(n), passes(n);
     std::vector<double> parts[5];
     for (auto& v : parts) v.resize(6 * n);
     for (size_t k = 0; k < n; ++k) {
@@ -219,6 +236,8 @@ class Engine {
       con[k] = static_cast<double>(r.contacts.contacts); fr[k] = static_cast<double>(r.contacts.frictional);
       sl[k] = static_cast<double>(r.contacts.sliding); bic[k] = static_cast<double>(r.contacts.bodies_in_contact);
       ov[k] = r.contacts.max_overlap;
+      ova[k] = r.contacts.max_overlap_a; ovp[k] = r.contacts.p99_overlap_a;
+      kn[k] = r.kn; kt[k] = r.kt; passes[k] = r.contacts.passes;
       const Sym3* s[5] = {&r.stress.solvent, &r.stress.einstein, &r.stress.lubrication, &r.stress.contact,
                           &r.stress.repulsion};
       for (int p = 0; p < 5; ++p) {
@@ -240,6 +259,11 @@ class Engine {
     d["sliding"] = to_numpy(std::move(sl), {n});
     d["bodies_in_contact"] = to_numpy(std::move(bic), {n});
     d["max_overlap"] = to_numpy(std::move(ov), {n});
+    d["overlap_max"] = to_numpy(std::move(ova), {n});
+    d["overlap_p99"] = to_numpy(std::move(ovp), {n});
+    d["kn"] = to_numpy(std::move(kn), {n});
+    d["kt"] = to_numpy(std::move(kt), {n});
+    d["passes"] = to_numpy(std::move(passes), {n});
     const char* names[5] = {"solvent", "einstein", "lubrication", "contact", "repulsion"};
     for (int p = 0; p < 5; ++p) d[names[p]] = to_numpy(std::move(parts[p]), {n, 6});  // xx yy zz xy xz yz
     return d;
@@ -293,12 +317,18 @@ class Engine {
 
   nb::dict contacts() {
     sim_->current();
+    const engine::Evaluation& ev = sim_->current();
     std::vector<double> i, j, h, Fn, fric, slid;
     std::vector<Vec3> n, F1, T1, T2;
-    for (const auto& r : sim_->balance().contacts().records()) {
+    const auto& ct = sim_->balance().contacts();
+    const engine::SimpleShear flow{ev.rate};
+    for (size_t k = 0; k < ct.records().size(); ++k) {
+      const auto& r = ct.records()[k];
       if (!r.in_contact) continue;
+      Vec3 f, t1, t2;
+      ct.pair_force(k, ev.near, ev.U, ev.w, flow, true, f, t1, t2);
       i.push_back(r.i); j.push_back(r.j); h.push_back(r.h); Fn.push_back(r.Fn);
-      n.push_back(r.n); F1.push_back(r.F1); T1.push_back(r.T1); T2.push_back(r.T2);
+      n.push_back(r.n); F1.push_back(f); T1.push_back(t1); T2.push_back(t2);
       fric.push_back(r.frictional); slid.push_back(r.sliding);
     }
     const size_t m = i.size();
@@ -308,7 +338,7 @@ class Engine {
     out["h"] = to_numpy(std::move(h), {m});
     out["Fn"] = to_numpy(std::move(Fn), {m});
     out["n"] = from_vec3(n);
-    out["F1"] = from_vec3(F1);  // contact force on i (springs and friction; the dashpot is not included)
+    out["F1"] = from_vec3(F1);  // contact force on i at the end of the step (springs, friction and dashpots)
     out["T1"] = from_vec3(T1);
     out["T2"] = from_vec3(T2);
     out["frictional"] = to_numpy(std::move(fric), {m});
@@ -342,7 +372,8 @@ class Engine {
   }
   void restore(double time, std::int64_t step, In2 angles, nb::ndarray<const double, nb::c_contig, nb::device::cpu> i,
                nb::ndarray<const double, nb::c_contig, nb::device::cpu> j,
-               nb::ndarray<const double, nb::c_contig, nb::device::cpu> data) {
+               nb::ndarray<const double, nb::c_contig, nb::device::cpu> data, double dt_next,
+               nb::ndarray<const double, nb::c_contig, nb::device::cpu> stiffness) {
     const size_t m = i.size();
     if (j.size() != m || data.size() != 10 * m)
       throw std::invalid_argument("histories: i, j and data (m, 10) must agree");
@@ -361,7 +392,21 @@ class Engine {
       h[k].hist.n = Vec3{v[6], v[7], v[8]};
       h[k].hist.sliding = v[9] != 0.0;
     }
-    sim_->restore(time, step, to_vec3(angles, "angles"), std::move(h));
+    if (!(dt_next >= 0.0) || !std::isfinite(dt_next)) throw std::invalid_argument("dt_next: must be finite and >= 0");
+    if (stiffness.size() == 0) {
+      sim_->restore(time, step, to_vec3(angles, "angles"), std::move(h), dt_next);
+      return;
+    }
+    if (stiffness.size() != 5) throw std::invalid_argument("stiffness: expected kn, kt, kr, mean overlap, started");
+    const double* v = stiffness.data();
+    engine::StiffnessState st{v[0], v[1], v[2], v[3], v[4] != 0.0};
+    sim_->restore(time, step, to_vec3(angles, "angles"), std::move(h), dt_next, &st);
+  }
+  // The run's controller state: (dt_next, kn, kt, kr, mean overlap, started).
+  std::vector<double> run_state() const {
+    const engine::StiffnessState& s = sim_->stiffness().state();
+    const auto& c = sim_->balance().contacts().params();
+    return {sim_->next_dt(), c.kn, c.kt, c.kr, s.mean, s.started ? 1.0 : 0.0};
   }
   void clear_history() { sim_->clear_history(); }
   // Per-particle stresslets (Simulation::particle_stress), (n, 6) each: xx yy zz xy xz yz.
@@ -437,7 +482,8 @@ void bind_engine(nb::module_& m) {
       .def("histories", &Engine::histories, "Committed contact histories (checkpoints).")
       .def("synchronize", &Engine::synchronize, "Cold re-solve with a fresh neighbour list (checkpoints).")
       .def("restore", &Engine::restore, nb::arg("time"), nb::arg("step"), nb::arg("angles"), nb::arg("i"),
-           nb::arg("j"), nb::arg("data"))
+           nb::arg("j"), nb::arg("data"), nb::arg("dt_next"), nb::arg("stiffness"))
+      .def("run_state", &Engine::run_state, "(dt_next, kn, kt, kr, mean overlap, started): checkpoints.")
       .def("clear_history", &Engine::clear_history)
       .def("particle_stress", &Engine::particle_stress, "Per-particle stresslets (n, 6) by contribution.")
       .def_prop_ro("strain", &Engine::strain)

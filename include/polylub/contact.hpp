@@ -42,6 +42,7 @@ struct ContactParams {
   double kn = 1.0;        // normal spring, F_n = kn δ                           [F0/a]
   double kt = 0.0;        // tangential (Cundall–Strack) spring                   [F0/a]
   double gamma_n = 0.0;   // normal dashpot: force per unit normal approach speed [F0/(a·γ̇)]
+  double gamma_t = 0.0;   // tangential dashpot of a sticking contact (implicit scheme, contact_implicit.hpp)
   double mu_s = 0.0;      // sliding (Coulomb) friction coefficient
   double mu_r = 0.0;      // rolling friction coefficient (0: no rolling friction)
   double kr = 0.0;        // rolling spring                                        [F0/a]
@@ -66,6 +67,7 @@ struct ContactParams {
     if (!(std::isfinite(kn) && kn > 0)) bad("kn", "normal contact stiffness must be finite and > 0", kn);
     nonneg("kt", kt);
     nonneg("gamma_n", gamma_n);
+    nonneg("gamma_t", gamma_t);
     nonneg("mu_s", mu_s);
     nonneg("mu_r", mu_r);
     nonneg("kr", kr);
@@ -265,13 +267,19 @@ inline Vec3 repulsive_force(const ContactParams& p, const PairGeometry& g) noexc
 //     projection-and-rescale to O(dt²) and is exact for a rigid rotation
 //     about an axis ⟂ n (for a general rigid rotation, to O(dt³) per step).
 //  3. add the tangential displacements v_slip dt, v_roll dt (projected ⟂ n).
-//  4. friction law at the new load F_n = kn δ_new: below the critical load
+//  4. friction law at the new load F_n = kn δ_new (or `load` ≥ 0 when given:
+//     the implicit scheme's end-of-step load kn (δ − dt v_n), which is what
+//     the solve balanced, contact_implicit.hpp; then `slid` ≥ 0 is the
+//     solve's verdict: 1, the contact slid and its stretch is put on the cap,
+//     ξ_t = μ_s F_load ŝ/kt (Cundall & Strack 1979); 0, it stuck, and the cap
+//     only removes round-off): below the critical load
 //     (friction_load = 0) both springs are reset to zero (frictionless
 //     contact, Mari et al. 2014); above, each is capped at sliding,
 //     |ξ_t| ≤ μ_s F_load/kt and |ξ_r| ≤ μ_r F_load/kr (Cundall & Strack 1979):
 //     the stretch is rescaled, keeping its direction.
 inline bool update_history(const ContactParams& p, ContactHistory& hist, const PairGeometry& g_new,
-                           const ContactKinematics& kin, double dt) noexcept {
+                           const ContactKinematics& kin, double dt, double load_end = -1.0,
+                           int slid = -1) noexcept {
   if (!(g_new.h < 0)) {
     hist = ContactHistory{};
     return false;
@@ -284,14 +292,14 @@ inline bool update_history(const ContactParams& p, ContactHistory& hist, const P
   xt += dt * tangential(n, kin.v_slip);
   xr += dt * tangential(n, kin.v_roll);
 
-  const double load = friction_load(p, p.kn * g_new.delta());
+  const double load = friction_load(p, load_end >= 0.0 ? load_end : p.kn * g_new.delta());
   hist.sliding = false;
   if (load > 0 && p.sliding_friction()) {
     const double cap = p.mu_s * load / p.kt;
     const double m = norm(xt);
-    if (m > cap) {
+    if (m > cap || (slid == 1 && m > 0.0)) {
       xt = (cap / m) * xt;
-      hist.sliding = true;
+      hist.sliding = slid < 0 || slid == 1;
     }
   } else {
     xt = Vec3{};

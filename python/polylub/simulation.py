@@ -30,7 +30,24 @@ REGULARIZATIONS = ("floor", "shift")
 CONTROLS = ("rate", "stress")
 INTEGRATORS = ("euler", "predictor_corrector")
 IN_CONTACT = ("frozen", "off")
-CHECKPOINT_FORMAT = 1  # bump when the checkpoint contents change
+CONTACT_SCHEMES = ("implicit", "explicit")
+CHECKPOINT_FORMAT = 2  # bump when the checkpoint contents change
+# The default contact stiffness: kn follows the largest overlap to this target,
+# a fraction of the smaller radius (docs/contact.md §6; its convergence:
+# docs/validation.md §2.4).
+DEFAULT_OVERLAP = 1e-3
+DEFAULT_KT_RATIO = 0.5  # kt = kt_ratio kn unless kt is given
+
+
+def initial_kn(overlap, a_min, viscosity, shear_rate, stress=None) -> float:
+    """The stiffness an overlap-controlled run starts from: the load of
+    100 Stokes forces 6 pi mu a^2 gamma_dot (stress control: 10 sigma 6 pi a^2)
+    at the target overlap; the control then adapts it within a few tenths of
+    a strain."""
+    force = 100.0 * 6.0 * math.pi * viscosity * a_min**2 * abs(shear_rate)
+    if stress is not None:
+        force = 10.0 * 6.0 * math.pi * a_min**2 * abs(stress)
+    return force / (overlap * a_min)
 
 
 def _number(value, name, *, positive=False, nonneg=False, nonzero=False) -> float:
@@ -81,13 +98,15 @@ class Simulation:
     the configuration as it is and the run does not depend on ``seed``).
     """
 
-    def __init__(self, suspension, shear_rate=1.0, friction=0.0, kn=1e4, kt=5e3, h_min=1e-3, h_max=0.5,
+    def __init__(self, suspension, shear_rate=1.0, friction=0.0, kn=None, kt=None, h_min=1e-3, h_max=0.5,
                  form="simplified", order="log", regularization="floor", einstein=True, control="rate",
                  stress=None, seed=0, *, viscosity=1.0, dashpot=0.0, rolling=0.0, kr=None, critical_load=0.0,
                  critical_load_shifted=False, repulsion=0.0, debye_length=0.02, repulsion_derjaguin=False,
                  lubrication=True, lubrication_in_contact="frozen", strain_correction=False, integrator="euler",
                  dt=None, max_displacement=1.0, max_strain_step=0.01, tol=1e-10, max_iter=5000, threads=0,
-                 skin=0.2, perturbation=0.0, strain=0.0):
+                 skin=0.2, perturbation=0.0, strain=0.0, overlap=None, kt_ratio=DEFAULT_KT_RATIO,
+                 contact_scheme="implicit", tangential_dashpot=0.0, overlap_memory=0.02, overlap_relax=0.1,
+                 set_tol=1e-3, max_passes=12):
         if not isinstance(suspension, Suspension):
             raise ValueError(f"suspension: expected a polylub.Suspension, got {type(suspension).__name__}")
         choice(form, "form", FORMS)
@@ -96,6 +115,7 @@ class Simulation:
         choice(control, "control", CONTROLS)
         choice(integrator, "integrator", INTEGRATORS)
         choice(lubrication_in_contact, "lubrication_in_contact", IN_CONTACT)
+        choice(contact_scheme, "contact_scheme", CONTACT_SCHEMES)
         if form == "lammps_poly" and order == "full":
             raise ValueError("order: form 'lammps_poly' has only the orders 'leading' and 'log'")
         h_min = _number(h_min, "h_min", positive=True)
@@ -105,15 +125,20 @@ class Simulation:
         if order != "leading" and h_max > 1.0:
             raise ValueError(f"h_max: must be <= 1 with order {order!r} (ln(1/xi) changes sign at xi = 1), "
                              f"got {h_max:g}")
-        kn = _number(kn, "kn", positive=True)
-        kt = _number(kt, "kt", nonneg=True)
+        if kn is not None and overlap is not None:
+            raise ValueError("overlap: give either kn (a fixed stiffness) or overlap (kn set by the overlap "
+                             "target), not both")
+        if overlap is None and kn is None:
+            overlap = DEFAULT_OVERLAP
+        if overlap is not None:
+            overlap = _number(overlap, "overlap")
+            if not 0 < overlap < 0.5:
+                raise ValueError(f"overlap: the overlap target must be in (0, 0.5) (a fraction of the smaller "
+                                 f"radius), got {overlap:g}")
+            if kt is not None:
+                raise ValueError("kt: with an overlap target kt follows kn; set kt_ratio instead")
+        kt_ratio = _number(kt_ratio, "kt_ratio", nonneg=True)
         friction = _number(friction, "friction", nonneg=True)
-        if friction > 0 and kt == 0:
-            raise ValueError("kt: must be > 0 when friction > 0 (the Coulomb law acts on a tangential spring)")
-        rolling = _number(rolling, "rolling", nonneg=True)
-        kr = kt if kr is None else _number(kr, "kr", nonneg=True)
-        if rolling > 0 and kr == 0:
-            raise ValueError("kr: must be > 0 when rolling > 0")
         viscosity = _number(viscosity, "viscosity", positive=True)
         if control == "rate":
             shear_rate = _number(shear_rate, "shear_rate", nonzero=True)
@@ -123,6 +148,25 @@ class Simulation:
                 raise ValueError("stress: control='stress' needs the target shear stress sigma_xy")
             target = _number(stress, "stress", nonzero=True)
             shear_rate = _number(shear_rate, "shear_rate")
+        if overlap is not None:
+            kn_now = initial_kn(overlap, float(np.min(suspension.radii)), viscosity, shear_rate,
+                                target if control == "stress" else None)
+        else:
+            kn_now = _number(kn, "kn", positive=True)
+        kt_now = kt_ratio * kn_now if kt is None else _number(kt, "kt", nonneg=True)
+        if friction > 0 and kt_now == 0:
+            raise ValueError("kt: must be > 0 when friction > 0 (the Coulomb law acts on a tangential spring)")
+        rolling = _number(rolling, "rolling", nonneg=True)
+        kr_now = kt_now if kr is None else _number(kr, "kr", nonneg=True)
+        if rolling > 0 and kr_now == 0:
+            raise ValueError("kr: must be > 0 when rolling > 0")
+        if overlap is not None and kr is not None:
+            raise ValueError("kr: with an overlap target kr follows kn (kr = kt)")
+        if isinstance(max_passes, bool) or not isinstance(max_passes, (int, np.integer)) or max_passes < 2:
+            raise ValueError(f"max_passes: expected an integer >= 2, got {max_passes!r}")
+        set_tol = _number(set_tol, "set_tol", positive=True)
+        if not set_tol < 1:
+            raise ValueError(f"set_tol: must be in (0, 1), got {set_tol:g}")
         if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
             raise ValueError(f"seed: expected a non-negative integer, got {seed!r}")
         if isinstance(threads, bool) or not isinstance(threads, (int, np.integer)) or threads < 0:
@@ -147,10 +191,11 @@ class Simulation:
         self._viscosity = viscosity
         self._seed = int(seed)
         self._params = dict(
-            shear_rate=shear_rate, friction=friction, kn=kn, kt=kt, h_min=h_min, h_max=h_max, form=form,
+            shear_rate=shear_rate, friction=friction, kn=None if kn is None else kn_now,
+            kt=None if kt is None else kt_now, h_min=h_min, h_max=h_max, form=form,
             order=order, regularization=regularization, einstein=_flag(einstein, "einstein"), control=control,
             stress=stress, seed=int(seed), viscosity=viscosity, dashpot=_number(dashpot, "dashpot", nonneg=True),
-            rolling=rolling, kr=kr, critical_load=_number(critical_load, "critical_load", nonneg=True),
+            rolling=rolling, kr=None if kr is None else kr_now, critical_load=_number(critical_load, "critical_load", nonneg=True),
             repulsion=_number(repulsion, "repulsion", nonneg=True),
             debye_length=_number(debye_length, "debye_length", positive=True),
             lubrication=_flag(lubrication, "lubrication"), lubrication_in_contact=lubrication_in_contact,
@@ -159,20 +204,28 @@ class Simulation:
             max_strain_step=_number(max_strain_step, "max_strain_step", positive=True), tol=tol,
             max_iter=int(max_iter), threads=int(threads), skin=_number(skin, "skin", positive=True),
             perturbation=perturbation, critical_load_shifted=_flag(critical_load_shifted, "critical_load_shifted"),
-            repulsion_derjaguin=_flag(repulsion_derjaguin, "repulsion_derjaguin"))
+            repulsion_derjaguin=_flag(repulsion_derjaguin, "repulsion_derjaguin"), overlap=overlap,
+            kt_ratio=kt_ratio, contact_scheme=contact_scheme,
+            tangential_dashpot=_number(tangential_dashpot, "tangential_dashpot", nonneg=True),
+            overlap_memory=_number(overlap_memory, "overlap_memory", positive=True),
+            overlap_relax=_number(overlap_relax, "overlap_relax", positive=True), set_tol=set_tol,
+            max_passes=int(max_passes))
         p = self._params
         options = dict(
             shear_rate=shear_rate, control=CONTROLS.index(control), stress=target, einstein=p["einstein"], tol=tol,
             max_iter=int(max_iter), threads=int(threads), lubrication=p["lubrication"], form=FORMS.index(form),
             order=ORDERS.index(order), regularization=REGULARIZATIONS.index(regularization),
             in_contact=IN_CONTACT.index(lubrication_in_contact), h_min=h_min, h_max=h_max,
-            strain_correction=p["strain_correction"], viscosity=viscosity, kn=kn, kt=kt, dashpot=p["dashpot"],
-            friction=friction, rolling=rolling, kr=kr, critical_load=p["critical_load"],
+            strain_correction=p["strain_correction"], viscosity=viscosity, kn=kn_now, kt=kt_now,
+            dashpot=p["dashpot"], friction=friction, rolling=rolling, kr=kr_now, critical_load=p["critical_load"],
             critical_load_shifted=_flag(critical_load_shifted, "critical_load_shifted"),
             repulsion=p["repulsion"], debye_length=p["debye_length"],
             repulsion_derjaguin=_flag(repulsion_derjaguin, "repulsion_derjaguin"),
             scheme=INTEGRATORS.index(integrator), dt=dt_v, max_displacement=p["max_displacement"],
-            max_strain_step=p["max_strain_step"], skin=p["skin"])
+            max_strain_step=p["max_strain_step"], skin=p["skin"], overlap=0.0 if overlap is None else overlap,
+            contact_scheme=CONTACT_SCHEMES.index(contact_scheme), tangential_dashpot=p["tangential_dashpot"],
+            overlap_memory=p["overlap_memory"], overlap_relax=p["overlap_relax"], set_tol=set_tol,
+            max_passes=int(max_passes))
         strain = _number(strain, "strain")
         try:
             self._engine = _core.Engine(np.ascontiguousarray(pos), np.ascontiguousarray(suspension.radii),
@@ -286,7 +339,8 @@ class Simulation:
         h = self._engine.histories()
         return dict(checkpoint_format=CHECKPOINT_FORMAT, positions=s["positions"], radii=s["radii"], box=s["box"],
                     strain=float(s["strain"]), time=float(s["time"]), step=int(s["step"]), angles=s["angles"],
-                    history_i=h["i"], history_j=h["j"], history_data=h["data"], params=dict(self._params))
+                    history_i=h["i"], history_j=h["j"], history_data=h["data"],
+                    run_state=np.asarray(self._engine.run_state(), float), params=dict(self._params))
 
     @classmethod
     def from_checkpoint(cls, data) -> "Simulation":
@@ -300,6 +354,9 @@ class Simulation:
                              f"(expected {CHECKPOINT_FORMAT})")
         params = dict(data["params"])
         perturbation = params.pop("perturbation", 0.0)
+        run_state = np.asarray(data["run_state"], float).reshape(-1)
+        if run_state.shape != (6,) or not np.all(np.isfinite(run_state)):
+            raise ValueError("checkpoint: run_state must hold 6 finite numbers")
         susp = Suspension(np.asarray(data["positions"], float), np.asarray(data["radii"], float),
                           np.asarray(data["box"], float))
         sim = cls(susp, **params, strain=float(np.asarray(data["strain"])))
@@ -308,7 +365,8 @@ class Simulation:
                             np.ascontiguousarray(data["angles"], dtype=float),
                             np.ascontiguousarray(data["history_i"], dtype=float),
                             np.ascontiguousarray(data["history_j"], dtype=float),
-                            np.ascontiguousarray(np.asarray(data["history_data"], float).reshape(-1, 10)))
+                            np.ascontiguousarray(np.asarray(data["history_data"], float).reshape(-1, 10)),
+                            float(run_state[0]), np.ascontiguousarray(run_state[1:]))
         return sim
 
     def synchronize(self) -> "Simulation":
@@ -367,8 +425,10 @@ class Simulation:
         return self._engine.pairs()
 
     def contacts(self) -> dict:
-        """The contacts: i, j, gap h, normal n, elastic load Fn, contact force on
-        i (F1, without the dashpot), torques T1, T2, frictional, sliding."""
+        """The contacts: i, j, gap h, normal n, elastic load Fn (implicit
+        scheme: at the end of the step), contact force on i at the end of the
+        step (F1: springs, friction and dashpots), torques T1, T2, frictional,
+        sliding."""
         return self._engine.contacts()
 
     def lubrication_forces(self, velocities, omega, shear_rate=None):

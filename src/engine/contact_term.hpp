@@ -1,23 +1,30 @@
 // polylub engine: the contact and repulsion term, over the laws of
-// include/polylub/contact.hpp (Hookean normal spring + optional dashpot,
-// Cundall–Strack tangential spring capped at μ_s F_load, rolling spring,
-// critical load, repulsion F_R exp(−h/λ)).
+// include/polylub/contact.hpp and the linearised springs of
+// include/polylub/contact_implicit.hpp.
 //
-//  * Springs, friction and repulsion depend on positions and the contact
-//    histories only: they go to the rate-independent source b0.
-//  * The normal dashpot γ_n is implicit, in the resistance matrix with the
-//    X_A pattern (R11 = R22 += γ_n nn, R12 = R21 −= γ_n nn), plus its source
-//    per unit rate for the pair moving affinely (γ_n (n·d_y e_x) n on 1).
+//  * Implicit scheme (default; docs/contact.md §5): the springs are taken at
+//    the end of the step dt, linearised in the velocities.  A contact adds
+//    the resistance of contact_implicit.hpp (C5) to the matrix, its
+//    start-of-step spring forces (or, sliding, its Coulomb force) to the
+//    source b0, and the resistance's affine part to b1.  The state of every
+//    contact (open / sticking / sliding, at which load and direction) is an
+//    active set that dynamics.hpp iterates with the solve (`update_states`).
+//  * Explicit scheme (the reference of the tests): the capped spring forces
+//    at the start of the step go to b0; only the dashpots are in the matrix.
 //  * Histories live per pair (i < j), keyed by (i, j), in lists sorted by key
 //    (the order of the pair list), so that a rebuilt neighbour list finds
 //    them again.  A history is carried from the configuration where it was
 //    set to the next one with the kinematics of the solved velocities
-//    (update_history: rotated with the pair, stretched by v_slip dt, capped).
+//    (update_history: rotated with the pair, stretched by v_slip dt, capped at
+//    the solve's end-of-step load under the implicit scheme).
 #pragma once
 
 #include <algorithm>
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "engine/neighbors.hpp"
@@ -25,8 +32,23 @@
 #include "engine/resistance_matrix.hpp"
 #include "engine/state.hpp"
 #include "polylub/contact.hpp"
+#include "polylub/contact_implicit.hpp"
 
 namespace polylub::engine {
+
+enum class ContactScheme : int { implicit = 0, explicit_springs = 1 };
+
+// How the engine integrates the contacts (the laws are contact::ContactParams).
+struct ContactSolveParams {
+  ContactScheme scheme = ContactScheme::implicit;
+  double set_tol = 1e-3;  // the set iteration ends when no sliding load or direction moves by more (relative)
+  int max_passes = 12;    // solves per configuration for the set; from half of them on, flipping contacts slide
+
+  void validate() const {
+    if (!(set_tol > 0.0 && set_tol < 1.0)) throw std::invalid_argument("set_tol: must be in (0, 1)");
+    if (max_passes < 2) throw std::invalid_argument("max_passes: must be >= 2");
+  }
+};
 
 inline std::uint64_t pair_key(std::uint32_t i, std::uint32_t j) noexcept {
   return (static_cast<std::uint64_t>(i) << 32) | j;
@@ -39,6 +61,8 @@ struct HistoryEntry {
 struct KinematicsEntry {
   std::uint64_t key;
   contact::ContactKinematics kin;
+  double load = -1.0;  // implicit scheme: the friction load the solve balanced (< 0: explicit, from the geometry)
+  int slid = -1;       // implicit scheme: 1 the contact slid, 0 it stuck (< 0: explicit)
 };
 using HistoryList = std::vector<HistoryEntry>;        // sorted by key
 using KinematicsList = std::vector<KinematicsEntry>;  // sorted by key
@@ -49,20 +73,38 @@ struct ContactStats {
   std::size_t sliding = 0;     // of which at the Coulomb cap
   std::size_t bodies_in_contact = 0;
   double max_overlap = 0.0;    // largest δ/(a_i + a_j)·2 (dimensionless, like ξ)
+  double max_overlap_a = 0.0;  // largest δ/min(a_i, a_j): the overlap target's measure
+  double p99_overlap_a = 0.0;  // its 99th percentile over the contacts
+  int passes = 0;              // solves of the active-set iteration (1 with the explicit scheme)
 };
 
 // Per-pair contact state at one configuration (diagnostics).
 struct ContactRecord {
   std::uint32_t i, j;
-  double h, R, Fn;  // gap, centre distance, elastic normal load
-  Vec3 n, F1, T1, T2, Frep1;  // F1: contact force on i without the dashpot
+  double h, R, Fn;  // gap, centre distance, elastic normal load (implicit: at the end of the step)
+  Vec3 n;
+  Vec3 F1, T1, T2;     // source part: start-of-step springs (sliding: Coulomb force), without the resistance
+  Vec3 Frep1;          // repulsion on i
   bool in_contact, frictional, sliding;
+  contact::PairGeometry g;
+  contact::ActiveState st;  // the state the last solve used
+  double load_end = -1.0;   // implicit: friction load to carry into the history
 };
 
 class ContactTerm {
  public:
-  explicit ContactTerm(contact::ContactParams p = {}) : p_(p) { p_.validate(); }
+  explicit ContactTerm(contact::ContactParams p = {}, ContactSolveParams s = {ContactScheme::explicit_springs})
+      : p_(p), s_(s) {
+    p_.validate();
+    s_.validate();
+  }
   const contact::ContactParams& params() const noexcept { return p_; }
+  contact::ContactParams& params() noexcept { return p_; }
+  const ContactSolveParams& solve_params() const noexcept { return s_; }
+  bool implicit() const noexcept { return s_.scheme == ContactScheme::implicit; }
+  // The step the implicit springs are taken over (0 with the explicit scheme).
+  void set_step(double dt) noexcept { dt_ = implicit() ? dt : 0.0; }
+  double step() const noexcept { return dt_; }
 
   // Geometry, histories and forces of the pairs of `near` at the current
   // positions.  base: the histories at the configuration the step started
@@ -82,7 +124,7 @@ class ContactTerm {
       r.h = q.h;
       r.R = q.r;
       r.n = (1.0 / q.r) * q.d;
-      const contact::PairGeometry g = contact::pair_geometry(a[q.i], a[q.j], r.n, q.h);
+      r.g = contact::pair_geometry(a[q.i], a[q.j], r.n, q.h);
       const std::uint64_t key = pair_key(r.i, r.j);
       contact::ContactHistory h{};
       if (q.h < 0.0) {
@@ -93,19 +135,14 @@ class ContactTerm {
         if (kin && was_in_contact) {
           auto kt = std::lower_bound(kin->begin(), kin->end(), key,
                                      [](const KinematicsEntry& e, std::uint64_t v) { return e.key < v; });
-          if (kt != kin->end() && kt->key == key) contact::update_history(p_, h, g, kt->kin, dt);
+          if (kt != kin->end() && kt->key == key) contact::update_history(p_, h, r.g, kt->kin, dt, kt->load, kt->slid);
         }
       }
       hist_[k] = h;
-      const contact::ContactForces cf = contact::contact_force(p_, g, h, 0.0);  // dashpot: implicit
-      r.in_contact = cf.in_contact;
-      r.frictional = cf.frictional;
-      r.sliding = cf.sliding;
-      r.Fn = cf.Fn;
-      r.F1 = cf.F1;
-      r.T1 = cf.T1;
-      r.T2 = cf.T2;
-      r.Frep1 = contact::repulsive_force(p_, g);
+      r.in_contact = q.h < 0.0;
+      r.Frep1 = contact::repulsive_force(p_, r.g);
+      if (implicit()) r.st = contact::initial_state(p_, r.g, h);
+      source(k);
     });
   }
 
@@ -117,22 +154,34 @@ class ContactTerm {
     return out;
   }
 
-  // Kinematics of every pair of `near` for the fluctuation velocities (U', ω') at rate γ̇.
-  KinematicsList kinematics(const std::vector<NearPair>& near, const double* a, const std::vector<Vec3>& U,
+  // Kinematics of pair k for the fluctuation velocities (U', ω') at rate γ̇ (lab frame).
+  contact::ContactKinematics pair_kinematics(std::size_t k, const std::vector<NearPair>& near,
+                                             const std::vector<Vec3>& U, const std::vector<Vec3>& w,
+                                             const SimpleShear& flow) const noexcept {
+    const NearPair& q = near[k];
+    return contact::contact_kinematics(rec_[k].g, U[q.i], w[q.i] + flow.omega(),
+                                       U[q.j] + flow.relative_velocity(q.d), w[q.j] + flow.omega());
+  }
+
+  // Kinematics of every pair of `near` for the fluctuation velocities (U', ω') at rate γ̇, with the
+  // end-of-step loads and verdicts of the implicit scheme.
+  KinematicsList kinematics(const std::vector<NearPair>& near, const std::vector<Vec3>& U,
                             const std::vector<Vec3>& w, double rate) const {
     KinematicsList out(near.size());
     const SimpleShear flow{rate};
     for (std::size_t k = 0; k < near.size(); ++k) {
-      const NearPair& q = near[k];
-      const contact::PairGeometry g = contact::pair_geometry(a[q.i], a[q.j], (1.0 / q.r) * q.d, q.h);
-      out[k].key = pair_key(static_cast<std::uint32_t>(q.i), static_cast<std::uint32_t>(q.j));
-      out[k].kin = contact::contact_kinematics(g, U[q.i], w[q.i] + flow.omega(),
-                                               U[q.j] + flow.relative_velocity(q.d), w[q.j] + flow.omega());
+      out[k].key = pair_key(rec_[k].i, rec_[k].j);
+      out[k].kin = pair_kinematics(k, near, U, w, flow);
+      if (implicit() && rec_[k].in_contact) {
+        out[k].load = rec_[k].load_end;
+        out[k].slid = rec_[k].sliding ? 1 : 0;
+      }
     }
     return out;
   }
 
-  // ½(k1 + k2) by key; a key in only one list keeps its value.
+  // ½(k1 + k2) by key; a key in only one list keeps its value.  Loads are
+  // averaged, the verdict is the second stage's.
   static KinematicsList average(const KinematicsList& k1, const KinematicsList& k2) {
     KinematicsList out;
     out.reserve(std::max(k1.size(), k2.size()));
@@ -146,6 +195,8 @@ class ContactTerm {
       e.kin.v_roll = 0.5 * (u.v_roll + v.v_roll);
       e.kin.v_n = 0.5 * (u.v_n + v.v_n);
       e.kin.spin = 0.5 * (u.spin + v.spin);
+      e.load = k1[p].load >= 0.0 && k2[q].load >= 0.0 ? 0.5 * (k1[p].load + k2[q].load) : k2[q].load;
+      e.slid = k2[q].slid;
       out.push_back(e);
       ++p;
       ++q;
@@ -153,100 +204,163 @@ class ContactTerm {
     return out;
   }
 
-  // Dashpot blocks into A (pairs = near, finalized), springs/friction/repulsion
-  // into b0, the dashpot's affine source per unit rate into b1.
+  // Resistance blocks into A (pairs = near, finalized), the sources into b0
+  // (springs, friction, repulsion) and the resistance's affine part per unit
+  // rate into b1.
   void add_to(BlockMatrix& A, double* b0, double* b1, int threads) const {
-    const double gn = p_.gamma_n;
-    if (gn > 0.0) {
-      par_for(rec_.size(), threads, [&](std::size_t k) {
-        const ContactRecord& r = rec_[k];
-        if (!r.in_contact) return;
-        if (A.compact()) {
-          A.compact_pair(k).XA += gn;  // −γ_n nn in both off-diagonal blocks
-          return;
-        }
-        add_nn(A.upper(k), -gn, r.n);
-        if (!A.symmetric()) add_nn(A.lower(k), -gn, r.n);
-      });
-    }
+    coef_.resize(rec_.size());
+    aff_.resize(rec_.size());
+    par_for(rec_.size(), threads, [&](std::size_t k) {
+      const ContactRecord& r = rec_[k];
+      coef_[k] = r.in_contact ? contact::implicit_coefficients(p_, r.g, state(k), dt_) : contact::ContactCoefficients{};
+      aff_[k] = Affine{};
+      if (!r.in_contact) return;
+      const contact::ContactCoefficients& c = coef_[k];
+      if (A.compact()) {
+        CompactPair& cp = A.compact_pair(k);
+        cp.XA += c.XA; cp.YA += c.YA; cp.YB11 += c.YB11; cp.YB21 += c.YB21; cp.YC12 += c.YC12; cp.YC21 += c.YC21;
+      } else {
+        add_block(A.upper(k), BlockMatrix::expand(compact_of(r.n, c), false));
+        if (!A.symmetric()) add_block(A.lower(k), BlockMatrix::expand(compact_of(r.n, c), true));
+      }
+      // the forces of the pair moving affinely at unit rate: U1 = 0, U2 = d_y e_x, ω = Ω∞
+      const SimpleShear unit{1.0};
+      const contact::ContactKinematics ka =
+          contact::contact_kinematics(r.g, Vec3{}, unit.omega(), unit.relative_velocity(r.R * r.n), unit.omega());
+      contact::implicit_linear_force(p_, r.g, state(k), dt_, ka, aff_[k].F1, aff_[k].T1, aff_[k].T2);
+    });
     par_for(A.bodies(), threads, [&](std::size_t b) {
       double* s0 = b0 + 6 * b;
       double* s1 = b1 + 6 * b;
       for (std::size_t e = A.entries_begin(b); e < A.entries_end(b); ++e) {
         const std::uint32_t code = A.entry(e);
-        const ContactRecord& r = rec_[code >> 1];
+        const std::size_t k = code >> 1;
+        const ContactRecord& r = rec_[k];
         const bool first = (code & 1u) == 0u;
         const double sgn = first ? 1.0 : -1.0;
         const Vec3 F = sgn * (r.F1 + r.Frep1);
         const Vec3 T = first ? r.T1 : r.T2;
         s0[0] += F.x; s0[1] += F.y; s0[2] += F.z;
         s0[3] += T.x; s0[4] += T.y; s0[5] += T.z;
-        if (gn > 0.0 && r.in_contact) {
-          add_nn(A.diag(b), gn, r.n);
-          // affine squeeze: F1 = γ_n (n·u2) n with u2 = d_y e_x, d = (R) n
-          const double vn = dot(r.n, Vec3{near_d_y(r), 0.0, 0.0});
-          const Vec3 f = (sgn * gn * vn) * r.n;
-          s1[0] += f.x; s1[1] += f.y; s1[2] += f.z;
-        }
+        if (!r.in_contact) continue;
+        add_compact_diag(A.diag(b), compact_of(r.n, coef_[k]), coef_[k].YC11, coef_[k].YC22, first);
+        const Vec3 Fa = sgn * aff_[k].F1, Ta = first ? aff_[k].T1 : aff_[k].T2;
+        s1[0] += Fa.x; s1[1] += Fa.y; s1[2] += Fa.z;
+        s1[3] += Ta.x; s1[4] += Ta.y; s1[5] += Ta.z;
       }
     });
   }
 
-  // −Σ sym(d ⊗ F2) of the contact forces, the dashpot at (U', rate) included;
-  // springs=false keeps the dashpot part only.
-  Sym3 contact_virial(const std::vector<NearPair>& near, const std::vector<Vec3>& U, double rate, bool springs,
-                      int threads) const {
+  // Implicit scheme: the end of the step for the solved velocities, and the
+  // states it calls for.  Returns the number of contacts whose state changed
+  // (0: the set is consistent with the solve).  With `freeze`, a contact that
+  // would go from sliding back to sticking keeps sliding (the fallback of the
+  // iteration, so that it ends on the Coulomb cone).  `worst` is the contact
+  // whose state moved most (for the error message).
+  std::size_t update_states(const std::vector<NearPair>& near, const std::vector<Vec3>& U, const std::vector<Vec3>& w,
+                            double rate, bool freeze, std::size_t& worst) {
+    if (!implicit()) return 0;
+    const SimpleShear flow{rate};
+    const std::size_t m = rec_.size();
+    next_.resize(m);
+    double scale_sum = 0.0;
+    std::size_t scale_n = 0;
+    for (std::size_t k = 0; k < m; ++k) {
+      ContactRecord& r = rec_[k];
+      if (!r.in_contact) continue;
+      const contact::EndOfStep e =
+          contact::end_of_step(p_, r.g, hist_[k], r.st, dt_, pair_kinematics(k, near, U, w, flow));
+      next_[k] = e.next;
+      r.Fn = std::max(0.0, e.Fn_end);
+      r.load_end = r.st.stick ? e.load : r.st.load;
+      if (e.load > 0.0) { scale_sum += e.load; ++scale_n; }
+    }
+    const double scale = scale_n ? scale_sum / static_cast<double>(scale_n) : 0.0;
+    std::size_t count = 0;
+    double worst_move = -1.0;
+    worst = 0;
+    for (std::size_t k = 0; k < m; ++k) {
+      ContactRecord& r = rec_[k];
+      if (!r.in_contact) continue;
+      contact::ActiveState nx = next_[k];
+      if (freeze) {
+        if (!r.st.stick && nx.frictional && nx.stick) { nx.stick = false; if (norm(nx.s) == 0.0) nx.s = r.st.s; }
+        if (!r.st.roll_stick && nx.frictional && nx.roll_stick) { nx.roll_stick = false; if (norm(nx.r) == 0.0) nx.r = r.st.r; }
+        if (!r.st.normal && nx.normal) nx = r.st;  // once open, it stays open
+      }
+      if (contact::state_changed(r.st, nx, p_, s_.set_tol, scale)) {
+        ++count;
+        const double move = std::fabs(nx.load - r.st.load) + (nx.normal != r.st.normal || nx.stick != r.st.stick) * (scale + 1.0);
+        if (move > worst_move) { worst_move = move; worst = k; }
+        r.st = nx;
+        source(k);
+      }
+    }
+    return count;
+  }
+
+  // Contact forces of pair k at the fluctuation velocities (U', ω') and rate γ̇:
+  // source (if `springs`) plus the resistance part; force on i, torques on i, j.
+  void pair_force(std::size_t k, const std::vector<NearPair>& near, const std::vector<Vec3>& U,
+                  const std::vector<Vec3>& w, const SimpleShear& flow, bool springs, Vec3& F1, Vec3& T1,
+                  Vec3& T2) const {
+    const ContactRecord& r = rec_[k];
+    F1 = T1 = T2 = Vec3{};
+    if (!r.in_contact) return;
+    contact::implicit_linear_force(p_, r.g, state(k), dt_, pair_kinematics(k, near, U, w, flow), F1, T1, T2);
+    if (springs) { F1 += r.F1; T1 += r.T1; T2 += r.T2; }
+  }
+
+  // −Σ sym(d ⊗ F2) of the contact forces at (U', ω', rate): the end-of-step
+  // forces (springs=false keeps the velocity-dependent part only).
+  Sym3 contact_virial(const std::vector<NearPair>& near, const std::vector<Vec3>& U, const std::vector<Vec3>& w,
+                      double rate, bool springs, int threads) const {
     const SimpleShear flow{rate};
     return det_sum<Sym3>(rec_.size(), threads,
-                         [&](std::size_t k) -> Sym3 { return pair_contact_virial(k, near, U, flow, springs); });
+                         [&](std::size_t k) -> Sym3 { return pair_contact_virial(k, near, U, w, flow, springs); });
   }
   Sym3 repulsion_virial(const std::vector<NearPair>& near, int threads) const {
     if (p_.F_R == 0.0) return Sym3{};
     return det_sum<Sym3>(rec_.size(), threads, [&](std::size_t k) -> Sym3 { return pair_repulsion_virial(k, near); });
   }
-  // −sym(d ⊗ F2) of pair k: contact (springs and friction if `springs`, and the dashpot) and repulsion.
   Sym3 pair_contact_virial(std::size_t k, const std::vector<NearPair>& near, const std::vector<Vec3>& U,
-                           const SimpleShear& flow, bool springs = true) const {
-    const ContactRecord& r = rec_[k];
-    if (!r.in_contact) return Sym3{};
-    const NearPair& q = near[k];
-    Vec3 F1 = springs ? r.F1 : Vec3{};
-    if (p_.gamma_n > 0.0) F1 += (p_.gamma_n * dot(r.n, U[q.j] + flow.relative_velocity(q.d) - U[q.i])) * r.n;
-    return contact::pair_virial_sym(q.d, -F1);
+                           const std::vector<Vec3>& w, const SimpleShear& flow, bool springs = true) const {
+    if (!rec_[k].in_contact) return Sym3{};
+    Vec3 F1, T1, T2;
+    pair_force(k, near, U, w, flow, springs, F1, T1, T2);
+    return contact::pair_virial_sym(near[k].d, -F1);
   }
   Sym3 pair_repulsion_virial(std::size_t k, const std::vector<NearPair>& near) const {
     if (p_.F_R == 0.0) return Sym3{};
     return contact::pair_virial_sym(near[k].d, -rec_[k].Frep1);
   }
 
-  // Contact (with dashpot) and repulsion force and torque on every body.
-  void forces(const std::vector<NearPair>& near, const std::vector<Vec3>& U, double rate, std::vector<Vec3>& F,
-              std::vector<Vec3>& T, bool contact_part, bool repulsion_part) const {
+  // Contact and repulsion force and torque on every body at the solved velocities.
+  void forces(const std::vector<NearPair>& near, const std::vector<Vec3>& U, const std::vector<Vec3>& w, double rate,
+              std::vector<Vec3>& F, std::vector<Vec3>& T, bool contact_part, bool repulsion_part) const {
     const SimpleShear flow{rate};
     F.assign(U.size(), Vec3{});
     T.assign(U.size(), Vec3{});
     for (std::size_t k = 0; k < rec_.size(); ++k) {
       const ContactRecord& r = rec_[k];
       const NearPair& q = near[k];
-      Vec3 F1{};
-      if (contact_part && r.in_contact) {
-        F1 = r.F1;
-        if (p_.gamma_n > 0.0) F1 += (p_.gamma_n * dot(r.n, U[q.j] + flow.relative_velocity(q.d) - U[q.i])) * r.n;
-        T[q.i] += r.T1;
-        T[q.j] += r.T2;
-      }
+      Vec3 F1{}, T1{}, T2{};
+      if (contact_part) pair_force(k, near, U, w, flow, true, F1, T1, T2);
       if (repulsion_part) F1 += r.Frep1;
       F[q.i] += F1;
       F[q.j] -= F1;
+      T[q.i] += T1;
+      T[q.j] += T2;
     }
   }
 
-  // Largest sliding speed |v_slip| over the current contacts.
+  // Largest sliding speed |v_slip| over the contacts where friction acts
+  // (only there can the stored stretch, and so the force, move with it).
   double max_slip(const KinematicsList& kin) const {
     double v = 0.0;
     std::size_t p = 0;
     for (std::size_t k = 0; k < rec_.size(); ++k) {
-      if (!rec_[k].in_contact) continue;
+      if (!rec_[k].in_contact || !rec_[k].frictional || !p_.sliding_friction()) continue;
       const std::uint64_t key = pair_key(rec_[k].i, rec_[k].j);
       while (p < kin.size() && kin[p].key < key) ++p;
       if (p < kin.size() && kin[p].key == key) v = std::max(v, norm(kin[p].kin.v_slip));
@@ -254,35 +368,71 @@ class ContactTerm {
     return v;
   }
 
-  ContactStats stats(std::size_t bodies, const double* a) const {
+  ContactStats stats(std::size_t bodies) const {
     ContactStats s;
     std::vector<unsigned char> touched(bodies, 0);
+    std::vector<double> ov;
     for (const ContactRecord& r : rec_) {
       if (!r.in_contact) continue;
       ++s.contacts;
       s.frictional += r.frictional;
       s.sliding += r.sliding;
       touched[r.i] = touched[r.j] = 1;
-      s.max_overlap = std::max(s.max_overlap, -2.0 * r.h / (a[r.i] + a[r.j]));
+      s.max_overlap = std::max(s.max_overlap, -2.0 * r.h / (r.g.a1 + r.g.a2));
+      ov.push_back(-r.h / std::min(r.g.a1, r.g.a2));
     }
     for (unsigned char t : touched) s.bodies_in_contact += t;
+    if (!ov.empty()) {
+      std::sort(ov.begin(), ov.end());
+      s.max_overlap_a = ov.back();
+      s.p99_overlap_a = ov[static_cast<std::size_t>(std::floor(0.99 * static_cast<double>(ov.size() - 1)))];
+    }
     return s;
   }
 
   const std::vector<ContactRecord>& records() const noexcept { return rec_; }
 
  private:
-  static void add_nn(Block6& B, double s, const Vec3& n) noexcept {
-    const double v[3] = {n.x, n.y, n.z};
-    for (int r = 0; r < 3; ++r)
-      for (int c = 0; c < 3; ++c) B[6 * r + c] += s * (v[r] * v[c]);
+  struct Affine {
+    Vec3 F1, T1, T2;
+  };
+  // The state pair k is solved with (explicit scheme: every contact sticks on its stored spring).
+  contact::ActiveState state(std::size_t k) const noexcept {
+    if (implicit()) return rec_[k].st;
+    contact::ActiveState s;
+    s.frictional = rec_[k].frictional;
+    return s;
   }
-  // d_y of the pair's separation d = R n.
-  static double near_d_y(const ContactRecord& r) noexcept { return r.n.y * r.R; }
+  // Source forces of pair k for its state.
+  void source(std::size_t k) {
+    ContactRecord& r = rec_[k];
+    const contact::ContactForces cf = implicit() ? contact::implicit_source(p_, r.g, hist_[k], r.st)
+                                                 : contact::contact_force(p_, r.g, hist_[k], 0.0);  // dashpot: implicit
+    r.frictional = cf.frictional;
+    r.sliding = cf.sliding;
+    if (!implicit() || !(r.Fn > 0.0)) r.Fn = cf.Fn;
+    r.F1 = cf.F1;
+    r.T1 = cf.T1;
+    r.T2 = cf.T2;
+  }
+  static CompactPair compact_of(const Vec3& n, const contact::ContactCoefficients& c) noexcept {
+    CompactPair p;
+    p.n = n;
+    p.XA = c.XA; p.YA = c.YA; p.YB11 = c.YB11; p.YB21 = c.YB21; p.YC12 = c.YC12; p.YC21 = c.YC21;
+    return p;
+  }
+  static void add_block(Block6& to, const Block6& B) noexcept {
+    for (int t = 0; t < 36; ++t) to[t] += B[t];
+  }
 
   contact::ContactParams p_;
+  ContactSolveParams s_;
+  double dt_ = 0.0;
   std::vector<ContactRecord> rec_;
   std::vector<contact::ContactHistory> hist_;
+  std::vector<contact::ActiveState> next_;
+  mutable std::vector<contact::ContactCoefficients> coef_;
+  mutable std::vector<Affine> aff_;
 };
 
 }  // namespace polylub::engine

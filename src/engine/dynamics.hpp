@@ -81,8 +81,9 @@ struct Evaluation {
 
 class ForceBalance {
  public:
-  ForceBalance(const DynamicsParams& d, const LubricationParams& l, const contact::ContactParams& c)
-      : p_(d), drag_{l.mu}, lub_(l), contact_(c), solver_(d.solver) {
+  ForceBalance(const DynamicsParams& d, const LubricationParams& l, const contact::ContactParams& c,
+               const ContactSolveParams& cs = {ContactScheme::explicit_springs})
+      : p_(d), drag_{l.mu}, lub_(l), contact_(c, cs), solver_(d.solver) {
     p_.validate();
     threads_ = resolve_threads(p_.threads);
   }
@@ -90,37 +91,30 @@ class ForceBalance {
   DynamicsParams& params() noexcept { return p_; }
   const LubricationTerm& lubrication() const noexcept { return lub_; }
   const ContactTerm& contacts() const noexcept { return contact_; }
+  ContactTerm& contacts() noexcept { return contact_; }
   const DragTerm& drag() const noexcept { return drag_; }
   int threads() const noexcept { return threads_; }
   void set_threads(int t) { p_.threads = t; threads_ = resolve_threads(t); }
 
   // Solves the configuration (box at its strain, positions x in any
   // representation, radii a) with the contact histories `base` carried by
-  // `kin` over dt (kin null: kept as they are).
+  // `kin` over dt (kin null: kept as they are).  dt_next: the step the
+  // implicit contact springs are taken over (the step that follows).  Under
+  // the implicit scheme the contacts' active set is iterated with the solve
+  // (contact_term.hpp, update_states) until it is consistent with it.
+  // same_config: a repeated solve of the configuration last solved (its
+  // solution is the warm start, not an extrapolation).
   void evaluate(const LeesEdwardsBox& box, const std::vector<Vec3>& x, const std::vector<double>& a,
                 NeighborList& nl, const HistoryList& base, const KinematicsList* kin, double dt, std::int64_t step,
-                Evaluation& ev) {
+                Evaluation& ev, double dt_next = 0.0, bool same_config = false) {
     const std::size_t n = x.size();
     nl.update(box, x.data(), a.data(), n);
     nl.interacting(box, x.data(), a.data(), n, ev.near);
     const std::vector<NearPair>& near = ev.near;
     lub_.prepare(near, a.data(), threads_);
     contact_.prepare(near, a.data(), base, kin, dt, threads_);
-
-    A_.reset(n, near.size(), lub_.symmetric(), lub_.closed_form() && compact_);
-    for (std::size_t k = 0; k < near.size(); ++k) {
-      A_.set_pair(k, static_cast<std::uint32_t>(near[k].i), static_cast<std::uint32_t>(near[k].j));
-      if (A_.compact()) A_.compact_pair(k).n = (1.0 / near[k].r) * near[k].d;
-    }
-    A_.finalize();
-    b0_.assign(6 * n, 0.0);
-    b1_.assign(6 * n, 0.0);
-    drag_.add_to(A_, a.data(), threads_);
-    lub_.add_to(A_, b1_.data(), threads_);
-    contact_.add_to(A_, b0_.data(), b1_.data(), threads_);
+    contact_.set_step(dt_next);
     morton_keys(box, x, keys_);
-    const std::size_t bad = solver_.set_matrix(A_, threads_, &keys_);
-    if (bad < n) fail(step, "the diagonal block of body " + std::to_string(bad) + " is singular", 0.0, bad, near);
 
     const double mu = lub_.params().mu;
     double sum_a3 = 0.0;
@@ -129,43 +123,46 @@ class ForceBalance {
     ev.solves = 0;
     ev.iterations = 0;
     ev.residual = 0.0;
-    if (p_.control == Control::rate) {
-      ev.rate = p_.shear_rate;
-      rhs_.resize(6 * n);
-      for (std::size_t k = 0; k < 6 * n; ++k) rhs_[k] = ev.rate * b1_[k] + b0_[k];
-      solve(rhs_, guess_, step, near, ev);
-      unpack(guess_, ev.U, ev.w);
-    } else {
-      solve(b1_, guess1_, step, near, ev);
-      solve(b0_, guess0_, step, near, ev);
-      std::vector<Vec3> U1, w1, U0, w0;
-      unpack(guess1_, U1, w1);
-      unpack(guess0_, U0, w0);
-      const SimpleShear unit{1.0};
-      const double s1 = (lub_.stresslet_sum(near, a.data(), U1, w1, 1.0, threads_).xy +
-                         contact_.contact_virial(near, U1, 1.0, false, threads_).xy) / V +
-                        solvent_stress(mu, unit.strain_rate()).xy +
-                        (p_.einstein ? einstein_stress(mu, sum_a3, V, unit.strain_rate()).xy : 0.0);
-      const double s0 = (lub_.stresslet_sum(near, a.data(), U0, w0, 0.0, threads_).xy +
-                         contact_.contact_virial(near, U0, 0.0, true, threads_).xy +
-                         contact_.repulsion_virial(near, threads_).xy) / V;
-      if (!(s1 > 0.0)) fail(step, "stress control: the stress per unit shear rate is not positive", 0.0, 0, near);
-      ev.rate = (p_.stress - s0) / s1;
-      ev.U.resize(n);
-      ev.w.resize(n);
-      for (std::size_t i = 0; i < n; ++i) {
-        ev.U[i] = U0[i] + ev.rate * U1[i];
-        ev.w[i] = w0[i] + ev.rate * w1[i];
+    // Under the implicit scheme the trial passes of the set are solved to
+    // kTrialTol; once the set holds, the solution is refined to tol and the
+    // set checked once more.
+    const bool implicit = contact_.implicit();
+    const int passes = implicit ? contact_.solve_params().max_passes : 1;
+    const double trial = implicit ? std::max(p_.solver.tol, kTrialTol) : 0.0;
+    int pass = 0;
+    bool refined = !implicit || trial <= p_.solver.tol, assembled = false;
+    for (;; ++pass) {
+      if (!assembled) assemble(near, a, step);
+      assembled = true;
+      solve_all(near, a, V, mu, sum_a3, step, ev, pass == 0 && !same_config, refined ? 0.0 : trial);
+      std::size_t worst = 0;
+      const std::size_t changed =
+          contact_.update_states(near, ev.U, ev.w, ev.rate, pass + 1 >= passes / 2, worst);
+      if (changed == 0 && refined) break;
+      if (changed == 0) {
+        refined = true;  // the set holds at the trial tolerance: refine on the same matrix
+        continue;
+      }
+      assembled = false;
+      if (pass + 1 >= passes) {
+        const ContactRecord& r = contact_.records()[worst];
+        std::ostringstream m;
+        m.precision(4);
+        m << "step " << step << ": the contact active set did not converge in " << passes << " solves ("
+          << changed << " contacts still changing; worst contact (" << r.i << ", " << r.j << ") with overlap "
+          << -r.h << ", normal load " << r.Fn << ", " << (r.st.stick ? "sticking" : "sliding") << ")";
+        throw ConvergenceError(m.str(), step, ev.residual, r.i, r.j);
       }
     }
     const SimpleShear flow{ev.rate};
     ev.stress.solvent = solvent_stress(mu, flow.strain_rate());
     ev.stress.einstein = p_.einstein ? einstein_stress(mu, sum_a3, V, flow.strain_rate()) : Sym3{};
     ev.stress.lubrication = (1.0 / V) * lub_.stresslet_sum(near, a.data(), ev.U, ev.w, ev.rate, threads_);
-    ev.stress.contact = (1.0 / V) * contact_.contact_virial(near, ev.U, ev.rate, true, threads_);
+    ev.stress.contact = (1.0 / V) * contact_.contact_virial(near, ev.U, ev.w, ev.rate, true, threads_);
     ev.stress.repulsion = (1.0 / V) * contact_.repulsion_virial(near, threads_);
-    ev.contacts = contact_.stats(n, a.data());
-    ev.kin = contact_.kinematics(near, a.data(), ev.U, ev.w, ev.rate);
+    ev.contacts = contact_.stats(n);
+    ev.contacts.passes = pass + 1;
+    ev.kin = contact_.kinematics(near, ev.U, ev.w, ev.rate);
   }
 
   // Relative residual ‖(γ̇ b1 + b0) − A V‖/‖γ̇ b1 + b0‖ of the last evaluation's
@@ -192,14 +189,74 @@ class ForceBalance {
     for (auto& p : prev_) p.clear();
   }
   bool extrapolate_ = true;
+  static constexpr double kTrialTol = 1e-6;  // solver tolerance of the contact set's trial passes
   bool compact_ = true;  // the simplified form's pair blocks in compact storage (CompactPair)
 
  private:
+  // The matrix and the sources at the prepared terms.
+  void assemble(const std::vector<NearPair>& near, const std::vector<double>& a, std::int64_t step) {
+    const std::size_t n = a.size();
+    A_.reset(n, near.size(), lub_.symmetric(), lub_.closed_form() && compact_);
+    for (std::size_t k = 0; k < near.size(); ++k) {
+      A_.set_pair(k, static_cast<std::uint32_t>(near[k].i), static_cast<std::uint32_t>(near[k].j));
+      if (A_.compact()) A_.compact_pair(k).n = (1.0 / near[k].r) * near[k].d;
+    }
+    A_.finalize();
+    b0_.assign(6 * n, 0.0);
+    b1_.assign(6 * n, 0.0);
+    drag_.add_to(A_, a.data(), threads_);
+    lub_.add_to(A_, b1_.data(), threads_);
+    contact_.add_to(A_, b0_.data(), b1_.data(), threads_);
+    const std::size_t bad = solver_.set_matrix(A_, threads_, &keys_);
+    if (bad < n) fail(step, "the diagonal block of body " + std::to_string(bad) + " is singular", 0.0, bad, near);
+  }
+
+  // The velocities for the assembled system, under rate or stress control.
+  // first: the first solve at this configuration (the warm start is
+  // extrapolated from the last two configurations; later passes of the
+  // contact set start from the last pass).
+  void solve_all(const std::vector<NearPair>& near, const std::vector<double>& a, double V, double mu,
+                 double sum_a3, std::int64_t step, Evaluation& ev, bool first, double tol) {
+    const std::size_t n = a.size();
+    ev.residual = 0.0;  // of this pass's solves
+    if (p_.control == Control::rate) {
+      ev.rate = p_.shear_rate;
+      rhs_.resize(6 * n);
+      for (std::size_t k = 0; k < 6 * n; ++k) rhs_[k] = ev.rate * b1_[k] + b0_[k];
+      solve(rhs_, guess_, step, near, ev, first, tol);
+      unpack(guess_, ev.U, ev.w);
+      return;
+    }
+    solve(b1_, guess1_, step, near, ev, first, tol);
+    solve(b0_, guess0_, step, near, ev, first, tol);
+    std::vector<Vec3> U1, w1, U0, w0;
+    unpack(guess1_, U1, w1);
+    unpack(guess0_, U0, w0);
+    const SimpleShear unit{1.0};
+    const double s1 = (lub_.stresslet_sum(near, a.data(), U1, w1, 1.0, threads_).xy +
+                       contact_.contact_virial(near, U1, w1, 1.0, false, threads_).xy) / V +
+                      solvent_stress(mu, unit.strain_rate()).xy +
+                      (p_.einstein ? einstein_stress(mu, sum_a3, V, unit.strain_rate()).xy : 0.0);
+    const double s0 = (lub_.stresslet_sum(near, a.data(), U0, w0, 0.0, threads_).xy +
+                       contact_.contact_virial(near, U0, w0, 0.0, true, threads_).xy +
+                       contact_.repulsion_virial(near, threads_).xy) / V;
+    if (!(s1 > 0.0)) fail(step, "stress control: the stress per unit shear rate is not positive", 0.0, 0, near);
+    ev.rate = (p_.stress - s0) / s1;
+    ev.U.resize(n);
+    ev.w.resize(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      ev.U[i] = U0[i] + ev.rate * U1[i];
+      ev.w[i] = w0[i] + ev.rate * w1[i];
+    }
+  }
+
   void solve(const std::vector<double>& b, std::vector<double>& x, std::int64_t step,
-             const std::vector<NearPair>& near, Evaluation& ev) {
+             const std::vector<NearPair>& near, Evaluation& ev, bool first, double tol = 0.0) {
     if (x.size() != b.size()) x.assign(b.size(), 0.0);
     std::vector<double>& prev = prev_[&x == &guess_ ? 0 : (&x == &guess0_ ? 1 : 2)];
-    if (extrapolate_ && prev.size() == x.size()) {
+    if (!first) {
+      // a later pass of the contact set: start from the last pass
+    } else if (extrapolate_ && prev.size() == x.size()) {
       for (std::size_t k = 0; k < x.size(); ++k) {  // x ← 2x − prev, prev ← x
         const double xk = x[k];
         x[k] = 2.0 * xk - prev[k];
@@ -208,7 +265,7 @@ class ForceBalance {
     } else {
       prev = x;
     }
-    const SolveReport rep = solver_.solve(b, x);
+    const SolveReport rep = solver_.solve(b, x, tol);
     ev.reports[ev.solves < 2 ? ev.solves : 1] = rep;
     ++ev.solves;
     ev.iterations += rep.iterations;
@@ -216,7 +273,7 @@ class ForceBalance {
     if (!rep.converged) {
       std::ostringstream m;
       m.precision(3);
-      m << "force balance did not converge: relative residual " << rep.residual << " > tol " << p_.solver.tol
+      m << "force balance did not converge: relative residual " << rep.residual << " > tol " << (tol > 0.0 ? tol : p_.solver.tol)
         << " after " << rep.iterations << " iterations";
       if (rep.indefinite) {
         m << " (the resistance matrix is not positive definite";

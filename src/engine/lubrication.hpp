@@ -85,19 +85,6 @@ inline double effective_gap(double xi, const LubricationParams& p) noexcept {
 }
 
 namespace lub_detail {
-// 3×3 sub-block (r0, c0) of a 6×6 block: X nn + Y (I − nn).
-inline void put_axial(Block6& B, int r0, int c0, double X, double Y, const Vec3& n, double s) noexcept {
-  const double v[3] = {n.x, n.y, n.z};
-  for (int r = 0; r < 3; ++r)
-    for (int c = 0; c < 3; ++c) B[6 * (r0 + r) + c0 + c] += s * ((X - Y) * (v[r] * v[c]) + (r == c ? Y : 0.0));  // symmetric bit for bit
-}
-// 3×3 sub-block of v ↦ y n×v.
-inline void put_skew(Block6& B, int r0, int c0, double y, const Vec3& n) noexcept {
-  auto at = [&](int r, int c) -> double& { return B[6 * (r0 + r) + c0 + c]; };
-  at(0, 1) += -y * n.z; at(0, 2) += y * n.y;
-  at(1, 0) += y * n.z;  at(1, 2) += -y * n.x;
-  at(2, 0) += -y * n.y; at(2, 1) += y * n.x;
-}
 inline void add_block(Block6& to, const double R[12][12], int r0, int c0) noexcept {
   for (int r = 0; r < 6; ++r)
     for (int c = 0; c < 6; ++c) to[6 * r + c] += R[r0 + r][c0 + c];
@@ -317,32 +304,22 @@ class LubricationTerm {
   //   D_ii = [[A, B11], [−B11, Y_C^11 P]],  D_jj = [[A, −B21], [B21, Y_C^22 P]],
   //   Up   = [[−A, B21], [B11, Y_C^12 P]],  Lo   = [[−A, −B11], [−B21, Y_C^21 P]],
   // A = X_A nn + Y_A P, Bk = Y_B^k1 [n]×.
+  static CompactPair compact(const Rec& r) noexcept {
+    CompactPair c;
+    c.n = r.n;
+    c.XA = r.XA; c.YA = r.YA; c.YB11 = r.YB11; c.YB21 = r.YB21; c.YC12 = r.YC12; c.YC21 = r.YC21;
+    return c;
+  }
   static void diag_closed(const Rec& r, bool first, Block6& D) noexcept {
-    using namespace lub_detail;
-    put_axial(D, 0, 0, r.XA, r.YA, r.n, 1.0);
-    if (first) {
-      put_skew(D, 0, 3, r.YB11, r.n);
-      put_skew(D, 3, 0, -r.YB11, r.n);
-      put_axial(D, 3, 3, 0.0, r.YC11, r.n, 1.0);
-    } else {
-      put_skew(D, 0, 3, -r.YB21, r.n);
-      put_skew(D, 3, 0, r.YB21, r.n);
-      put_axial(D, 3, 3, 0.0, r.YC22, r.n, 1.0);
-    }
+    add_compact_diag(D, compact(r), r.YC11, r.YC22, first);
   }
   static void upper_closed(const Rec& r, Block6& B) noexcept {
-    using namespace lub_detail;
-    put_axial(B, 0, 0, r.XA, r.YA, r.n, -1.0);
-    put_skew(B, 0, 3, r.YB21, r.n);
-    put_skew(B, 3, 0, r.YB11, r.n);
-    put_axial(B, 3, 3, 0.0, r.YC12, r.n, 1.0);
+    const Block6 E = BlockMatrix::expand(compact(r), false);
+    for (int t = 0; t < 36; ++t) B[t] += E[t];
   }
   static void lower_closed(const Rec& r, Block6& B) noexcept {
-    using namespace lub_detail;
-    put_axial(B, 0, 0, r.XA, r.YA, r.n, -1.0);
-    put_skew(B, 0, 3, -r.YB11, r.n);
-    put_skew(B, 3, 0, -r.YB21, r.n);
-    put_axial(B, 3, 3, 0.0, r.YC21, r.n, 1.0);
+    const Block6 E = BlockMatrix::expand(compact(r), true);
+    for (int t = 0; t < 36; ++t) B[t] += E[t];
   }
 
   // Probed pair matrix of any form; returns whether it is symmetric.

@@ -32,6 +32,36 @@ struct CompactPair {
   double XA = 0, YA = 0, YB11 = 0, YB21 = 0, YC12 = 0, YC21 = 0;
 };
 
+// 3×3 sub-block (r0, c0) of a 6×6 block += s (X nn + Y (I − nn)).
+inline void put_axial(Block6& B, int r0, int c0, double X, double Y, const Vec3& n, double s) noexcept {
+  const double v[3] = {n.x, n.y, n.z};
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) B[6 * (r0 + r) + c0 + c] += s * ((X - Y) * (v[r] * v[c]) + (r == c ? Y : 0.0));  // symmetric bit for bit
+}
+// 3×3 sub-block of v ↦ y n×v, added.
+inline void put_skew(Block6& B, int r0, int c0, double y, const Vec3& n) noexcept {
+  auto at = [&](int r, int c) -> double& { return B[6 * (r0 + r) + c0 + c]; };
+  at(0, 1) += -y * n.z; at(0, 2) += y * n.y;
+  at(1, 0) += y * n.z;  at(1, 2) += -y * n.x;
+  at(2, 0) += -y * n.y; at(2, 1) += y * n.x;
+}
+// The diagonal block of a pair with the compact structure, added to body i's
+// (first) or j's block (kernels/pair_matrix.hpp, simplified_matrix):
+//   D_ii = [[A, B11], [−B11, Y_C^11 P]],  D_jj = [[A, −B21], [B21, Y_C^22 P]],
+// A = X_A nn + Y_A P, Bk = Y_B^k1 [n]×.
+inline void add_compact_diag(Block6& D, const CompactPair& c, double YC11, double YC22, bool first) noexcept {
+  put_axial(D, 0, 0, c.XA, c.YA, c.n, 1.0);
+  if (first) {
+    put_skew(D, 0, 3, c.YB11, c.n);
+    put_skew(D, 3, 0, -c.YB11, c.n);
+    put_axial(D, 3, 3, 0.0, YC11, c.n, 1.0);
+  } else {
+    put_skew(D, 0, 3, -c.YB21, c.n);
+    put_skew(D, 3, 0, c.YB21, c.n);
+    put_axial(D, 3, 3, 0.0, YC22, c.n, 1.0);
+  }
+}
+
 class BlockMatrix {
  public:
   // compact: the pair couplings are CompactPair records (the simplified form),

@@ -28,6 +28,7 @@
 #include "engine/integrator.hpp"
 #include "engine/neighbors.hpp"
 #include "engine/state.hpp"
+#include "engine/stiffness.hpp"
 #include "engine/stress.hpp"
 
 namespace polylub::engine {
@@ -36,6 +37,8 @@ struct SimulationParams {
   DynamicsParams dynamics;
   LubricationParams lubrication;
   contact::ContactParams contact;
+  ContactSolveParams contact_solve{ContactScheme::implicit};
+  StiffnessParams stiffness;
   IntegratorParams integrator;
   double skin = 0.0;  // Verlet skin in units of the smallest radius (0: 0.2)
 };
@@ -49,12 +52,17 @@ struct StepRecord {
   int iterations;                 // solver iterations of the step (all its solves)
   std::size_t pairs;              // interacting pairs
   ContactStats contacts;
+  double kn, kt;                  // contact stiffness in force at this configuration
 };
 
 class Simulation {
  public:
   Simulation(State s, const SimulationParams& p)
-      : p_(p), s_(std::move(s)), nl_(neighbor_params(p, s_)), fb_(p.dynamics, p.lubrication, p.contact) {
+      : p_(p),
+        s_(std::move(s)),
+        nl_(neighbor_params(p, s_)),
+        fb_(p.dynamics, p.lubrication, p.contact, p.contact_solve),
+        stiff_(p.stiffness, p.contact.kn, p.contact.kt, p.contact.kr) {
     p_.integrator.validate();
     if (p_.lubrication.form == Form::ball_melrose)
       for (double r : s_.a)
@@ -80,30 +88,43 @@ class Simulation {
   // The solve at the current configuration (done on first use).
   const Evaluation& current() {
     if (!ready_) {
-      fb_.evaluate(s_.box, s_.x, s_.a, nl_, committed_, nullptr, 0.0, s_.step, ev_);
+      evaluate_at(s_.box, s_.x, committed_, nullptr, 0.0, s_.step);
       adopt(ev_, 0.0);
     }
     return ev_;
   }
 
+  // The step the current solve was made for (the implicit contact springs
+  // are taken over it; 0 with the explicit scheme).
+  double next_dt() const noexcept { return dt_next_; }
+  const StiffnessControl& stiffness() const noexcept { return stiff_; }
+
   void step() {
     current();
     const IntegratorParams& ip = p_.integrator;
-    const double vmax = std::max(max_speed(ev_.U), fb_.contacts().max_slip(ev_.kin));
-    double dt = choose_dt(ip, vmax, ev_.rate, p_.lubrication.h_min * a_min_);
+    const bool implicit = fb_.contacts().implicit();
+    double dt = implicit ? dt_next_ : choose_dt(ip, vmax(ev_), ev_.rate, length());
     if (target_ && ev_.rate != 0.0 && p_.dynamics.control == Control::rate) {
       const double left = (*target_ - s_.strain()) / ev_.rate;  // land exactly on the target strain
-      if (left > 0.0 && left < dt * (1.0 + 1e-9)) dt = left;
+      if (left > 0.0 && left < dt * (1.0 + 1e-9)) {
+        if (implicit && left < dt * (1.0 - 1e-9)) {  // the springs must be taken over the shorter step
+          fb_.evaluate(s_.box, s_.x, s_.a, nl_, committed_, nullptr, 0.0, s_.step, ev_, left, true);
+          dt_next_ = left;
+          if (!hist_.empty() && hist_.back().step == s_.step) hist_.back() = record(ev_, hist_.back().dt);
+        }
+        dt = left;
+      }
     }
     const double g0 = s_.strain(), r0 = ev_.rate;
-    const HistoryList base = committed_;
+    HistoryList base = committed_;
+    adjust_stiffness(base);
     if (ip.scheme == Scheme::euler) {
       euler_move(s_.x, ev_.U, r0, dt, xn_);
       const KinematicsList kin = ev_.kin;
       const std::vector<Vec3> wn = ev_.w;
       LeesEdwardsBox box = s_.box;
       box.set_strain(g0 + r0 * dt);
-      fb_.evaluate(box, xn_, s_.a, nl_, base, &kin, dt, s_.step + 1, ev_);
+      evaluate_at(box, xn_, base, &kin, dt, s_.step + 1);
       commit(box, xn_, r0, r0, wn, wn, dt);
     } else {
       const std::vector<Vec3> Un = ev_.U, wn = ev_.w;
@@ -111,7 +132,7 @@ class Simulation {
       euler_move(s_.x, Un, r0, dt, xs_);
       LeesEdwardsBox box = s_.box;
       box.set_strain(g0 + r0 * dt);
-      fb_.evaluate(box, xs_, s_.a, nl_, base, &kn, dt, s_.step + 1, ev_);
+      fb_.evaluate(box, xs_, s_.a, nl_, base, &kn, dt, s_.step + 1, ev_, implicit ? dt : 0.0);
       const double rs = ev_.rate;
       int iters = ev_.iterations;
       double res = ev_.residual;
@@ -119,7 +140,7 @@ class Simulation {
       heun_move(s_.x, Un, r0, xs_, ev_.U, rs, dt, xn_);
       const std::vector<Vec3> ws = ev_.w;
       box.set_strain(g0 + 0.5 * (r0 + rs) * dt);
-      fb_.evaluate(box, xn_, s_.a, nl_, base, &kavg, dt, s_.step + 1, ev_);
+      evaluate_at(box, xn_, base, &kavg, dt, s_.step + 1);
       ev_.iterations += iters;
       ev_.residual = std::max(ev_.residual, res);
       // angles with the mean lab-frame spin of the two stages
@@ -169,7 +190,7 @@ class Simulation {
     for (std::size_t k = 0; k < near.size(); ++k) {
       const std::size_t i = near[k].i, j = near[k].j;
       const Sym3 sl = 0.5 * fb_.lubrication().pair_stresslet(k, near, s_.a.data(), ev_.U, ev_.w, ev_.rate);
-      const Sym3 sc = 0.5 * fb_.contacts().pair_contact_virial(k, near, ev_.U, flow);
+      const Sym3 sc = 0.5 * fb_.contacts().pair_contact_virial(k, near, ev_.U, ev_.w, flow);
       const Sym3 sr = 0.5 * fb_.contacts().pair_repulsion_virial(k, near);
       ps.lubrication[i] += sl; ps.lubrication[j] += sl;
       ps.contact[i] += sc; ps.contact[j] += sc;
@@ -189,7 +210,8 @@ class Simulation {
     current();
     fb_.reset_guess();
     nl_ = NeighborList(nl_.params());
-    fb_.evaluate(s_.box, s_.x, s_.a, nl_, committed_, nullptr, 0.0, s_.step, ev_);
+    dt_guess_ = dt_next_;
+    evaluate_at(s_.box, s_.x, committed_, nullptr, 0.0, s_.step);
     s_.U = ev_.U;
     s_.w = ev_.w;
     s_.shear_rate = ev_.rate;
@@ -198,7 +220,9 @@ class Simulation {
   const HistoryList& committed_histories() const noexcept { return committed_; }
   // Sets the clock, the angles and the contact histories of a configuration
   // read from a checkpoint; the solve and its history record follow on first use.
-  void restore(double time, std::int64_t step, const std::vector<Vec3>& angles, HistoryList histories) {
+  // dt_next and the stiffness state: those of the checkpointed run (dt_next <= 0: none stored).
+  void restore(double time, std::int64_t step, const std::vector<Vec3>& angles, HistoryList histories,
+               double dt_next = 0.0, const StiffnessState* stiffness = nullptr) {
     if (angles.size() != s_.size()) throw std::invalid_argument("angles: expected one per sphere");
     if (!std::isfinite(time)) throw std::invalid_argument("time: must be finite");
     for (std::size_t k = 0; k < histories.size(); ++k) {
@@ -206,6 +230,11 @@ class Simulation {
       if (i >= s_.size() || j >= s_.size() || (k > 0 && histories[k].key <= histories[k - 1].key))
         throw std::invalid_argument("histories: pair keys must be valid and strictly increasing");
     }
+    if (stiffness) {
+      stiff_.set_state(*stiffness);
+      set_stiffness(stiffness->kn, stiffness->kt, stiffness->kr);
+    }
+    dt_guess_ = dt_next > 0.0 ? dt_next : 0.0;
     s_.time = time;
     s_.step = step;
     s_.angle = angles;
@@ -235,8 +264,8 @@ class Simulation {
     Forces f;
     fb_.drag().forces(s_.a.data(), ev_.U, ev_.w, f.F_drag, f.T_drag);
     fb_.lubrication().forces(ev_.near, ev_.U, ev_.w, ev_.rate, f.F_lub, f.T_lub);
-    fb_.contacts().forces(ev_.near, ev_.U, ev_.rate, f.F_contact, f.T_contact, true, false);
-    fb_.contacts().forces(ev_.near, ev_.U, ev_.rate, f.F_rep, f.T_rep, false, true);
+    fb_.contacts().forces(ev_.near, ev_.U, ev_.w, ev_.rate, f.F_contact, f.T_contact, true, false);
+    fb_.contacts().forces(ev_.near, ev_.U, ev_.w, ev_.rate, f.F_rep, f.T_rep, false, true);
     return f;
   }
 
@@ -262,14 +291,72 @@ class Simulation {
     return n;
   }
 
+  StepRecord record(const Evaluation& ev, double dt) const {
+    const contact::ContactParams& c = fb_.contacts().params();
+    return {s_.step, s_.strain(), s_.time, ev.rate, dt, ev.stress, ev.residual, ev.iterations,
+            ev.near.size(), ev.contacts, c.kn, c.kt};
+  }
   void adopt(const Evaluation& ev, double dt) {
     ready_ = true;
     s_.U = ev.U;
     s_.w = ev.w;
     s_.shear_rate = ev.rate;
     committed_ = fb_.contacts().histories();
-    hist_.push_back({s_.step, s_.strain(), s_.time, ev.rate, dt, ev.stress, ev.residual, ev.iterations,
-                     ev.near.size(), ev.contacts});
+    hist_.push_back(record(ev, dt));
+  }
+
+  double length() const noexcept { return p_.lubrication.h_min * a_min_; }
+  double vmax(const Evaluation& ev) const { return std::max(max_speed(ev.U), fb_.contacts().max_slip(ev.kin)); }
+
+  // Solves the configuration; under the implicit scheme with a step dt_next_
+  // consistent with the solved velocities: starting from dt_guess_, the solve
+  // is repeated with the step they call for while that is shorter than the
+  // one solved for by more than kSlack (a step then moves a sphere by at most
+  // kSlack·max_displacement·h_min·a_min).
+  void evaluate_at(const LeesEdwardsBox& box, const std::vector<Vec3>& x, const HistoryList& base,
+                   const KinematicsList* kin, double dt_carry, std::int64_t stepno) {
+    if (!fb_.contacts().implicit()) {
+      fb_.evaluate(box, x, s_.a, nl_, base, kin, dt_carry, stepno, ev_);
+      dt_next_ = 0.0;
+      return;
+    }
+    const IntegratorParams& ip = p_.integrator;
+    const double rate = p_.dynamics.control == Control::rate ? p_.dynamics.shear_rate : s_.shear_rate;
+    double dt = dt_guess_ > 0.0 ? dt_guess_ : choose_dt(ip, 0.0, rate, length());
+    for (int t = 0;; ++t) {
+      fb_.evaluate(box, x, s_.a, nl_, base, kin, dt_carry, stepno, ev_, dt, t > 0);
+      const double want = choose_dt(ip, vmax(ev_), ev_.rate, length());
+      if (ip.dt > 0.0 || want * kSlack >= dt || t == 4) break;
+      dt = want;
+    }
+    dt_next_ = dt;
+    dt_guess_ = choose_dt(ip, vmax(ev_), ev_.rate, length());  // for the next configuration
+  }
+  static constexpr double kSlack = 1.5;
+
+  // The overlap control (stiffness.hpp) after the committed step; the stored
+  // stretches of `base` are rescaled with kt, kr so that the spring forces
+  // stay continuous.
+  void adjust_stiffness(HistoryList& base) {
+    if (!stiff_.active() || hist_.empty()) return;
+    const StepRecord& r = hist_.back();
+    const double f = stiff_.observe(std::fabs(r.rate) * r.dt, r.contacts.max_overlap_a);
+    if (f == 1.0) return;
+    const StiffnessState& st = stiff_.state();
+    set_stiffness(st.kn, st.kt, st.kr);
+    for (HistoryEntry& e : base) {
+      e.hist.xi_t = (1.0 / f) * e.hist.xi_t;
+      e.hist.xi_r = (1.0 / f) * e.hist.xi_r;
+    }
+  }
+  void set_stiffness(double kn, double kt, double kr) {
+    contact::ContactParams& c = fb_.contacts().params();
+    c.kn = kn;
+    c.kt = kt;
+    c.kr = kr;
+    p_.contact.kn = kn;
+    p_.contact.kt = kt;
+    p_.contact.kr = kr;
   }
 
   // Commits positions y (unwrapped) at the box's strain after a step dt.
@@ -295,6 +382,8 @@ class Simulation {
   Evaluation ev_;
   HistoryList committed_;
   std::vector<StepRecord> hist_;
+  StiffnessControl stiff_;
+  double dt_next_ = 0.0, dt_guess_ = 0.0;
   std::vector<Vec3> xs_, xn_;
   const double* target_ = nullptr;
 };

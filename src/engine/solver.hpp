@@ -82,8 +82,10 @@ class Solver {
   }
   int colors() const noexcept { return sgs_ ? static_cast<int>(color_start_.size()) - 1 : 0; }
 
-  // Solves A x = b; x holds the initial guess on entry.
-  SolveReport solve(const std::vector<double>& b, std::vector<double>& x) {
+  // Solves A x = b; x holds the initial guess on entry.  tol > 0 replaces
+  // the configured tolerance for this solve (the contact set's trial passes).
+  SolveReport solve(const std::vector<double>& b, std::vector<double>& x, double tol = 0.0) {
+    tol_ = tol > 0.0 ? tol : p_.tol;
     const std::size_t m = b.size();
     x.resize(m, 0.0);
     SolveReport rep;
@@ -105,7 +107,7 @@ class Solver {
         else bicgstab(bi_, xi_, bnorm, rep);
         rep.residual = residual_internal(bi_, xi_, bnorm, rep.worst_body);
       }
-      rep.converged = rep.residual <= p_.tol;
+      rep.converged = rep.residual <= tol_;
       if (rep.converged || rep.iterations >= p_.max_iter || rep.indefinite) break;
     }
     from_internal(xi_, x);
@@ -400,7 +402,7 @@ class Solver {
     t_.resize(m); y_.resize(m); z_.resize(m); p_vec_.resize(m); yt_.resize(m); row_sum_.resize(m / 6);
     for (int pass = 0;; ++pass) {
       rep.residual = residual_internal(b, x, bnorm, rep.worst_body);  // r_ = b − A x
-      if (rep.residual <= p_.tol || pass == 10 || rep.iterations >= p_.max_iter || rep.indefinite) return;
+      if (rep.residual <= tol_ || pass == 10 || rep.iterations >= p_.max_iter || rep.indefinite) return;
       const double rn = rep.residual * bnorm;
       // r̂ = F (b − A x) in place (a row reads only its own entry of r), z = D̃ r̂
       for (std::size_t c = 0; c + 1 < color_start_.size(); ++c)
@@ -419,14 +421,14 @@ class Solver {
       // residual needs; there, measure the true residual the recurrence
       // stands for, (D̃ + L) r̂ = z + L r̂ (half a sweep), and go on to the
       // D̃-norm that puts it at kAim·tol.
-      double target = std::sqrt(rz) * std::min(0.5, p_.tol * bnorm / rn);
+      double target = std::sqrt(rz) * std::min(0.5, tol_ * bnorm / rn);
       bool measured = false;
       double beta = 0.0;
       while (rep.iterations < p_.max_iter) {
         if (!(std::sqrt(rz) > target)) {
           if (measured) break;
           measured = true;
-          const double est = recurrence_residual(), aim = kAim * p_.tol * bnorm;
+          const double est = recurrence_residual(), aim = kAim * tol_ * bnorm;
           if (!(est > aim)) break;
           target = std::sqrt(rz) * aim / est;
           continue;
@@ -452,11 +454,11 @@ class Solver {
     multiply(x.data(), q_.data());
     for (std::size_t k = 0; k < m; ++k) r_[k] = b[k] - q_[k];
     double rr = dot(r_, r_);
-    if (std::sqrt(rr) <= p_.tol * bnorm) return;
+    if (std::sqrt(rr) <= tol_ * bnorm) return;
     precondition(r_, z_);
     p_vec_ = z_;
     double rz = dot(r_, z_);
-    const double stop = 0.5 * p_.tol * bnorm;  // margin: the true residual is checked afterwards
+    const double stop = 0.5 * tol_ * bnorm;  // margin: the true residual is checked afterwards
     while (rep.iterations < p_.max_iter) {
       multiply(p_vec_.data(), q_.data());
       const double pq = dot(p_vec_, q_);
@@ -489,7 +491,7 @@ class Solver {
     for (std::size_t k = 0; k < m; ++k) r_[k] = b[k] - q_[k];
     rhat = r_;
     double rho = 1.0, alpha = 1.0, omega = 1.0;
-    const double stop = 0.5 * p_.tol * bnorm;
+    const double stop = 0.5 * tol_ * bnorm;
     if (std::sqrt(dot(r_, r_)) <= stop) return;
     while (rep.iterations < p_.max_iter) {
       const double rho_new = dot(rhat, r_);
@@ -521,6 +523,7 @@ class Solver {
   }
 
   SolverParams p_;
+  double tol_ = 1e-10;  // of the solve in progress
   const BlockMatrix* A_ = nullptr;
   int threads_ = 1;
   bool sgs_ = false;

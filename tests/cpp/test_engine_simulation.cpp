@@ -60,7 +60,10 @@ TEST(EngineSimulation, RerunsAreBitIdentical) {
 }
 
 TEST(EngineSimulation, StressControlInvertsRateControl) {
+  // Explicit springs: the stress of an implicit step depends on its dt and on
+  // the active set's tolerance (the implicit case is in test_contact_implicit).
   SimulationParams p = frictional();
+  p.contact_solve.scheme = ContactScheme::explicit_springs;
   p.dynamics.shear_rate = 1.7;
   Simulation rate(packed(60, 0.5, 3), p);
   const double sxy = rate.current().stress.total().xy;

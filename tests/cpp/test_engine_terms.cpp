@@ -155,16 +155,16 @@ TEST(EngineContact, RigidMotionHasNoSlipNoApproach) {
   // rigid motion in a quiescent fluid: U = V + W×x, ω = W, x1 = 0, x2 = d
   const Vec3 V = rnd(g), W = rnd(g);
   const std::vector<Vec3> U = {V, V + cross(W, d)}, w = {W, W};
-  const KinematicsList k = ct.kinematics(near, a, U, w, 0.0);
+  const KinematicsList k = ct.kinematics(near, U, w, 0.0);
   EXPECT_LT(norm(k[0].kin.v_slip), 1e-14);
   EXPECT_LT(std::fabs(k[0].kin.v_n), 1e-14);
   std::vector<Vec3> F, T;
-  ct.forces(near, U, 0.0, F, T, true, false);
+  ct.forces(near, U, w, 0.0, F, T, true, false);
   const double Fn = cp.kn * 0.01;
   EXPECT_NEAR(dot(F[1], n), Fn, 1e-12 * Fn);  // the spring only; the dashpot sees no approach
   EXPECT_LT(norm(tangential(n, F[1])), 1e-14);
   // a compressed contact has a positive pressure: tr(virial) < 0
-  const Sym3 W2 = ct.contact_virial(near, U, 0.0, true, 1);
+  const Sym3 W2 = ct.contact_virial(near, U, w, 0.0, true, 1);
   EXPECT_LT(W2.trace(), 0.0);
   EXPECT_NEAR(W2.trace(), -norm(d) * Fn, 1e-12 * norm(d) * Fn);
 }

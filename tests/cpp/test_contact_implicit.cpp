@@ -1,0 +1,201 @@
+// The implicit (linearised) contact springs of include/polylub/contact_implicit.hpp
+// and their use in the engine (src/engine/contact_term.hpp, simulation.hpp):
+//  * the compact blocks (C5) times the velocities equal the forces written from
+//    the contact-point kinematics (an independent route), with F2 = −F1;
+//  * a rigid-body motion gives no force; the contact resistance is symmetric
+//    and dissipates (V·R V ≥ 0);
+//  * the active set: a trial force inside the cone sticks, outside it slides
+//    at μ_s F_load along the trial, and the load is the end-of-step kn(δ − dt v_n);
+//  * two spheres in head-on contact with Stokes drag relax exactly as
+//    δ_{n+1} = δ_n/(1 + kn dt/ζ) (contacts.md §2), converge to first order to
+//    δ0 e^{−kn t/ζ}, and stay stable at kn dt/ζ = 10⁴ where the explicit
+//    springs blow up.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+#include <vector>
+
+#include "engine/resistance_matrix.hpp"
+#include "engine/simulation.hpp"
+#include "polylub/contact_implicit.hpp"
+
+using namespace polylub;
+using namespace polylub::contact;
+
+namespace {
+Vec3 rnd(std::mt19937_64& g) {
+  std::normal_distribution<double> d;
+  return {d(g), d(g), d(g)};
+}
+ContactParams frictional() {
+  ContactParams p;
+  p.kn = 1e5;
+  p.kt = 4e4;
+  p.gamma_n = 3.0;
+  p.gamma_t = 2.0;
+  p.mu_s = 0.7;
+  p.mu_r = 0.1;
+  p.kr = 2e4;
+  return p;
+}
+// The 12×12 pair matrix R of the coefficients (rows F1, T1, F2, T2).
+void pair_matrix(const ContactCoefficients& c, const Vec3& n, double R[12][12]) {
+  engine::CompactPair cp;
+  cp.n = n;
+  cp.XA = c.XA; cp.YA = c.YA; cp.YB11 = c.YB11; cp.YB21 = c.YB21; cp.YC12 = c.YC12; cp.YC21 = c.YC21;
+  engine::Block6 dii{}, djj{};
+  engine::add_compact_diag(dii, cp, c.YC11, c.YC22, true);
+  engine::add_compact_diag(djj, cp, c.YC11, c.YC22, false);
+  const engine::Block6 up = engine::BlockMatrix::expand(cp, false), lo = engine::BlockMatrix::expand(cp, true);
+  for (int r = 0; r < 6; ++r)
+    for (int q = 0; q < 6; ++q) {
+      R[r][q] = dii[6 * r + q];
+      R[r][q + 6] = up[6 * r + q];
+      R[r + 6][q] = lo[6 * r + q];
+      R[r + 6][q + 6] = djj[6 * r + q];
+    }
+}
+}  // namespace
+
+TEST(ContactImplicit, BlocksEqualTheKinematicForces) {
+  std::mt19937_64 g(3);
+  const ContactParams p = frictional();
+  for (int trial = 0; trial < 40; ++trial) {
+    const double a1 = 0.6 + (trial % 5) * 0.3, a2 = 1.0 + (trial % 3) * 0.7;
+    Vec3 n = rnd(g);
+    n = (1.0 / norm(n)) * n;
+    const contact::PairGeometry geo = pair_geometry(a1, a2, n, -0.01 * (1 + trial % 4));
+    ActiveState s;
+    s.frictional = true;
+    s.stick = trial % 2 == 0;
+    s.roll_stick = trial % 3 != 0;
+    s.cs = 5.0;  // the sliding linearisation (C6)
+    s.cr = 1.5;
+    const double dt = 1e-3 * (1 + trial % 7);
+    const ContactCoefficients c = implicit_coefficients(p, geo, s, dt);
+    double R[12][12];
+    pair_matrix(c, n, R);
+    const Vec3 U1 = rnd(g), w1 = rnd(g), U2 = rnd(g), w2 = rnd(g);
+    const double V[12] = {U1.x, U1.y, U1.z, w1.x, w1.y, w1.z, U2.x, U2.y, U2.z, w2.x, w2.y, w2.z};
+    Vec3 F1, T1, T2;
+    implicit_linear_force(p, geo, s, dt, contact_kinematics(geo, U1, w1, U2, w2), F1, T1, T2);
+    const Vec3 F2 = -F1;
+    const double want[12] = {F1.x, F1.y, F1.z, T1.x, T1.y, T1.z, F2.x, F2.y, F2.z, T2.x, T2.y, T2.z};
+    double scale = 0.0;
+    for (int r = 0; r < 12; ++r)
+      for (int q = 0; q < 12; ++q) scale = std::max(scale, std::fabs(R[r][q]));
+    for (int r = 0; r < 12; ++r) {
+      double f = 0.0;
+      for (int q = 0; q < 12; ++q) f -= R[r][q] * V[q];  // forces = −R·V
+      EXPECT_NEAR(f, want[r], 1e-12 * scale * 10) << "row " << r << " trial " << trial;
+    }
+    // symmetric, dissipative, and blind to rigid-body motion
+    double diss = 0.0;
+    for (int r = 0; r < 12; ++r)
+      for (int q = 0; q < 12; ++q) {
+        EXPECT_NEAR(R[r][q], R[q][r], 1e-12 * scale);
+        diss += V[r] * R[r][q] * V[q];
+      }
+    EXPECT_GE(diss, -1e-12 * scale);
+    const Vec3 Vr = rnd(g), Wr = rnd(g), d = (a1 + a2 + geo.h) * n;  // x1 = 0, x2 = d
+    implicit_linear_force(p, geo, s, dt, contact_kinematics(geo, Vr, Wr, Vr + cross(Wr, d), Wr), F1, T1, T2);
+    EXPECT_LT(norm(F1) + norm(T1) + norm(T2), 1e-11 * scale);
+  }
+}
+
+TEST(ContactImplicit, ActiveSetSticksInsideTheConeAndSlidesAtTheCap) {
+  ContactParams p = frictional();
+  p.mu_r = 0.0;
+  const Vec3 n{0, 0, 1};
+  const contact::PairGeometry geo = pair_geometry(1.0, 1.4, n, -1e-3);
+  ContactHistory h;
+  const double dt = 1e-3;
+  const ActiveState used = initial_state(p, geo, h);
+  ASSERT_TRUE(used.stick);
+  // approach at v_n = −0.5: the end-of-step load kn (δ − dt v_n)
+  ContactKinematics k;
+  k.v_n = -0.5;
+  k.v_slip = {0.1, 0.0, 0.0};
+  EndOfStep e = end_of_step(p, geo, h, used, dt, k);
+  const double load = p.kn * (1e-3 + 0.5 * dt);
+  EXPECT_NEAR(e.Fn_end, load, 1e-12 * load);
+  EXPECT_TRUE(e.next.normal);
+  // kt dt |v| = 4 < μ load = 105: sticks
+  EXPECT_TRUE(e.next.stick);
+  // a large slip: slides along the trial force, at μ_s load
+  k.v_slip = {0.0, 3e3, 0.0};
+  e = end_of_step(p, geo, h, used, dt, k);
+  ASSERT_FALSE(e.next.stick);
+  EXPECT_NEAR(e.next.s.y, 1.0, 1e-12);
+  const ContactForces src = implicit_source(p, geo, h, e.next);
+  Vec3 F1, T1, T2;
+  implicit_linear_force(p, geo, e.next, dt, k, F1, T1, T2);
+  const Vec3 Ft = tangential(n, src.F1 + F1);
+  EXPECT_NEAR(norm(Ft), p.mu_s * load, 1e-9 * p.mu_s * load);  // at v = v0 the linearisation is exact
+  EXPECT_TRUE(src.sliding);
+  // opening faster than δ/dt: the contact opens within the step and carries nothing
+  k.v_n = 2.0;
+  e = end_of_step(p, geo, h, used, dt, k);
+  EXPECT_FALSE(e.next.normal);
+  const ContactCoefficients c = implicit_coefficients(p, geo, e.next, dt);
+  EXPECT_EQ(c.XA, 0.0);
+  EXPECT_EQ(implicit_source(p, geo, h, e.next).F1.z, 0.0);
+  // below the critical load: frictionless
+  p.F_CL = 1e9;
+  k.v_n = -0.5;
+  e = end_of_step(p, geo, h, initial_state(p, geo, h), dt, k);
+  EXPECT_FALSE(e.next.frictional);
+  EXPECT_EQ(implicit_coefficients(p, geo, e.next, dt).YA, 0.0);
+}
+
+namespace {
+// Two spheres overlapping by δ0 along z (vorticity: no affine approach), Stokes
+// drag only; returns δ after `steps` steps of dt.
+std::vector<double> head_on(double kn, double dt, int steps, engine::ContactScheme scheme) {
+  const double a1 = 1.0, a2 = 1.4, d0 = 1e-3;
+  engine::State s = engine::make_state({Vec3{5, 5, 5}, Vec3{5, 5, 5 + a1 + a2 - d0}}, {a1, a2}, Vec3{12, 12, 12});
+  engine::SimulationParams p;
+  p.lubrication.enabled = false;
+  p.contact.kn = kn;
+  p.contact_solve.scheme = scheme;
+  p.integrator.dt = dt;
+  p.dynamics.threads = 1;
+  engine::Simulation sim(std::move(s), p);
+  std::vector<double> out{d0};
+  for (int k = 0; k < steps; ++k) {
+    sim.step();
+    const auto& x = sim.state().x;
+    out.push_back(a1 + a2 - (x[1].z - x[0].z));
+  }
+  return out;
+}
+}  // namespace
+
+TEST(ContactImplicit, HeadOnRelaxationIsBackwardEuler) {
+  const double a1 = 1.0, a2 = 1.4, z1 = 6 * kPi * a1, z2 = 6 * kPi * a2, zeta = z1 * z2 / (z1 + z2);
+  const double kn = 100.0, t_end = 0.4 * zeta / kn;
+  double prev_err = 0.0;
+  for (int steps : {10, 20, 40, 80}) {
+    const double dt = t_end / steps;
+    const std::vector<double> d = head_on(kn, dt, steps, engine::ContactScheme::implicit);
+    for (int k = 1; k <= steps; ++k) {
+      ASSERT_NEAR(d[k], d[k - 1] / (1.0 + kn * dt / zeta), 1e-12);
+    }
+    const double err = std::fabs(d[steps] - 1e-3 * std::exp(-kn * t_end / zeta));
+    if (prev_err > 0.0) {
+      EXPECT_NEAR(prev_err / err, 2.0, 0.15);  // first order
+    }
+    prev_err = err;
+  }
+  // kn dt/ζ = 1e4: the implicit springs close the overlap monotonically, the explicit ones blow up
+  const double dt = 1e4 * zeta / 1e6;
+  const std::vector<double> d = head_on(1e6, dt, 5, engine::ContactScheme::implicit);
+  for (int k = 1; k <= 5; ++k) {
+    EXPECT_GE(d[k], -1e-14);  // round-off of the positions
+    EXPECT_NEAR(d[k], d[k - 1] / (1.0 + 1e4), 1e-12);
+  }
+  // explicit: δ1 = δ0 (1 − kn dt/ζ), already an overshoot by 2δ0 at kn dt/ζ = 3 (unstable beyond 2)
+  const std::vector<double> e = head_on(1e6, 3.0 * zeta / 1e6, 1, engine::ContactScheme::explicit_springs);
+  EXPECT_NEAR(e[1], -2e-3, 1e-12);
+}
