@@ -397,16 +397,18 @@ class Engine {
       sim_->restore(time, step, to_vec3(angles, "angles"), std::move(h), dt_next);
       return;
     }
-    if (stiffness.size() != 5) throw std::invalid_argument("stiffness: expected kn, kt, kr, mean overlap, started");
+    if (stiffness.size() != 8)
+      throw std::invalid_argument("stiffness: expected kn, kt, kr in force, the controller's kn, kt, kr, mean, started");
     const double* v = stiffness.data();
-    engine::StiffnessState st{v[0], v[1], v[2], v[3], v[4] != 0.0};
-    sim_->restore(time, step, to_vec3(angles, "angles"), std::move(h), dt_next, &st);
+    engine::StiffnessState st{v[3], v[4], v[5], v[6], v[7] != 0.0};
+    sim_->restore(time, step, to_vec3(angles, "angles"), std::move(h), dt_next, &st, v);
   }
-  // The run's controller state: (dt_next, kn, kt, kr, mean overlap, started).
+  // The run's state beyond positions and histories: (dt_next, kn, kt, kr in
+  // force, the overlap controller's kn, kt, kr, mean overlap, started).
   std::vector<double> run_state() const {
     const engine::StiffnessState& s = sim_->stiffness().state();
     const auto& c = sim_->balance().contacts().params();
-    return {sim_->next_dt(), c.kn, c.kt, c.kr, s.mean, s.started ? 1.0 : 0.0};
+    return {sim_->next_dt(), c.kn, c.kt, c.kr, s.kn, s.kt, s.kr, s.mean, s.started ? 1.0 : 0.0};
   }
   void clear_history() { sim_->clear_history(); }
   // Per-particle stresslets (Simulation::particle_stress), (n, 6) each: xx yy zz xy xz yz.

@@ -146,7 +146,16 @@ def test_config_api_errors_name_the_key():
     with pytest.raises(ConfigError, match=r"flow\.stress: control = 'stress' needs a non-zero"):
         resolve({"flow": {"control": "stress"}})
     with pytest.raises(ConfigError, match=r"contact\.kt: must be > 0 when contact\.friction > 0"):
-        resolve({"contact": {"kt": 0.0, "friction": 0.5}})
+        resolve({"contact": {"kn": 1e4, "kt": 0.0, "friction": 0.5}})
+    with pytest.raises(ConfigError, match=r"contact\.overlap: give either contact\.kn .* not both"):
+        resolve({"contact": {"kn": 1e4, "overlap": 0.01}})
+    for bad in (0.0, -0.1, 0.5, 0.7):
+        with pytest.raises(ConfigError, match=r"contact\.overlap"):
+            resolve({"contact": {"overlap": bad}})
+    with pytest.raises(ConfigError, match=r"contact\.tangential_dashpot"):
+        resolve({"contact": {"tangential_dashpot": -1.0}})
+    with pytest.raises(ConfigError, match=r"contact\.scheme"):
+        resolve({"contact": {"scheme": "semi"}})
     cfg = resolve({"system": {"phi": 0.3}}, [("contact", "friction", 1)])
     assert cfg["system"]["phi"] == 0.3 and cfg["contact"]["friction"] == 1.0
     assert cfg["lubrication"]["h_min"] == 1e-3  # defaults filled

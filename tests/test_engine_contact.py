@@ -13,13 +13,13 @@ L = 30.0
 A, B = 1.0, 1.4
 
 
-def pair(lubrication, mu=0.2):
+def pair(lubrication, mu=0.2, scheme="explicit"):
     n = np.array([1.0, -1.0, 0.3])
     n /= np.linalg.norm(n)
     x1 = np.full(3, L / 2)
     x2 = x1 + (A + B - 0.004) * n  # overlap 0.004
     return polylub.Simulation(polylub.Suspension([x1, x2], [A, B], [L] * 3), friction=mu, kn=1e3, kt=5e2,
-                              lubrication=lubrication, dt=1e-3, threads=1)
+                              lubrication=lubrication, dt=1e-3, threads=1, contact_scheme=scheme, set_tol=1e-9)
 
 
 @pytest.mark.parametrize("lubrication", [False, True])
@@ -52,6 +52,37 @@ def test_sticks_then_slides_at_the_coulomb_cap(lubrication):
     assert not states[:first_slide].any()
     assert states.sum() > 0.5 * len(states)
     assert sim.balance_residual() < 1e-10
+
+
+@pytest.mark.parametrize("lubrication", [False, True])
+def test_implicit_contact_slides_at_mu_times_the_end_of_step_load(lubrication):
+    """Implicit springs: the forces are those at the end of the step, the load
+    kn (delta - dt v_n); a sticking contact stays inside the cone and a sliding
+    one is on it, |F_t| = mu_s F_n, to the active-set tolerance (1e-9 here)."""
+    mu = 0.2
+    sim = pair(lubrication, mu, "implicit")
+    states = []
+    for k in range(4000):
+        c = sim.contacts()
+        if len(c["i"]) == 0:
+            break
+        F1, n, Fn = c["F1"][0], c["n"][0], c["Fn"][0]
+        Ft_vec = F1 - (F1 @ n) * n
+        Ft = np.linalg.norm(Ft_vec)
+        # no dashpot: the spring at the end of the step (0 when the contact opens within the step)
+        assert Fn >= 0 and (F1 @ n) == pytest.approx(-Fn, rel=1e-9, abs=1e-12)
+        assert Ft <= mu * Fn * (1 + 1e-6)
+        if c["sliding"][0]:
+            assert Ft == pytest.approx(mu * Fn, rel=1e-6)
+        states.append(bool(c["sliding"][0]))
+        delta = -c["h"][0]
+        assert np.allclose(c["T1"][0], np.cross((A - delta / 2) * n, Ft_vec), atol=1e-10 * (1 + Fn))
+        assert np.allclose(c["T2"][0], np.cross(-(B - delta / 2) * n, -Ft_vec), atol=1e-10 * (1 + Fn))
+        sim.step_once()
+    else:
+        pytest.fail("the contact never opened")
+    states = np.array(states)
+    assert not states[0] and states.any()
 
 
 def test_frictionless_contact_has_no_tangential_force():

@@ -8,6 +8,10 @@ import pytest
 
 import polylub
 
+# The inversion is exact for a fixed stiffness and explicit springs; an implicit
+# step depends on its dt and on the active set tolerance as well.
+EXPLICIT = dict(kn=1e4, contact_scheme="explicit")
+
 
 @pytest.fixture(scope="module")
 def susp():
@@ -17,10 +21,10 @@ def susp():
 
 def test_stress_control_inverts_rate_control(susp):
     for rate in (1.0, 2.5):
-        r = polylub.Simulation(susp, shear_rate=rate, friction=0.4, repulsion=3.0, threads=1)
+        r = polylub.Simulation(susp, shear_rate=rate, friction=0.4, repulsion=3.0, threads=1, **EXPLICIT)
         sr = r.compute_stress()
         target = sr.sigma_dimensional[0, 1]
-        s = polylub.Simulation(susp, control="stress", stress=target, friction=0.4, repulsion=3.0, threads=1)
+        s = polylub.Simulation(susp, control="stress", stress=target, friction=0.4, repulsion=3.0, threads=1, **EXPLICIT)
         ss = s.compute_stress()
         assert s.shear_rate == pytest.approx(rate, rel=1e-8)
         assert np.allclose(ss.sigma_dimensional, sr.sigma_dimensional, rtol=0,
@@ -31,7 +35,7 @@ def test_stress_control_inverts_rate_control(susp):
 
 def test_stress_controlled_run_holds_the_target(susp):
     target = 40.0
-    sim = polylub.Simulation(susp, control="stress", stress=target, friction=0.4, repulsion=3.0, threads=1)
+    sim = polylub.Simulation(susp, control="stress", stress=target, friction=0.4, repulsion=3.0, threads=1, **EXPLICIT)
     sim.step_once(20)
     h = sim.stress_history()
     sxy = h.sigma[:, 0, 1] * h.shear_rate  # back to dimensional (viscosity 1)

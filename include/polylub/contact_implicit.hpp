@@ -182,9 +182,9 @@ inline EndOfStep end_of_step(const ContactParams& p, const PairGeometry& g, cons
 
 // Whether two states differ, for the set iteration: a flag changed, or a
 // sliding contact's load or direction moved by more than `tol` (relative to
-// the load, and absolutely for the unit direction), or its load is off by
-// more than `tol` of `load_scale` (a typical contact load: loads far below it
-// do not matter).
+// the load, and absolutely for the unit direction; a load change below `tol`
+// of `load_scale`, a typical contact load, does not count), or the slip moved
+// from the linearisation point v0 by more than tol·μ_s F_load/c⊥.
 inline bool state_changed(const ActiveState& a, const ActiveState& b, const ContactParams& p, double tol,
                           double load_scale) noexcept {
   if (a.normal != b.normal || a.frictional != b.frictional) return true;
@@ -198,6 +198,10 @@ inline bool state_changed(const ActiveState& a, const ActiveState& b, const Cont
   if (dl > tol * std::max(a.load, b.load) && dl > tol * load_scale) return true;
   if (slides && norm(a.s - b.s) > tol) return true;
   if (rolls && norm(a.r - b.r) > tol) return true;
+  // the linearisation (C6) about v0 must be at its point: c⊥|v − v0| small against the cap
+  const double cap = std::max(a.load, b.load);
+  if (slides && a.cs * norm(b.v0 - a.v0) > tol * p.mu_s * cap) return true;
+  if (rolls && a.cr * norm(b.w0 - a.w0) > tol * p.mu_r * cap) return true;
   return false;
 }
 

@@ -20,7 +20,7 @@ from .simulation import CHECKPOINT_FORMAT
 
 __all__ = ["save_checkpoint", "load_checkpoint"]
 
-_ARRAYS = ("positions", "radii", "box", "angles", "history_i", "history_j", "history_data")
+_ARRAYS = ("positions", "radii", "box", "angles", "history_i", "history_j", "history_data", "run_state")
 
 
 def save_checkpoint(path, state: dict, meta: dict):

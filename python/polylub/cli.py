@@ -85,6 +85,13 @@ def _report(summary):
           f"N2 = {st['N2']:.4g} ± {st['N2_err']:.2g}   Pi = {st['pressure']:.4g} ± {st['pressure_err']:.2g}   "
           f"(units of mu*gamma_dot; strain {st['strain_window'][0]:.3g} to {st['strain_window'][1]:.3g}, "
           f"contacts/sphere {st['contact_number']:.3g})")
+    c = summary.get("contacts")
+    if c:
+        target = (f"overlap target {c['overlap_target']:.3g}, " if c["overlap_target"] is not None
+                  else "fixed stiffness, ")
+        print(f"contacts: {c['scheme']} springs, {target}kn = {c['kn_mean']:.3g} (range {c['kn_min']:.3g} to "
+              f"{c['kn_max']:.3g}), largest overlap {c['overlap_max']:.3g} (median of the per-step maxima "
+              f"{c['overlap_max_median']:.3g}, mean 99th percentile {c['overlap_p99_mean']:.3g}) of the smaller radius")
 
 
 def _dispatch(a):

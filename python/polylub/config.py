@@ -74,9 +74,21 @@ SCHEMA = {
         "einstein": _k(True, "bool", "include the one-body stresslet (20/3) pi mu a^3 E (LF_DEM omits it)"),
     },
     "contact": {
-        "kn": _k(1e4, "float", "normal spring stiffness, units of mu a/time (docs/engine.md §1)",
-                 lo=0.0, lo_open=True),
-        "kt": _k(5e3, "float", "tangential spring stiffness", lo=0.0),
+        "overlap": _k(None, "float", "target largest overlap / smaller radius; kn follows it (default 1e-3 "
+                      "unless kn is given; docs/contact.md §6)", lo=0.0, hi=0.5, lo_open=True, optional=True),
+        "kn": _k(None, "float", "fixed normal spring stiffness, units of mu a/time, instead of an overlap "
+                 "target (docs/engine.md §1)", lo=0.0, lo_open=True, optional=True),
+        "kt": _k(None, "float", "fixed tangential spring stiffness (default: kt_ratio kn)", lo=0.0, optional=True),
+        "kt_ratio": _k(0.5, "float", "kt / kn when kt is not given", lo=0.0),
+        "scheme": _k("implicit", "str", "contact springs: implicit (rigid limit) or explicit (reference)",
+                     choices=("implicit", "explicit")),
+        "tangential_dashpot": _k(0.0, "float", "tangential dashpot gamma_t of sticking contacts", lo=0.0),
+        "set_tol": _k(0.1, "float", "active-set tolerance on sliding loads and directions", lo=0.0, hi=1.0,
+                      lo_open=True),
+        "max_passes": _k(24, "int", "solves per step for the contact active set", lo=2),
+        "overlap_memory": _k(0.02, "float", "strain memory of the overlap average", lo=0.0, lo_open=True),
+        "overlap_relax": _k(0.1, "float", "strain over which kn relaxes to the overlap target", lo=0.0,
+                            lo_open=True),
         "friction": _k(0.0, "float", "Coulomb sliding friction coefficient mu_s", lo=0.0),
         "dashpot": _k(0.0, "float", "normal dashpot gamma_n", lo=0.0),
         "rolling": _k(0.0, "float", "rolling friction coefficient mu_r", lo=0.0),
@@ -218,7 +230,17 @@ def _cross_checks(cfg):
         raise ConfigError("flow.shear_rate: must be non-zero under rate control")
     if flow["control"] == "stress" and flow["stress"] == 0:
         raise ConfigError("flow.stress: control = 'stress' needs a non-zero target stress")
-    if cfg["contact"]["friction"] > 0 and cfg["contact"]["kt"] == 0:
+    c = cfg["contact"]
+    if c["kn"] is not None and c["overlap"] is not None:
+        raise ConfigError("contact.overlap: give either contact.kn (a fixed stiffness) or contact.overlap "
+                          "(kn set by the overlap target), not both")
+    if c["overlap"] is not None and not c["overlap"] < 0.5:
+        raise ConfigError(f"contact.overlap: must be < 0.5 (a fraction of the smaller radius), got {c['overlap']:g}")
+    if c["kn"] is None and c["kt"] is not None:
+        raise ConfigError("contact.kt: with an overlap target kt follows kn; set contact.kt_ratio instead")
+    if c["kn"] is None and c["kr"] is not None:
+        raise ConfigError("contact.kr: with an overlap target kr follows kn (kr = kt)")
+    if c["friction"] > 0 and (c["kt"] == 0 or (c["kt"] is None and c["kt_ratio"] == 0)):
         raise ConfigError("contact.kt: must be > 0 when contact.friction > 0")
     if sysc["distribution"] == "file" and not sysc["file"]:
         raise ConfigError("system.file: distribution = 'file' needs a configuration file")
@@ -258,7 +280,10 @@ def simulation_kwargs(cfg: dict) -> dict:
         lubrication=lub["enabled"], lubrication_in_contact=lub["in_contact"],
         strain_correction=lub["strain_correction"], integrator=r["integrator"], dt=r["dt"] or None,
         max_displacement=r["max_displacement"], max_strain_step=r["max_strain_step"], tol=r["tol"],
-        max_iter=r["max_iter"], threads=r["threads"], skin=r["skin"], perturbation=r["perturbation"])
+        max_iter=r["max_iter"], threads=r["threads"], skin=r["skin"], perturbation=r["perturbation"],
+        overlap=c["overlap"], kt_ratio=c["kt_ratio"], contact_scheme=c["scheme"],
+        tangential_dashpot=c["tangential_dashpot"], set_tol=c["set_tol"], max_passes=c["max_passes"],
+        overlap_memory=c["overlap_memory"], overlap_relax=c["overlap_relax"])
 
 
 def _toml_value(v):

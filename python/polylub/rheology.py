@@ -144,6 +144,11 @@ class StressHistory:
     residual: np.ndarray
     iterations: np.ndarray
     pairs: np.ndarray
+    kn: np.ndarray           # contact stiffness in force (overlap control adapts it)
+    kt: np.ndarray
+    overlap_max: np.ndarray  # largest overlap / min(a_i, a_j) of the configuration
+    overlap_p99: np.ndarray  # its 99th percentile over the contacts
+    passes: np.ndarray       # solves of the contact active set
     n: int = 0
     viscosity: float = 1.0
 
@@ -165,7 +170,9 @@ class StressHistory:
                    bodies_in_contact=np.asarray(h["bodies_in_contact"]).astype(np.int64),
                    max_overlap=np.asarray(h["max_overlap"]), residual=np.asarray(h["residual"]),
                    iterations=np.asarray(h["iterations"]).astype(np.int64),
-                   pairs=np.asarray(h["pairs"]).astype(np.int64), n=int(n), viscosity=float(viscosity))
+                   pairs=np.asarray(h["pairs"]).astype(np.int64), kn=np.asarray(h["kn"]), kt=np.asarray(h["kt"]),
+                   overlap_max=np.asarray(h["overlap_max"]), overlap_p99=np.asarray(h["overlap_p99"]),
+                   passes=np.asarray(h["passes"]).astype(np.int64), n=int(n), viscosity=float(viscosity))
 
     def __len__(self) -> int:
         return int(self.strain.shape[0])

@@ -28,6 +28,7 @@ import numpy as np
 from . import __version__
 from ._atomic import append_copy, atomic_path, write_text
 from .checkpoint import load_checkpoint, save_checkpoint
+from .simulation import DEFAULT_OVERLAP
 from .config import ConfigError, dump_toml, load_config, simulation_kwargs
 from .progress import Progress
 from .rheology import Rheology
@@ -290,6 +291,17 @@ def summarize(out, cfg=None, wall=None, completed=None) -> dict:
         summary["steady_note"] = str(e)
     else:
         summary["steady"] = {k: (v if not isinstance(v, tuple) else list(v)) for k, v in rh.__dict__.items()}
+    if len(h):
+        w = h.strain >= h.strain[0] + skip if len(h) > 1 else np.ones(len(h), bool)
+        w = w if w.any() else np.ones(len(h), bool)
+        c = cfg["contact"]
+        summary["contacts"] = dict(
+            scheme=c["scheme"], overlap_target=(c["overlap"] if c["overlap"] is not None
+                                                      else DEFAULT_OVERLAP if c["kn"] is None else None),
+            kn_mean=float(np.mean(h.kn[w])), kn_min=float(np.min(h.kn[w])), kn_max=float(np.max(h.kn[w])),
+            kt_mean=float(np.mean(h.kt[w])), overlap_max=float(np.max(h.overlap_max[w])),
+            overlap_max_median=float(np.median(h.overlap_max[w])), overlap_p99_mean=float(np.mean(h.overlap_p99[w])),
+            passes_mean=float(np.mean(h.passes[w])))
     if wall is not None:
         steps = summary["steps"]
         summary["timing"] = dict(wall_s=wall, steps_per_s=steps / wall if wall > 0 else None,

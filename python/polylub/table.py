@@ -25,8 +25,9 @@ COLUMNS = (["step", "strain", "time", "shear_rate", "dt"] + [f"{p}_{c}" for p in
            + [f"sigma_{c}" for c in _COMP] + ["eta_r", "N1", "N2", "pressure", "eta_r_hydrodynamic",
                                               "eta_r_contact", "eta_r_repulsion", "contacts", "frictional",
                                               "sliding", "bodies_in_contact", "max_overlap", "iterations",
-                                              "residual", "pairs"])
-_INT = {"step", "contacts", "frictional", "sliding", "bodies_in_contact", "iterations", "pairs"}
+                                              "residual", "pairs", "kn", "kt", "overlap_max", "overlap_p99",
+                                              "passes"])
+_INT = {"step", "contacts", "frictional", "sliding", "bodies_in_contact", "iterations", "pairs", "passes"}
 
 
 def header() -> str:
@@ -47,7 +48,7 @@ def rows_text(h: StressHistory, start: int = 0) -> str:
     cols += [h.eta_r[sl], h.N1[sl], h.N2[sl], h.pressure[sl], h.eta_r_parts["hydrodynamic"][sl],
              h.eta_r_parts["contact"][sl], h.eta_r_parts["repulsion"][sl], h.contacts[sl], h.frictional[sl],
              h.sliding[sl], h.bodies_in_contact[sl], h.max_overlap[sl], h.iterations[sl], h.residual[sl],
-             h.pairs[sl]]
+             h.pairs[sl], h.kn[sl], h.kt[sl], h.overlap_max[sl], h.overlap_p99[sl], h.passes[sl]]
     out = io.StringIO()
     m = len(cols[0])
     for r in range(m):
@@ -88,5 +89,6 @@ def history_from_table(t: dict, n: int, viscosity: float = 1.0) -> StressHistory
                          eta_r_parts={k: v[:, 0, 1] for k, v in parts.items()}, contacts=i64["contacts"],
                          frictional=i64["frictional"], sliding=i64["sliding"],
                          bodies_in_contact=i64["bodies_in_contact"], max_overlap=t["max_overlap"],
-                         residual=t["residual"], iterations=i64["iterations"], pairs=i64["pairs"], n=int(n),
-                         viscosity=float(viscosity))
+                         residual=t["residual"], iterations=i64["iterations"], pairs=i64["pairs"], kn=t["kn"],
+                         kt=t["kt"], overlap_max=t["overlap_max"], overlap_p99=t["overlap_p99"],
+                         passes=i64["passes"], n=int(n), viscosity=float(viscosity))

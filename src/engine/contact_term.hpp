@@ -41,8 +41,8 @@ enum class ContactScheme : int { implicit = 0, explicit_springs = 1 };
 // How the engine integrates the contacts (the laws are contact::ContactParams).
 struct ContactSolveParams {
   ContactScheme scheme = ContactScheme::implicit;
-  double set_tol = 1e-3;  // the set iteration ends when no sliding load or direction moves by more (relative)
-  int max_passes = 12;    // solves per configuration for the set; from half of them on, flipping contacts slide
+  double set_tol = 0.1;   // the set iteration ends when no sliding load or direction moves by more (relative)
+  int max_passes = 24;    // solves per configuration for the set; from a third of them on, the set is frozen
 
   void validate() const {
     if (!(set_tol > 0.0 && set_tol < 1.0)) throw std::invalid_argument("set_tol: must be in (0, 1)");
@@ -287,8 +287,14 @@ class ContactTerm {
         if (!r.st.stick && nx.frictional && nx.stick) { nx.stick = false; if (norm(nx.s) == 0.0) nx.s = r.st.s; }
         if (!r.st.roll_stick && nx.frictional && nx.roll_stick) { nx.roll_stick = false; if (norm(nx.r) == 0.0) nx.r = r.st.r; }
         if (!r.st.normal && nx.normal) nx = r.st;  // once open, it stays open
+        if (!r.st.frictional && nx.frictional) nx.frictional = false;  // once frictionless, it stays so
       }
-      if (contact::state_changed(r.st, nx, p_, s_.set_tol, scale)) {
+      // frozen: only a flag that moves towards sliding or opening counts; loads
+      // and directions are kept as they are (the force stays on the cone)
+      const bool moved = freeze ? (nx.normal != r.st.normal || nx.stick != r.st.stick ||
+                                   nx.roll_stick != r.st.roll_stick || nx.frictional != r.st.frictional)
+                                : contact::state_changed(r.st, nx, p_, s_.set_tol, scale);
+      if (moved) {
         ++count;
         const double move = std::fabs(nx.load - r.st.load) + (nx.normal != r.st.normal || nx.stick != r.st.stick) * (scale + 1.0);
         if (move > worst_move) { worst_move = move; worst = k; }

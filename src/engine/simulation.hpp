@@ -116,8 +116,8 @@ class Simulation {
       }
     }
     const double g0 = s_.strain(), r0 = ev_.rate;
-    HistoryList base = committed_;
-    adjust_stiffness(base);
+    apply_stiffness();
+    const HistoryList base = committed_;
     if (ip.scheme == Scheme::euler) {
       euler_move(s_.x, ev_.U, r0, dt, xn_);
       const KinematicsList kin = ev_.kin;
@@ -220,9 +220,10 @@ class Simulation {
   const HistoryList& committed_histories() const noexcept { return committed_; }
   // Sets the clock, the angles and the contact histories of a configuration
   // read from a checkpoint; the solve and its history record follow on first use.
-  // dt_next and the stiffness state: those of the checkpointed run (dt_next <= 0: none stored).
+  // dt_next, the stiffness in force (kn, kt, kr) and the controller's state:
+  // those of the checkpointed run (dt_next <= 0, null: none stored).
   void restore(double time, std::int64_t step, const std::vector<Vec3>& angles, HistoryList histories,
-               double dt_next = 0.0, const StiffnessState* stiffness = nullptr) {
+               double dt_next = 0.0, const StiffnessState* stiffness = nullptr, const double* in_force = nullptr) {
     if (angles.size() != s_.size()) throw std::invalid_argument("angles: expected one per sphere");
     if (!std::isfinite(time)) throw std::invalid_argument("time: must be finite");
     for (std::size_t k = 0; k < histories.size(); ++k) {
@@ -230,9 +231,11 @@ class Simulation {
       if (i >= s_.size() || j >= s_.size() || (k > 0 && histories[k].key <= histories[k - 1].key))
         throw std::invalid_argument("histories: pair keys must be valid and strictly increasing");
     }
-    if (stiffness) {
-      stiff_.set_state(*stiffness);
-      set_stiffness(stiffness->kn, stiffness->kt, stiffness->kr);
+    if (stiffness) stiff_.set_state(*stiffness);
+    if (in_force) {
+      if (!(in_force[0] > 0.0) || !(in_force[1] >= 0.0) || !(in_force[2] >= 0.0))
+        throw std::invalid_argument("stiffness: kn must be > 0, kt and kr >= 0");
+      set_stiffness(in_force[0], in_force[1], in_force[2]);
     }
     dt_guess_ = dt_next > 0.0 ? dt_next : 0.0;
     s_.time = time;
@@ -334,17 +337,21 @@ class Simulation {
   }
   static constexpr double kSlack = 1.5;
 
-  // The overlap control (stiffness.hpp) after the committed step; the stored
-  // stretches of `base` are rescaled with kt, kr so that the spring forces
-  // stay continuous.
-  void adjust_stiffness(HistoryList& base) {
-    if (!stiff_.active() || hist_.empty()) return;
-    const StepRecord& r = hist_.back();
-    const double f = stiff_.observe(std::fabs(r.rate) * r.dt, r.contacts.max_overlap_a);
-    if (f == 1.0) return;
+  // The overlap control (stiffness.hpp) observes a committed step of strain
+  // dgamma; its stiffness takes force at the next step (apply_stiffness), so
+  // that the current solve stays the one made with the stiffness in force.
+  void adjust_stiffness(double dgamma) {
+    if (stiff_.active()) stiff_.observe(dgamma, ev_.contacts.max_overlap_a);
+  }
+  // The controller's stiffness into force; the committed stretches are
+  // rescaled with kt, kr so that the spring forces stay continuous.
+  void apply_stiffness() {
+    if (!stiff_.active()) return;
     const StiffnessState& st = stiff_.state();
+    const double f = st.kn / fb_.contacts().params().kn;
+    if (f == 1.0) return;
     set_stiffness(st.kn, st.kt, st.kr);
-    for (HistoryEntry& e : base) {
+    for (HistoryEntry& e : committed_) {
       e.hist.xi_t = (1.0 / f) * e.hist.xi_t;
       e.hist.xi_r = (1.0 / f) * e.hist.xi_r;
     }
@@ -371,6 +378,7 @@ class Simulation {
     s_.time += dt;
     ++s_.step;
     adopt(ev_, dt);
+    adjust_stiffness(0.5 * std::fabs(r0 + r1) * dt);
   }
 
   SimulationParams p_;
