@@ -32,15 +32,16 @@
 //    Strack 1979, return mapping);
 //  * rolling likewise with μ_r and kr.
 // A sliding contact is linearised about the slip v0 of the previous pass of
-// the set iteration (Newton on the direction): ŝ(v) ≈ ŝ0 + c⊥(P − ŝ0ŝ0)(v −
-// v0)/(μ_s F_load) with c⊥ = μ_s F_load (kt dt + γ_t)/|F1_t*|, taken
-// isotropic in the tangent plane so that the pair keeps the compact block
-// structure:
-//   F1_t ≈ μ_s F_load ŝ0 + c⊥ (v_t − v0)                                (C6)
-// The extra stiffness along ŝ0 vanishes with v_t − v0 at convergence; it
-// damps the iteration, which is otherwise unstable for slow slip.  The load
-// of a sliding contact is that of the previous pass (a fixed point), so the
-// matrix stays symmetric.
+// the set iteration (Newton on the direction; the consistent tangent of the
+// return mapping): dF1_t/dv_t = c⊥ (P − ŝ0ŝ0), c⊥ = μ_s F_load (kt dt + γ_t)/|F1_t*|,
+//   F1_t ≈ μ_s F_load ŝ0 + c⊥ (P − ŝ0ŝ0)(v_t − v0).                     (C6)
+// Its isotropic part c⊥ P keeps the compact block structure (C5); the
+// rank-one remainder −c⊥ ŝ0ŝ0 enters the matrix as R += −c⊥ w wᵀ with
+// w·V = ŝ0·v_t, w = (−ŝ0, l1 t, ŝ0, l2 t), t = ŝ0×n (sliding_rank_one).
+// Without the tangent the fixed point on the direction diverges for slow
+// slip; with an isotropic one it converges only as c⊥/(κ + c⊥) per pass.
+// The load of a sliding contact is that of the previous pass (a fixed
+// point), so the matrix stays symmetric.
 #pragma once
 
 #include <algorithm>
@@ -101,14 +102,16 @@ inline ContactForces implicit_source(const ContactParams& p, const PairGeometry&
   Vec3 F1 = (-out.Fn) * g.n;
   out.frictional = s.frictional && (p.sliding_friction() || p.rolling_friction());
   if (s.frictional && p.sliding_friction()) {
-    const Vec3 Ft = s.stick ? p.kt * tangential(g.n, hist.xi_t) : (p.mu_s * s.load) * s.s - s.cs * s.v0;  // (C6)
+    const Vec3 Ft = s.stick ? p.kt * tangential(g.n, hist.xi_t)
+                            : (p.mu_s * s.load) * s.s - s.cs * (s.v0 - dot(s.s, s.v0) * s.s);  // (C6)
     out.sliding = !s.stick;
     F1 += Ft;
     out.T1 = cross(g.l1 * g.n, Ft);
     out.T2 = cross(g.l2 * g.n, Ft);
   }
   if (s.frictional && p.rolling_friction()) {
-    const Vec3 Fr = s.roll_stick ? (-p.kr) * tangential(g.n, hist.xi_r) : (p.mu_r * s.load) * s.r + s.cr * s.w0;
+    const Vec3 Fr = s.roll_stick ? (-p.kr) * tangential(g.n, hist.xi_r)
+                                 : (p.mu_r * s.load) * s.r + s.cr * (s.w0 - dot(s.r, s.w0) * s.r);
     const Vec3 Tr = g.q * cross(g.n, Fr);
     out.T1 += Tr;
     out.T2 -= Tr;
@@ -125,16 +128,46 @@ inline void implicit_linear_force(const ContactParams& p, const PairGeometry& g,
   F1 = T1 = T2 = Vec3{};
   if (!(g.h < 0) || !s.normal) return;
   const ContactCoefficients c = implicit_coefficients(p, g, s, dt);
-  const Vec3 Ft = c.YA * k.v_slip;
+  Vec3 Ft = c.YA * k.v_slip;
+  if (s.frictional && p.sliding_friction() && !s.stick) Ft -= (s.cs * dot(s.s, k.v_slip)) * s.s;  // (C6)
   F1 = (c.XA * k.v_n) * g.n + Ft;
   T1 = cross(g.l1 * g.n, Ft);
   T2 = cross(g.l2 * g.n, Ft);
   const double cr = s.frictional && p.rolling_friction() ? (s.roll_stick ? p.kr * dt : s.cr) : 0.0;
   if (cr > 0.0) {
-    const Vec3 Tr = g.q * cross(g.n, (-cr) * k.v_roll);
+    Vec3 Fr = (-cr) * k.v_roll;
+    if (!s.roll_stick) Fr += (cr * dot(s.r, k.v_roll)) * s.r;
+    const Vec3 Tr = g.q * cross(g.n, Fr);
     T1 += Tr;
     T2 -= Tr;
   }
+}
+
+// The rank-one parts of (C6) of a sliding contact: R += −c w wᵀ on the
+// pair's 12 unknowns (U1, ω1, U2, ω2), one for sliding and one for rolling.
+// Returns how many of out[0..1] it filled.
+struct RankOne {
+  double c = 0.0;
+  double w[12] = {0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0};
+};
+inline int sliding_rank_one(const ContactParams& p, const PairGeometry& g, const ActiveState& s,
+                            RankOne out[2]) noexcept {
+  int m = 0;
+  if (!(g.h < 0) || !s.normal || !s.frictional) return 0;
+  auto put = [](double* w, const Vec3& v) { w[0] = v.x; w[1] = v.y; w[2] = v.z; };
+  if (p.sliding_friction() && !s.stick && s.cs > 0.0) {  // ŝ·v_t = −ŝ·U1 + l1 t·ω1 + ŝ·U2 + l2 t·ω2
+    const Vec3 t = cross(s.s, g.n);
+    RankOne& r = out[m++];
+    r.c = s.cs;
+    put(r.w, -s.s); put(r.w + 3, g.l1 * t); put(r.w + 6, s.s); put(r.w + 9, g.l2 * t);
+  }
+  if (p.rolling_friction() && !s.roll_stick && s.cr > 0.0) {  // r̂·v_roll = q u·(ω1 − ω2), u = n×r̂
+    const Vec3 u = cross(g.n, s.r);
+    RankOne& r = out[m++];
+    r.c = s.cr;
+    put(r.w, Vec3{}); put(r.w + 3, g.q * u); put(r.w + 6, Vec3{}); put(r.w + 9, (-g.q) * u);
+  }
+  return m;
 }
 
 // The end of the step for the solved kinematics k: the elastic normal load
@@ -166,6 +199,9 @@ inline EndOfStep end_of_step(const ContactParams& p, const PairGeometry& g, cons
     // is beyond the cap; one that stuck slides once its force exceeds it.
     s.stick = !(m > cap);
     s.s = m > 0.0 ? (1.0 / m) * e.Ft_trial : (used.stick ? Vec3{} : used.s);
+    // slip reversed against the friction it slid with: the friction overshot,
+    // the contact sticks (its sticking solve decides the direction if it slides)
+    if (!used.stick && used.frictional && dot(s.s, used.s) < 0.0) s.stick = true;
     s.cs = m > 0.0 ? cap * (p.kt * dt + p.gamma_t) / m : 0.0;  // (C6)
     s.v0 = k.v_slip;
   }
@@ -174,6 +210,7 @@ inline EndOfStep end_of_step(const ContactParams& p, const PairGeometry& g, cons
     const double m = norm(e.Fr_trial), cap = p.mu_r * e.load;
     s.roll_stick = !(m > cap);
     s.r = m > 0.0 ? (1.0 / m) * e.Fr_trial : (used.roll_stick ? Vec3{} : used.r);
+    if (!used.roll_stick && used.frictional && dot(s.r, used.r) < 0.0) s.roll_stick = true;
     s.cr = m > 0.0 ? cap * p.kr * dt / m : 0.0;
     s.w0 = k.v_roll;
   }
@@ -184,7 +221,7 @@ inline EndOfStep end_of_step(const ContactParams& p, const PairGeometry& g, cons
 // sliding contact's load or direction moved by more than `tol` (relative to
 // the load, and absolutely for the unit direction; a load change below `tol`
 // of `load_scale`, a typical contact load, does not count), or the slip moved
-// from the linearisation point v0 by more than tol·μ_s F_load/c⊥.
+// across ŝ from the linearisation point v0 by more than tol·μ_s F_load/c⊥.
 inline bool state_changed(const ActiveState& a, const ActiveState& b, const ContactParams& p, double tol,
                           double load_scale) noexcept {
   if (a.normal != b.normal || a.frictional != b.frictional) return true;
@@ -198,10 +235,11 @@ inline bool state_changed(const ActiveState& a, const ActiveState& b, const Cont
   if (dl > tol * std::max(a.load, b.load) && dl > tol * load_scale) return true;
   if (slides && norm(a.s - b.s) > tol) return true;
   if (rolls && norm(a.r - b.r) > tol) return true;
-  // the linearisation (C6) about v0 must be at its point: c⊥|v − v0| small against the cap
+  // the linearisation (C6) about v0 must be at its point: c⊥|(P − ŝŝ)(v − v0)| small against the cap
   const double cap = std::max(a.load, b.load);
-  if (slides && a.cs * norm(b.v0 - a.v0) > tol * p.mu_s * cap) return true;
-  if (rolls && a.cr * norm(b.w0 - a.w0) > tol * p.mu_r * cap) return true;
+  auto off = [](const Vec3& d, const Vec3& u) { return norm(d - dot(u, d) * u); };
+  if (slides && a.cs * off(b.v0 - a.v0, a.s) > tol * p.mu_s * cap) return true;
+  if (rolls && a.cr * off(b.w0 - a.w0, a.r) > tol * p.mu_r * cap) return true;
   return false;
 }
 

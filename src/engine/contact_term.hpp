@@ -249,6 +249,15 @@ class ContactTerm {
         s1[3] += Ta.x; s1[4] += Ta.y; s1[5] += Ta.z;
       }
     });
+    // the anisotropic (rank-one) parts of the sliding contacts (C6), in pair order
+    if (!implicit()) return;
+    for (std::size_t k = 0; k < rec_.size(); ++k) {
+      const ContactRecord& r = rec_[k];
+      if (!r.in_contact || (r.st.stick && r.st.roll_stick)) continue;
+      contact::RankOne ro[2];
+      const int m = contact::sliding_rank_one(p_, r.g, r.st, ro);
+      for (int t = 0; t < m; ++t) A.add_rank_one(k, ro[t].c, ro[t].w, ro[t].w + 6);
+    }
   }
 
   // Implicit scheme: the end of the step for the solved velocities, and the

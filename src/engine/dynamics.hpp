@@ -189,7 +189,7 @@ class ForceBalance {
     for (auto& p : prev_) p.clear();
   }
   bool extrapolate_ = true;
-  static constexpr double kTrialTol = 1e-6;  // solver tolerance of the contact set's trial passes
+  static constexpr double kTrialTol = 1e-4;  // solver tolerance of the contact set's trial passes
   bool compact_ = true;  // the simplified form's pair blocks in compact storage (CompactPair)
 
  private:

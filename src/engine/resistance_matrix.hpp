@@ -62,6 +62,21 @@ inline void add_compact_diag(Block6& D, const CompactPair& c, double YC11, doubl
   }
 }
 
+// B += s a bᵀ (6-vectors a, b).
+inline void add_outer(Block6& B, double s, const double* a, const double* b) noexcept {
+  for (int r = 0; r < 6; ++r)
+    for (int c = 0; c < 6; ++c) B[6 * r + c] += s * a[r] * b[c];
+}
+
+// A rank-one coupling −c wi wjᵀ of pair k (rows of i, columns of j; its
+// transpose for the rows of j): the anisotropic part of a sliding contact
+// (contact_implicit.hpp, C6), kept beside the compact pairs.
+struct PairRankOne {
+  std::uint32_t k;
+  double c;
+  double wi[6], wj[6];
+};
+
 class BlockMatrix {
  public:
   // compact: the pair couplings are CompactPair records (the simplified form),
@@ -75,8 +90,25 @@ class BlockMatrix {
     up_.assign(compact ? 0 : pairs, Block6{});
     lo_.assign(symmetric || compact ? 0 : pairs, Block6{});
     cp_.assign(compact ? pairs : 0, CompactPair{});
+    r1_.clear();
     finalized_ = false;
   }
+  // Adds −c w wᵀ on the 12 unknowns of pair k, w = (wi, wj): into the diagonal
+  // blocks here, and the coupling into the dense blocks or, for compact
+  // storage, into the rank-one list.  Not thread-safe (call serially).
+  void add_rank_one(std::size_t k, double c, const double* wi, const double* wj) {
+    add_outer(diag_[pi_[k]], -c, wi, wi);
+    add_outer(diag_[pj_[k]], -c, wj, wj);
+    if (compact_) {
+      PairRankOne e{static_cast<std::uint32_t>(k), c, {}, {}};
+      for (int t = 0; t < 6; ++t) { e.wi[t] = wi[t]; e.wj[t] = wj[t]; }
+      r1_.push_back(e);
+      return;
+    }
+    add_outer(up_[k], -c, wi, wj);
+    if (!symmetric_) add_outer(lo_[k], -c, wj, wi);
+  }
+  const std::vector<PairRankOne>& rank_ones() const noexcept { return r1_; }
   bool compact() const noexcept { return compact_; }
   CompactPair& compact_pair(std::size_t k) noexcept { return cp_[k]; }
   const CompactPair& compact_pair(std::size_t k) const noexcept { return cp_[k]; }
@@ -136,9 +168,15 @@ class BlockMatrix {
   // y = A x (length 6N).  `threads` already resolved (≥ 1).
   void multiply(const double* x, double* y, int threads) const noexcept {
     par_for(bodies(), threads, [&](std::size_t b) { row_product(b, x, y + 6 * b); });
+    for (const PairRankOne& e : r1_) {  // the couplings of the rank-one list, in list order
+      const std::size_t i = pi_[e.k], j = pj_[e.k];
+      double si = 0.0, sj = 0.0;
+      for (int t = 0; t < 6; ++t) { sj += e.wj[t] * x[6 * j + t]; si += e.wi[t] * x[6 * i + t]; }
+      for (int t = 0; t < 6; ++t) { y[6 * i + t] -= e.c * sj * e.wi[t]; y[6 * j + t] -= e.c * si * e.wj[t]; }
+    }
   }
 
-  // y_b = (row b of A)·x, for one body.
+  // y_b = (row b of A)·x, for one body, without the rank-one list (multiply adds it).
   void row_product(std::size_t b, const double* x, double* yb) const noexcept {
     mul(diag_[b], x + 6 * b, yb, false, true);
     for (std::size_t e = start_[b]; e < start_[b + 1]; ++e) {
@@ -189,6 +227,7 @@ class BlockMatrix {
  private:
   bool symmetric_ = true, finalized_ = false, compact_ = false;
   std::vector<CompactPair> cp_;
+  std::vector<PairRankOne> r1_;
   std::vector<Block6> diag_;
   std::vector<std::uint32_t> pi_, pj_;
   std::vector<Block6> up_, lo_;

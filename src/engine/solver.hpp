@@ -76,6 +76,7 @@ class Solver {
     for (const BlockFactor& f : fac_) sgs_ = sgs_ && !f.lu;
     number(A, key);
     build_rows(A);
+    build_extras(A);
     inv_.resize(n);
     par_for(n, threads, [&](std::size_t p) { fac_[order_[p]].inverse(inv_[p]); });  // column-major
     return n;
@@ -252,6 +253,60 @@ class Solver {
     });
   }
 
+  // The rank-one couplings (A.rank_ones(), sliding contacts) per internal row,
+  // the earlier colours first ([xrow_, xmid_)), then the later ([xmid_, xrow_+1)),
+  // in the order of the list: deterministic.
+  struct Extra {
+    std::uint32_t col;
+    double c;
+    double a[6], b[6];  // row part, column part: y_row −= c a (b·x_col)
+  };
+  void build_extras(const BlockMatrix& A) {
+    const std::size_t n = A.bodies();
+    const std::vector<PairRankOne>& r1 = A.rank_ones();
+    xrow_.assign(n + 1, 0);
+    xmid_.assign(n, 0);
+    xent_.clear();
+    if (r1.empty()) return;
+    std::vector<std::size_t> lo(n, 0);
+    for (const PairRankOne& e : r1) {
+      const std::size_t p = pos_[A.pair_i(e.k)], q = pos_[A.pair_j(e.k)];
+      ++xrow_[p + 1];
+      ++xrow_[q + 1];
+      ++lo[q < p ? p : q];  // the later row sees the earlier one in its lower half
+    }
+    for (std::size_t p = 0; p < n; ++p) xrow_[p + 1] += xrow_[p];
+    std::vector<std::size_t> fl(n), fu(n);
+    for (std::size_t p = 0; p < n; ++p) { xmid_[p] = xrow_[p] + lo[p]; fl[p] = xrow_[p]; fu[p] = xmid_[p]; }
+    xent_.resize(xrow_[n]);
+    for (const PairRankOne& e : r1) {
+      const std::size_t p = pos_[A.pair_i(e.k)], q = pos_[A.pair_j(e.k)];
+      Extra& u = xent_[q < p ? fl[p]++ : fu[p]++];  // row of i, column j
+      Extra& v = xent_[p < q ? fl[q]++ : fu[q]++];  // row of j, column i
+      u.col = static_cast<std::uint32_t>(q);
+      v.col = static_cast<std::uint32_t>(p);
+      u.c = v.c = e.c;
+      for (int t = 0; t < 6; ++t) { u.a[t] = v.b[t] = e.wi[t]; u.b[t] = v.a[t] = e.wj[t]; }
+    }
+  }
+  R6 extra_madd(std::size_t x0, std::size_t x1, const double* x, R6 acc) const noexcept {
+    for (std::size_t e = x0; e < x1; ++e) {
+      const Extra& u = xent_[e];
+      const double* xc = x + 6 * u.col;
+      double s = 0.0;
+      for (int t = 0; t < 6; ++t) s += u.b[t] * xc[t];
+      acc = acc - (u.c * s) * load6(u.a);
+    }
+    return acc;
+  }
+  // acc + the earlier-colour (lower) or later-colour (upper) half of row p times x
+  R6 lower_madd(std::size_t p, const double* x, R6 acc) const noexcept {
+    return extra_madd(xrow_[p], xmid_[p], x, row_madd(row_[p], mid_[p], x, acc));
+  }
+  R6 upper_madd(std::size_t p, const double* x, R6 acc) const noexcept {
+    return extra_madd(xmid_[p], xrow_[p + 1], x, row_madd(mid_[p], row_[p + 1], x, acc));
+  }
+
   // acc + Σ_{e ∈ [e0, e1)} (block of e) x_col(e)
   R6 row_madd(std::size_t e0, std::size_t e1, const double* x, R6 acc) const noexcept {
     if (compact_) return compact_groups_madd(cgrp_.data(), e0 / 4, e1 / 4, rcol_.data(), x, acc);
@@ -259,7 +314,7 @@ class Solver {
     return acc;
   }
   R6 row_product(std::size_t p, const double* x) const noexcept {
-    return row_madd(row_[p], row_[p + 1], x, colmajor_mul(dcm_[p], load6(x + 6 * p)));
+    return upper_madd(p, x, lower_madd(p, x, colmajor_mul(dcm_[p], load6(x + 6 * p))));
   }
 
   // y = A x (internal numbering).
@@ -306,7 +361,7 @@ class Solver {
               [&](std::size_t k) { sweep_row(color_start_[q + 1] - 1 - k, u, t, false); });
   }
   void sweep_row(std::size_t p, const double* r, double* y, bool lower) const {
-    const R6 acc = row_madd(lower ? row_[p] : mid_[p], lower ? mid_[p] : row_[p + 1], y, zero6());
+    const R6 acc = lower ? lower_madd(p, y, zero6()) : upper_madd(p, y, zero6());
     store6(y + 6 * p, colmajor_mul(inv_[p], load6(r + 6 * p) - acc));
   }
   // One CG iteration around one Eisenstat product (Eisenstat 1981).  Â =
@@ -329,7 +384,7 @@ class Solver {
     const double* z = z_.data();
     for (std::size_t c = color_start_.size() - 1; c-- > 0;)
       colour_blocks(c, true, [&](std::size_t p) {
-        const R6 u = row_madd(mid_[p], row_[p + 1], t, zero6());
+        const R6 u = upper_madd(p, t, zero6());
         const R6 v = load6(z + 6 * p) + beta * load6(pv + 6 * p), tp = colmajor_mul(inv_[p], v - u);
         store6(pv + 6 * p, v);
         store6(t + 6 * p, tp);
@@ -345,7 +400,7 @@ class Solver {
     for (std::size_t c = 0; c + 1 < color_start_.size(); ++c)
       colour_blocks(c, false, [&](std::size_t p) {
         const std::size_t o = 6 * p;
-        const R6 l = row_madd(row_[p], mid_[p], y, zero6());
+        const R6 l = lower_madd(p, y, zero6());
         const R6 fu = colmajor_mul(inv_[p], load6(y + o) - l), v = load6(pv + o);
         store6(y + o, fu);
         store6(yt + o, load6(yt + o) + alpha * v);
@@ -382,7 +437,7 @@ class Solver {
   // the CG recurrence has it (r_ = r̂, z_ = D̃ r̂).
   double recurrence_residual() {
     par_for(order_.size(), threads_, [&](std::size_t p) {
-      const R6 v = row_madd(row_[p], mid_[p], r_.data(), load6(z_.data() + 6 * p));
+      const R6 v = lower_madd(p, r_.data(), load6(z_.data() + 6 * p));
       row_sum_[p] = dot6(v, v);
     });
     return std::sqrt(row_total());
@@ -408,7 +463,7 @@ class Solver {
       for (std::size_t c = 0; c + 1 < color_start_.size(); ++c)
         par_for(color_start_[c + 1] - color_start_[c], threads_, [&](std::size_t k) {
           const std::size_t p = color_start_[c] + k;
-          const R6 v = load6(r_.data() + 6 * p) - row_madd(row_[p], mid_[p], r_.data(), zero6()),
+          const R6 v = load6(r_.data() + 6 * p) - lower_madd(p, r_.data(), zero6()),
                    rh = colmajor_mul(inv_[p], v);
           store6(r_.data() + 6 * p, rh);
           store6(z_.data() + 6 * p, v);
@@ -539,6 +594,8 @@ class Solver {
   std::vector<Block6> blk_, dcm_, inv_;
   bool compact_ = false;
   std::vector<CompactGroup> cgrp_;
+  std::vector<Extra> xent_;
+  std::vector<std::size_t> xrow_, xmid_;
   std::vector<double> bi_, xi_, r_, z_, p_vec_, q_, t_, y_, yt_, row_sum_;
 };
 

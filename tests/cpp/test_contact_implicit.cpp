@@ -76,6 +76,16 @@ TEST(ContactImplicit, BlocksEqualTheKinematicForces) {
     const ContactCoefficients c = implicit_coefficients(p, geo, s, dt);
     double R[12][12];
     pair_matrix(c, n, R);
+    s.s = tangential(n, rnd(g));
+    s.s = (1.0 / norm(s.s)) * s.s;
+    s.r = tangential(n, rnd(g));
+    s.r = (1.0 / norm(s.r)) * s.r;
+    RankOne ro[2];
+    const int m = sliding_rank_one(p, geo, s, ro);  // the anisotropic part of (C6)
+    EXPECT_EQ(m, (s.stick ? 0 : 1) + (s.roll_stick ? 0 : 1));
+    for (int t = 0; t < m; ++t)
+      for (int r = 0; r < 12; ++r)
+        for (int q = 0; q < 12; ++q) R[r][q] -= ro[t].c * ro[t].w[r] * ro[t].w[q];
     const Vec3 U1 = rnd(g), w1 = rnd(g), U2 = rnd(g), w2 = rnd(g);
     const double V[12] = {U1.x, U1.y, U1.z, w1.x, w1.y, w1.z, U2.x, U2.y, U2.z, w2.x, w2.y, w2.z};
     Vec3 F1, T1, T2;
