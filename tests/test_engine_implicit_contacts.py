@@ -1,0 +1,59 @@
+"""Implicit contact springs (docs/contact.md §5) against the explicit reference,
+where both are resolved (kn = 300, fixed steps): the two schemes differ by
+O(dt), so their difference halves with the step, and the stress histories
+agree to 2e-4; and the overlap-target control (§6) brings the largest overlap
+to its target and reports the stiffness it used."""
+
+import numpy as np
+import pytest
+
+import polylub
+
+
+@pytest.fixture(scope="module")
+def susp():
+    s = polylub.Suspension.random(60, 0.45, seed=4)
+    return polylub.Suspension(s.positions, 1.003 * s.radii, s.box)  # contacts from the start
+
+
+def histories(susp, dt):
+    out = {}
+    for scheme in ("explicit", "implicit"):
+        sim = polylub.Simulation(susp, friction=0.5, kn=300.0, kt=150.0, dt=dt, threads=1, contact_scheme=scheme,
+                                 set_tol=1e-8)
+        sim.run_to(0.08)
+        h = sim.stress_history()
+        assert h.contacts.min() > 0 and h.frictional.max() > 0
+        out[scheme] = h
+    return out["explicit"], out["implicit"]
+
+
+def test_implicit_converges_to_explicit_at_low_stiffness(susp):
+    diffs = []
+    for dt in (4e-4, 2e-4):
+        e, i = histories(susp, dt)
+        assert np.array_equal(e.strain, i.strain)
+        assert np.max(np.abs(e.eta_r - i.eta_r)) < 4e-4 * np.mean(np.abs(e.eta_r))
+        c_e, c_i = e.eta_r_parts["contact"], i.eta_r_parts["contact"]
+        diffs.append(np.max(np.abs(c_e - c_i)) / np.max(np.abs(c_e)))
+    assert diffs[0] / diffs[1] == pytest.approx(2.0, rel=0.1)  # first order in dt
+    assert diffs[1] < 0.06
+
+
+def test_overlap_target_sets_the_stiffness():
+    s = polylub.Suspension.random(100, 0.5, seed=1)
+    sim = polylub.Simulation(s, friction=1.0, overlap=0.01, threads=1)
+    sim.run(1.0)
+    h = sim.stress_history()
+    late = h.strain > 0.5
+    assert h.kn[0] != h.kn[-1]  # the control acted
+    assert np.all(h.kt == pytest.approx(0.5 * h.kn, rel=1e-12))
+    assert 0.4 * 0.01 < np.median(h.overlap_max[late]) < 2.5 * 0.01
+    assert np.all(h.overlap_p99 <= h.overlap_max)
+    with pytest.raises(ValueError, match="overlap: give either kn"):
+        polylub.Simulation(s, kn=1e4, overlap=0.01)
+    for bad in (0.0, 0.5, -1.0):
+        with pytest.raises(ValueError, match="overlap"):
+            polylub.Simulation(s, overlap=bad)
+    with pytest.raises(ValueError, match="tangential_dashpot"):
+        polylub.Simulation(s, tangential_dashpot=-1.0)
