@@ -83,7 +83,7 @@ SCHEMA = {
         "scheme": _k("implicit", "str", "contact springs: implicit (rigid limit) or explicit (reference)",
                      choices=("implicit", "explicit")),
         "tangential_dashpot": _k(0.0, "float", "tangential dashpot gamma_t of sticking contacts", lo=0.0),
-        "set_tol": _k(0.1, "float", "active-set tolerance on sliding loads and directions", lo=0.0, hi=1.0,
+        "set_tol": _k(1e-2, "float", "active-set tolerance on sliding loads and directions", lo=0.0, hi=1.0,
                       lo_open=True),
         "max_passes": _k(24, "int", "solves per step for the contact active set", lo=2),
         "overlap_memory": _k(0.02, "float", "strain memory of the overlap average", lo=0.0, lo_open=True),

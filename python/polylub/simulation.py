@@ -106,7 +106,7 @@ class Simulation:
                  dt=None, max_displacement=1.0, max_strain_step=0.01, tol=1e-10, max_iter=5000, threads=0,
                  skin=0.2, perturbation=0.0, strain=0.0, overlap=None, kt_ratio=DEFAULT_KT_RATIO,
                  contact_scheme="implicit", tangential_dashpot=0.0, overlap_memory=0.02, overlap_relax=0.1,
-                 set_tol=0.1, max_passes=24):
+                 set_tol=1e-2, max_passes=24):
         if not isinstance(suspension, Suspension):
             raise ValueError(f"suspension: expected a polylub.Suspension, got {type(suspension).__name__}")
         choice(form, "form", FORMS)

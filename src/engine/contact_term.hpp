@@ -41,7 +41,7 @@ enum class ContactScheme : int { implicit = 0, explicit_springs = 1 };
 // How the engine integrates the contacts (the laws are contact::ContactParams).
 struct ContactSolveParams {
   ContactScheme scheme = ContactScheme::implicit;
-  double set_tol = 0.1;   // the set iteration ends when no sliding load or direction moves by more (relative)
+  double set_tol = 1e-2;  // the set iteration ends when no sliding load or direction moves by more (relative)
   int max_passes = 24;    // solves per configuration for the set; from a third of them on, the set is frozen
 
   void validate() const {

@@ -14,6 +14,7 @@
 #include "engine/solver.hpp"
 #include "engine/contact_term.hpp"
 #include "engine/lubrication.hpp"
+#include "polylub/contact_implicit.hpp"
 
 using namespace polylub;
 using namespace polylub::engine;
@@ -26,7 +27,10 @@ struct EngineSystem {
   std::vector<double> b;
   std::vector<std::uint64_t> key;
 };
-void engine_system(std::size_t n, std::uint64_t seed, EngineSystem& s) {
+// sliding: every third pair also carries the operator of a sliding contact
+// (contact_implicit.hpp, C6): its isotropic part in the pair scalars and its
+// rank-one part beside them (compact) or in the blocks (dense).
+void engine_system(std::size_t n, std::uint64_t seed, EngineSystem& s, bool compact = true, bool sliding = false) {
   PackingResult pk = random_bidisperse_packing(n, 0.5, 1.4, 0.5, seed);
   for (double& a : pk.radii) a *= 1.002;
   const LeesEdwardsBox box(pk.box[0], pk.box[1], pk.box[2]);
@@ -40,10 +44,10 @@ void engine_system(std::size_t n, std::uint64_t seed, EngineSystem& s) {
   cp.gamma_n = 5.0;
   ContactTerm ct(cp);
   ct.prepare(near, pk.radii.data(), HistoryList{}, nullptr, 0.0, 1);
-  s.A.reset(n, near.size(), true, true);
+  s.A.reset(n, near.size(), true, compact);
   for (std::size_t k = 0; k < near.size(); ++k) {
     s.A.set_pair(k, near[k].i, near[k].j);
-    s.A.compact_pair(k).n = (1.0 / near[k].r) * near[k].d;
+    if (compact) s.A.compact_pair(k).n = (1.0 / near[k].r) * near[k].d;
   }
   s.A.finalize();
   std::vector<double> b0(6 * n, 0.0);
@@ -52,6 +56,37 @@ void engine_system(std::size_t n, std::uint64_t seed, EngineSystem& s) {
   lub.add_to(s.A, s.b.data(), 1);
   ct.add_to(s.A, b0.data(), s.b.data(), 1);
   for (std::size_t k = 0; k < b0.size(); ++k) s.b[k] += b0[k];
+  if (!sliding) return;
+  std::mt19937_64 g(seed);
+  std::normal_distribution<double> N01;
+  cp.kt = 5e3;
+  cp.mu_s = 0.5;
+  for (std::size_t k = 0; k < near.size(); k += 3) {
+    const Vec3 nk = (1.0 / near[k].r) * near[k].d;
+    const contact::PairGeometry geo = contact::pair_geometry(pk.radii[near[k].i], pk.radii[near[k].j], nk, -1e-3);
+    contact::ActiveState st;
+    st.frictional = true;
+    st.stick = false;
+    st.cs = 200.0;
+    st.s = tangential(nk, Vec3{N01(g), N01(g), N01(g)});
+    st.s = (1.0 / norm(st.s)) * st.s;
+    const contact::ContactCoefficients c = contact::implicit_coefficients(cp, geo, st, 0.0);
+    CompactPair cpk;
+    cpk.n = nk;
+    cpk.XA = c.XA; cpk.YA = c.YA; cpk.YB11 = c.YB11; cpk.YB21 = c.YB21; cpk.YC12 = c.YC12; cpk.YC21 = c.YC21;
+    add_compact_diag(s.A.diag(near[k].i), cpk, c.YC11, c.YC22, true);
+    add_compact_diag(s.A.diag(near[k].j), cpk, c.YC11, c.YC22, false);
+    if (compact) {
+      CompactPair& t = s.A.compact_pair(k);
+      t.XA += c.XA; t.YA += c.YA; t.YB11 += c.YB11; t.YB21 += c.YB21; t.YC12 += c.YC12; t.YC21 += c.YC21;
+    } else {
+      const Block6 E = BlockMatrix::expand(cpk, false);
+      for (int q = 0; q < 36; ++q) s.A.upper(k)[q] += E[q];
+    }
+    contact::RankOne ro[2];
+    ASSERT_EQ(contact::sliding_rank_one(cp, geo, st, ro), 1);
+    s.A.add_rank_one(k, ro[0].c, ro[0].w, ro[0].w + 6);
+  }
   s.key.resize(n);
   for (std::size_t i = 0; i < n; ++i) s.key[i] = (i * 2654435761u) % 1000003;  // any spatial order will do
 }
@@ -168,6 +203,50 @@ TEST(EngineSolver, SgsSolveOfAnEngineMatrixMatchesADenseReferenceSolve) {
   }
   EXPECT_LE(std::sqrt(rr / bb), 1.5e-10);
   EXPECT_LT(diff, 1e-6 * scale);
+}
+
+TEST(EngineSolver, SlidingContactsRankOneCouplingsSolveExactly) {
+  // compact storage with the rank-one list = dense storage with the same
+  // couplings in its blocks; the SGS solve of the compact one matches a dense
+  // reference solve, for 1 and 2 threads bit for bit
+  EngineSystem c, d;
+  engine_system(60, 7, c, true, true);
+  engine_system(60, 7, d, false, true);
+  ASSERT_FALSE(c.A.rank_ones().empty());
+  ASSERT_TRUE(d.A.rank_ones().empty());
+  const std::size_t m = c.b.size();
+  std::mt19937_64 g(1);
+  std::uniform_real_distribution<double> U(-1.0, 1.0);
+  std::vector<double> x(m), yc(m), yd(m);
+  for (double& v : x) v = U(g);
+  c.A.multiply(x.data(), yc.data(), 1);
+  d.A.multiply(x.data(), yd.data(), 1);
+  double scale = 0.0;
+  for (std::size_t k = 0; k < m; ++k) scale = std::max(scale, std::fabs(yd[k]));
+  for (std::size_t k = 0; k < m; ++k) EXPECT_NEAR(yc[k], yd[k], 1e-12 * scale);
+  std::vector<double> M(m * m, 0.0), e(m, 0.0), col(m);
+  for (std::size_t q = 0; q < m; ++q) {
+    e[q] = 1.0;
+    d.A.multiply(e.data(), col.data(), 1);
+    for (std::size_t r = 0; r < m; ++r) M[r * m + q] = col[r];
+    e[q] = 0.0;
+  }
+  const std::vector<double> ref = dense_solve(M, c.b);
+  std::vector<double> sol[2];
+  for (int threads : {1, 2}) {
+    Solver sv;
+    ASSERT_EQ(sv.set_matrix(c.A, threads, &c.key), c.A.bodies());
+    sol[threads - 1].assign(m, 0.0);
+    const SolveReport r = sv.solve(c.b, sol[threads - 1]);
+    EXPECT_TRUE(r.converged) << r.residual;
+  }
+  double diff = 0.0, sc = 0.0;
+  for (std::size_t k = 0; k < m; ++k) {
+    diff = std::max(diff, std::fabs(sol[0][k] - ref[k]));
+    sc = std::max(sc, std::fabs(ref[k]));
+    EXPECT_EQ(sol[0][k], sol[1][k]);
+  }
+  EXPECT_LT(diff, 1e-6 * sc);
 }
 
 TEST(EngineSolver, SgsNeedsFewerIterationsThanJacobiAndIsThreadIndependent) {
