@@ -127,6 +127,19 @@ def test_blow_up_is_a_clear_error(tmp_path):
     assert "Traceback" not in p.stderr
 
 
+def test_active_set_that_does_not_converge_stops_with_exit_1(tmp_path):
+    """Two passes cannot settle the contact set of a dense frictional run: exit 1,
+    one line naming the step, the strain and the worst contact."""
+    cfg = tmp_path / "c.toml"
+    cfg.write_text(CONFIG.format(phi=0.52, strain=0.5).replace("friction = 0.5", "friction = 1.0"))
+    out = tmp_path / "o"
+    p = run("run", str(cfg), "--set", "contact.max_passes=2", "--out", str(out))
+    assert p.returncode == 1, p.stderr
+    line = p.stderr.strip().splitlines()[-1]
+    assert "active set did not converge" in line and "worst contact" in line and "strain" in line
+    assert "step" in line and "Traceback" not in p.stderr
+
+
 def test_sweep_and_resume(tmp_path):
     cfg = tmp_path / "s.toml"
     cfg.write_text(CONFIG.format(phi=0.45, strain=0.2))
