@@ -9,7 +9,8 @@
 //  * two spheres in head-on contact with Stokes drag relax exactly as
 //    δ_{n+1} = δ_n/(1 + kn dt/ζ) (contacts.md §2), converge to first order to
 //    δ0 e^{−kn t/ζ}, and stay stable at kn dt/ζ = 10⁴ where the explicit
-//    springs blow up.
+//    springs blow up;
+//  * the overlap-target control relaxes kn to the target without overshoot.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -208,4 +209,40 @@ TEST(ContactImplicit, HeadOnRelaxationIsBackwardEuler) {
   // explicit: δ1 = δ0 (1 − kn dt/ζ), already an overshoot by 2δ0 at kn dt/ζ = 3 (unstable beyond 2)
   const std::vector<double> e = head_on(1e6, 3.0 * zeta / 1e6, 1, engine::ContactScheme::explicit_springs);
   EXPECT_NEAR(e[1], -2e-3, 1e-12);
+}
+
+TEST(StiffnessControl, RelaxesKnToTheOverlapTargetWithoutOvershoot) {
+  // a plant whose overlap is F/kn (fixed forces): kn must reach F/target
+  engine::StiffnessParams p;
+  p.overlap = 1e-3;
+  engine::StiffnessControl c(p, 1e5, 5e4, 5e4);
+  const double F = 1e4;  // kn = 1e7 puts the overlap on target
+  double last = 0.0;
+  for (int k = 0; k < 4000; ++k) {
+    c.observe(1e-3, F / c.state().kn);
+    EXPECT_LE(c.state().kn, 1e7 * (1 + 1e-9)) << "overshoot at step " << k;
+    EXPECT_GE(c.state().kn, last);
+    last = c.state().kn;
+  }
+  EXPECT_NEAR(c.state().kn, 1e7, 1e-3 * 1e7);
+  EXPECT_NEAR(c.state().kt / c.state().kn, 0.5, 1e-12);  // kt and kr follow in their ratios
+  EXPECT_NEAR(c.state().kr / c.state().kn, 0.5, 1e-12);
+  // no contacts: nothing to adapt; clamped to kn_max
+  engine::StiffnessControl idle(p, 1e5, 5e4, 0.0);
+  EXPECT_EQ(idle.observe(1e-3, 0.0), 1.0);
+  p.kn_max = 2e6;
+  engine::StiffnessControl capped(p, 1e5, 5e4, 0.0);
+  for (int k = 0; k < 4000; ++k) capped.observe(1e-3, F / capped.state().kn);
+  EXPECT_EQ(capped.state().kn, 2e6);
+  // bad targets name the key
+  for (double bad : {-1e-3, 0.5, 0.7}) {
+    engine::StiffnessParams q;
+    q.overlap = bad;
+    try {
+      q.validate();
+      FAIL() << bad;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_EQ(std::string(e.what()).rfind("overlap", 0), 0u) << e.what();
+    }
+  }
 }
