@@ -262,10 +262,11 @@ class ContactTerm {
 
   // Implicit scheme: the end of the step for the solved velocities, and the
   // states it calls for.  Returns the number of contacts whose state changed
-  // (0: the set is consistent with the solve).  With `freeze`, a contact that
-  // would go from sliding back to sticking keeps sliding (the fallback of the
-  // iteration, so that it ends on the Coulomb cone).  `worst` is the contact
-  // whose state moved most (for the error message).
+  // (0: the set is consistent with the solve).  With `freeze` (the fallback
+  // of the iteration, so that it ends): a sliding contact keeps sliding, an
+  // open one stays open, a frictionless one stays frictionless, and only
+  // flags count, not loads or directions (the force stays on the cone).
+  // `worst` is the contact whose state moved most (for the error message).
   std::size_t update_states(const std::vector<NearPair>& near, const std::vector<Vec3>& U, const std::vector<Vec3>& w,
                             double rate, bool freeze, std::size_t& worst) {
     if (!implicit()) return 0;
