@@ -42,7 +42,7 @@ enum class ContactScheme : int { implicit = 0, explicit_springs = 1 };
 struct ContactSolveParams {
   ContactScheme scheme = ContactScheme::implicit;
   double set_tol = 1e-2;  // the set iteration ends when no sliding load or direction moves by more (relative)
-  int max_passes = 24;    // solves per configuration for the set; from a third of them on, the set is frozen
+  int max_passes = 24;    // solves per configuration for the set; from half of them on, the set is frozen
 
   void validate() const {
     if (!(set_tol > 0.0 && set_tol < 1.0)) throw std::invalid_argument("set_tol: must be in (0, 1)");

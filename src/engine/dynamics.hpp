@@ -137,7 +137,7 @@ class ForceBalance {
       solve_all(near, a, V, mu, sum_a3, step, ev, pass == 0 && !same_config, refined ? 0.0 : trial);
       std::size_t worst = 0;
       const std::size_t changed =
-          contact_.update_states(near, ev.U, ev.w, ev.rate, pass + 1 >= passes / 3, worst);
+          contact_.update_states(near, ev.U, ev.w, ev.rate, pass + 1 >= passes / 2, worst);
       if (changed == 0 && refined) break;
       if (changed == 0) {
         refined = true;  // the set holds at the trial tolerance: refine on the same matrix
