@@ -22,31 +22,40 @@ def pair(lubrication, mu=0.2, scheme="explicit"):
                               lubrication=lubrication, dt=1e-3, threads=1, contact_scheme=scheme, set_tol=1e-9)
 
 
-@pytest.mark.parametrize("lubrication", [False, True])
-def test_sticks_then_slides_at_the_coulomb_cap(lubrication):
-    mu = 0.2
-    sim = pair(lubrication, mu)
+def walk(sim, mu, rel, torque_tol, normal):
+    """Steps the pair until its contact opens; at every step checks the cap
+    (|F_t| <= mu F_n, equality within `rel` while sliding), the torques of the
+    tangential force with the lever arms a - delta/2, and normal(c, F1, n, Fn).
+    Returns the sliding flags."""
     states = []
     for k in range(4000):
         c = sim.contacts()
         if len(c["i"]) == 0:
-            break
+            return np.array(states)
         F1, n, Fn = c["F1"][0], c["n"][0], c["Fn"][0]
-        Ft = np.linalg.norm(F1 - (F1 @ n) * n)
-        assert Fn == pytest.approx(1e3 * -c["h"][0], rel=1e-12)  # Hookean normal load kn * overlap
-        assert Ft <= mu * Fn * (1 + 1e-12)  # never beyond the cap
-        if c["sliding"][0]:
-            assert Ft == pytest.approx(mu * Fn, rel=1e-9)  # sliding: at the cap exactly
-        states.append(bool(c["sliding"][0]))
-        # torque of the tangential force about each centre (lever arms a - delta/2)
-        delta = -c["h"][0]
         Ft_vec = F1 - (F1 @ n) * n
-        assert np.allclose(c["T1"][0], np.cross((A - delta / 2) * n, Ft_vec), atol=1e-12 * (1 + Fn))
-        assert np.allclose(c["T2"][0], np.cross(-(B - delta / 2) * n, -Ft_vec), atol=1e-12 * (1 + Fn))
+        Ft = np.linalg.norm(Ft_vec)
+        normal(c, F1, n, Fn)
+        assert Ft <= mu * Fn * (1 + rel)  # never beyond the cap
+        if c["sliding"][0]:
+            assert Ft == pytest.approx(mu * Fn, rel=rel)  # sliding: at the cap
+        states.append(bool(c["sliding"][0]))
+        delta = -c["h"][0]
+        assert np.allclose(c["T1"][0], np.cross((A - delta / 2) * n, Ft_vec), atol=torque_tol * (1 + Fn))
+        assert np.allclose(c["T2"][0], np.cross(-(B - delta / 2) * n, -Ft_vec), atol=torque_tol * (1 + Fn))
         sim.step_once()
-    else:
-        pytest.fail("the contact never opened")
-    states = np.array(states)
+    pytest.fail("the contact never opened")
+
+
+@pytest.mark.parametrize("lubrication", [False, True])
+def test_sticks_then_slides_at_the_coulomb_cap(lubrication):
+    mu = 0.2
+    sim = pair(lubrication, mu)
+
+    def hookean(c, F1, n, Fn):  # explicit springs: the normal load is kn * overlap
+        assert Fn == pytest.approx(1e3 * -c["h"][0], rel=1e-12)
+
+    states = walk(sim, mu, 1e-12, 1e-12, hookean)
     assert not states[0] and states.any()  # a fresh contact sticks first, then slides
     first_slide = int(np.argmax(states))
     assert not states[:first_slide].any()
@@ -61,28 +70,13 @@ def test_implicit_contact_slides_at_mu_times_the_end_of_step_load(lubrication):
     one is on it, |F_t| = mu_s F_n, to the active-set tolerance (1e-9 here)."""
     mu = 0.2
     sim = pair(lubrication, mu, "implicit")
-    states = []
-    for k in range(4000):
-        c = sim.contacts()
-        if len(c["i"]) == 0:
-            break
-        F1, n, Fn = c["F1"][0], c["n"][0], c["Fn"][0]
-        Ft_vec = F1 - (F1 @ n) * n
-        Ft = np.linalg.norm(Ft_vec)
-        # no dashpot: the spring at the end of the step (0 when the contact opens within the step)
+
+    def end_of_step(c, F1, n, Fn):  # no dashpot: the spring at the end of the step (0 when it opens within it)
         assert Fn >= 0 and (F1 @ n) == pytest.approx(-Fn, rel=1e-9, abs=1e-12)
-        assert Ft <= mu * Fn * (1 + 1e-6)
-        if c["sliding"][0]:
-            assert Ft == pytest.approx(mu * Fn, rel=1e-6)
-        states.append(bool(c["sliding"][0]))
-        delta = -c["h"][0]
-        assert np.allclose(c["T1"][0], np.cross((A - delta / 2) * n, Ft_vec), atol=1e-10 * (1 + Fn))
-        assert np.allclose(c["T2"][0], np.cross(-(B - delta / 2) * n, -Ft_vec), atol=1e-10 * (1 + Fn))
-        sim.step_once()
-    else:
-        pytest.fail("the contact never opened")
-    states = np.array(states)
+
+    states = walk(sim, mu, 1e-6, 1e-10, end_of_step)
     assert not states[0] and states.any()
+    assert sim.balance_residual() < 1e-10
 
 
 def test_frictionless_contact_has_no_tangential_force():
