@@ -21,14 +21,13 @@
 #include "engine/simulation.hpp"
 #include "polylub/contact_implicit.hpp"
 
+#include "random_vec.hpp"
+
 using namespace polylub;
+using polylub::test::rnd;
 using namespace polylub::contact;
 
 namespace {
-Vec3 rnd(std::mt19937_64& g) {
-  std::normal_distribution<double> d;
-  return {d(g), d(g), d(g)};
-}
 ContactParams frictional() {
   ContactParams p;
   p.kn = 1e5;

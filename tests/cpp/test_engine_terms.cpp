@@ -12,15 +12,13 @@
 #include "engine/lubrication.hpp"
 #include "engine/solver.hpp"
 
+#include "random_vec.hpp"
+
 using namespace polylub;
+using polylub::test::rnd;
 using namespace polylub::engine;
 
 namespace {
-
-Vec3 rnd(std::mt19937_64& g) {
-  std::normal_distribution<double> N;
-  return {N(g), N(g), N(g)};
-}
 
 // Two spheres i = 0, j = 1 at separation d, as the neighbour list reports them.
 std::vector<NearPair> one_pair(const Vec3& d, double ai, double aj) {
