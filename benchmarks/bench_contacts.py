@@ -3,7 +3,7 @@
 
 One frictional system (N spheres, 1:1.4 bidisperse at equal volumes, phi,
 mu_s = 1), run in this one process with:
-  * the former soft default: explicit springs, kn = 1e4, kt = 5e3;
+  * the former soft default: explicit springs, kn = 1e4, kt = 5e3, tol = 1e-10;
   * implicit springs at fixed kn = 1e6, 1e7, 1e8 (kt = kn/2);
   * implicit springs with the default overlap target (1e-3) and any others given.
 Prints, per run: wall seconds per strain, steps per strain, CG iterations per
@@ -51,7 +51,8 @@ def main():
     ap.add_argument("--overlap", type=float, nargs="*", default=[1e-3])
     ap.add_argument("--json", help="write the results here")
     a = ap.parse_args()
-    cases = [("explicit kn=1e4 (former default)", dict(kn=1e4, kt=5e3, contact_scheme="explicit"))]
+    # the former default: soft explicit springs, solved to 1e-10
+    cases = [("explicit kn=1e4 tol=1e-10 (former default)", dict(kn=1e4, kt=5e3, contact_scheme="explicit", tol=1e-10))]
     cases += [(f"implicit kn={kn:g}", dict(kn=kn)) for kn in a.kn]
     cases += [(f"implicit overlap={o:g}", dict(overlap=o)) for o in a.overlap]
     out = []
@@ -61,7 +62,7 @@ def main():
             r = run(susp, a.strain, a.skip, **kw)
             r.update(case=name, seed=seed)
             out.append(r)
-            print(f"seed {seed} {name:34s} {r['wall_per_strain']:7.1f} s/strain {r['steps_per_strain']:6.0f} "
+            print(f"seed {seed} {name:44s} {r['wall_per_strain']:7.1f} s/strain {r['steps_per_strain']:6.0f} "
                   f"steps/strain {r['it_per_step']:5.0f} it/step {r['passes']:4.2f} passes  "
                   f"eta_r {r['eta_r']:7.2f} ± {r['eta_r_err']:5.2f}  N1 {r['N1']:7.2f} N2 {r['N2']:7.2f} "
                   f"Pi {r['Pi']:7.2f}  sliding {r['sliding']:.3f}  overlap {r['overlap_max']:.2e}  "

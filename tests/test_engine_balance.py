@@ -16,7 +16,7 @@ def dense():
 
 
 def make(susp, **kw):
-    args = dict(friction=0.5, dashpot=20.0, repulsion=2.0, debye_length=0.05, threads=1)
+    args = dict(friction=0.5, dashpot=20.0, repulsion=2.0, debye_length=0.05, threads=1, tol=1e-10)
     args.update(kw)
     return polylub.Simulation(susp, **args)
 

@@ -19,7 +19,8 @@ def pair(lubrication, mu=0.2, scheme="explicit"):
     x1 = np.full(3, L / 2)
     x2 = x1 + (A + B - 0.004) * n  # overlap 0.004
     return polylub.Simulation(polylub.Suspension([x1, x2], [A, B], [L] * 3), friction=mu, kn=1e3, kt=5e2,
-                              lubrication=lubrication, dt=1e-3, threads=1, contact_scheme=scheme, set_tol=1e-9)
+                              lubrication=lubrication, dt=1e-3, threads=1, contact_scheme=scheme, set_tol=1e-9,
+                              tol=1e-10)
 
 
 def walk(sim, mu, rel, torque_tol, normal):

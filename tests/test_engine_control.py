@@ -10,7 +10,7 @@ import polylub
 
 # The inversion is exact for a fixed stiffness and explicit springs; an implicit
 # step depends on its dt and on the active set tolerance as well.
-EXPLICIT = dict(kn=1e4, contact_scheme="explicit")
+EXPLICIT = dict(kn=1e4, contact_scheme="explicit", tol=1e-10)  # the comparisons are at 1e-8
 
 
 @pytest.fixture(scope="module")

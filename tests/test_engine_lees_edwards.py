@@ -31,7 +31,7 @@ def config():
 def solve(susp, shift, **kw):
     pos = le_wrap(susp.positions + np.asarray(shift), susp.box, STRAIN)
     sim = polylub.Simulation(polylub.Suspension(pos, susp.radii, susp.box), strain=STRAIN, friction=0.5, kn=1e4, contact_scheme="explicit",
-                             repulsion=5.0, threads=1, **kw)
+                             repulsion=5.0, threads=1, tol=1e-10, **kw)
     return sim, sim.compute_stress(), sim.state(), sim.forces()
 
 

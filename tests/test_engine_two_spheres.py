@@ -56,7 +56,7 @@ def reference():
 
 def engine_errors(Y, integrator, dt):
     sim = polylub.Simulation(polylub.Suspension([X1, X2], [A, B], [L, L, L]), h_min=H_MIN, h_max=H_MAX,
-                             integrator=integrator, dt=dt, threads=1)
+                             integrator=integrator, dt=dt, threads=1, tol=1e-10)
     err = np.zeros(3)
     for k, t in enumerate(TIMES):
         if k:

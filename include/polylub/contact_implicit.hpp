@@ -218,10 +218,12 @@ inline EndOfStep end_of_step(const ContactParams& p, const PairGeometry& g, cons
 }
 
 // Whether two states differ, for the set iteration: a flag changed, or a
-// sliding contact's load or direction moved by more than `tol` (relative to
-// the load, and absolutely for the unit direction; a load change below `tol`
-// of `load_scale`, a typical contact load, does not count), or the slip moved
-// across ŝ from the linearisation point v0 by more than tol·μ_s F_load/c⊥.
+// sliding contact's Coulomb force μ F_load ŝ moved by more than `tol` of
+// μ max(F_load, load_scale) (load_scale: a typical contact load), through its
+// load or its direction, or the slip moved across ŝ from the linearisation
+// point v0 by more than that over c⊥.  So the friction of every contact is
+// converged to `tol` of its own load, and no contact far lighter than the
+// typical one holds the iteration up over forces that do not matter.
 inline bool state_changed(const ActiveState& a, const ActiveState& b, const ContactParams& p, double tol,
                           double load_scale) noexcept {
   if (a.normal != b.normal || a.frictional != b.frictional) return true;
@@ -231,15 +233,15 @@ inline bool state_changed(const ActiveState& a, const ActiveState& b, const Cont
   if (p.sliding_friction() && a.stick != b.stick) return true;
   if (p.rolling_friction() && a.roll_stick != b.roll_stick) return true;
   if (!slides && !rolls) return false;
-  const double dl = std::fabs(a.load - b.load);
-  if (dl > tol * std::max(a.load, b.load) && dl > tol * load_scale) return true;
-  if (slides && norm(a.s - b.s) > tol) return true;
-  if (rolls && norm(a.r - b.r) > tol) return true;
+  const double cap = std::max(a.load, b.load);  // the larger friction load
+  const double ref = tol * std::max(cap, load_scale);
+  if (std::fabs(a.load - b.load) > ref) return true;
+  if (slides && cap * norm(a.s - b.s) > ref) return true;
+  if (rolls && cap * norm(a.r - b.r) > ref) return true;
   // the linearisation (C6) about v0 must be at its point: c⊥|(P − ŝŝ)(v − v0)| small against the cap
-  const double cap = std::max(a.load, b.load);
   auto off = [](const Vec3& d, const Vec3& u) { return norm(d - dot(u, d) * u); };
-  if (slides && a.cs * off(b.v0 - a.v0, a.s) > tol * p.mu_s * cap) return true;
-  if (rolls && a.cr * off(b.w0 - a.w0, a.r) > tol * p.mu_r * cap) return true;
+  if (slides && a.cs * off(b.v0 - a.v0, a.s) > p.mu_s * ref) return true;
+  if (rolls && a.cr * off(b.w0 - a.w0, a.r) > p.mu_r * ref) return true;
   return false;
 }
 

@@ -21,6 +21,8 @@ if sys.version_info >= (3, 11):
 else:  # pragma: no cover
     import tomli as tomllib
 
+from .simulation import DEFAULT_TOL
+
 __all__ = ["ConfigError", "SCHEMA", "load_config", "resolve", "parse_override", "simulation_kwargs", "dump_toml"]
 
 
@@ -106,7 +108,7 @@ SCHEMA = {
                                lo=0.0, lo_open=True),
         "max_strain_step": _k(0.01, "float", "largest strain per step", lo=0.0, lo_open=True),
         "dt": _k(0.0, "float", "fixed time step (0: adaptive)", lo=0.0),
-        "tol": _k(1e-10, "float", "relative residual of the force balance", lo=0.0, hi=1.0, lo_open=True),
+        "tol": _k(DEFAULT_TOL, "float", "relative residual of the force balance", lo=0.0, hi=1.0, lo_open=True),
         "max_iter": _k(5000, "int", "solver iterations per solve", lo=1),
         "threads": _k(0, "int", "OpenMP threads (0: all); results do not depend on it", lo=0),
         "skin": _k(0.2, "float", "Verlet skin, units of the smallest radius", lo=0.0, lo_open=True),

@@ -37,6 +37,10 @@ CHECKPOINT_FORMAT = 2  # bump when the checkpoint contents change
 # docs/validation.md §2.4).
 DEFAULT_OVERLAP = 1e-3
 DEFAULT_KT_RATIO = 0.5  # kt = kt_ratio kn unless kt is given
+# The default relative residual of the force balance.  Its error in the stress
+# is about tol/20, 1e4 below the step's before a trajectory decorrelates
+# (docs/validation.md §2.8, tests/test_engine_tolerance.py).
+DEFAULT_TOL = 1e-6
 
 
 def initial_kn(overlap, a_min, viscosity, shear_rate, stress=None) -> float:
@@ -103,7 +107,7 @@ class Simulation:
                  stress=None, seed=0, *, viscosity=1.0, dashpot=0.0, rolling=0.0, kr=None, critical_load=0.0,
                  critical_load_shifted=False, repulsion=0.0, debye_length=0.02, repulsion_derjaguin=False,
                  lubrication=True, lubrication_in_contact="frozen", strain_correction=False, integrator="euler",
-                 dt=None, max_displacement=1.0, max_strain_step=0.01, tol=1e-10, max_iter=5000, threads=0,
+                 dt=None, max_displacement=1.0, max_strain_step=0.01, tol=DEFAULT_TOL, max_iter=5000, threads=0,
                  skin=0.2, perturbation=0.0, strain=0.0, overlap=None, kt_ratio=DEFAULT_KT_RATIO,
                  contact_scheme="implicit", tangential_dashpot=0.0, overlap_memory=0.02, overlap_relax=0.1,
                  set_tol=1e-2, max_passes=24):

@@ -262,13 +262,16 @@ class ContactTerm {
 
   // Implicit scheme: the end of the step for the solved velocities, and the
   // states it calls for.  Returns the number of contacts whose state changed
-  // (0: the set is consistent with the solve).  With `freeze` (the fallback
-  // of the iteration, so that it ends): a sliding contact keeps sliding, an
-  // open one stays open, a frictionless one stays frictionless, and only
-  // flags count, not loads or directions (the force stays on the cone).
+  // (0: the set is consistent with the solve).  Modes:
+  //  * free: every state follows the solve;
+  //  * freeze (the fallback of the iteration, so that it ends): a sticking
+  //    contact stays stuck, an open one stays open, a frictionless one stays
+  //    frictionless, and only flags count, not loads or directions.
   // `worst` is the contact whose state moved most (for the error message).
+  enum class SetMode { free, freeze };
   std::size_t update_states(const std::vector<NearPair>& near, const std::vector<Vec3>& U, const std::vector<Vec3>& w,
-                            double rate, bool freeze, std::size_t& worst) {
+                            double rate, SetMode mode, std::size_t& worst) {
+    const bool freeze = mode == SetMode::freeze;
     if (!implicit()) return 0;
     const SimpleShear flow{rate};
     const std::size_t m = rec_.size();
@@ -294,13 +297,20 @@ class ContactTerm {
       if (!r.in_contact) continue;
       contact::ActiveState nx = next_[k];
       if (freeze) {
-        if (!r.st.stick && nx.frictional && nx.stick) { nx.stick = false; if (norm(nx.s) == 0.0) nx.s = r.st.s; }
-        if (!r.st.roll_stick && nx.frictional && nx.roll_stick) { nx.roll_stick = false; if (norm(nx.r) == 0.0) nx.r = r.st.r; }
-        if (!r.st.normal && nx.normal) nx = r.st;  // once open, it stays open
-        if (!r.st.frictional && nx.frictional) nx.frictional = false;  // once frictionless, it stays so
+        if (!r.st.normal && nx.normal) {
+          nx = r.st;  // once open, it stays open
+        } else {
+          if (!r.st.frictional && nx.frictional) nx.frictional = false;  // once frictionless, it stays so
+          if (r.st.frictional && nx.frictional && r.st.stick && !nx.stick) nx.stick = true;  // sticking stays stuck
+          if (r.st.frictional && nx.frictional && r.st.roll_stick && !nx.roll_stick) nx.roll_stick = true;
+        }
       }
-      // frozen: only a flag that moves towards sliding or opening counts; loads
-      // and directions are kept as they are (the force stays on the cone)
+      // frozen: only a flag counts, and flags move one way only (towards
+      // opening, frictionless, sticking), so the iteration ends.  Loads and
+      // directions are kept: a sliding contact's friction stays within 90° of
+      // its slip (one whose slip reversed sticks), so it dissipates, and a
+      // sticking one's spring is capped on the cone when the history is
+      // carried (update_history).
       const bool moved = freeze ? (nx.normal != r.st.normal || nx.stick != r.st.stick ||
                                    nx.roll_stick != r.st.roll_stick || nx.frictional != r.st.frictional)
                                 : contact::state_changed(r.st, nx, p_, s_.set_tol, scale);

@@ -132,18 +132,21 @@ class ForceBalance {
     int pass = 0;
     bool refined = !implicit || trial <= p_.solver.tol, assembled = false;
     for (;; ++pass) {
-      if (!assembled) assemble(near, a, step);
+      if (!assembled) assemble(near, a, step, pass == 0, implicit && passes > 1);
       assembled = true;
       solve_all(near, a, V, mu, sum_a3, step, ev, pass == 0 && !same_config, refined ? 0.0 : trial);
       std::size_t worst = 0;
       const std::size_t changed =
-          contact_.update_states(near, ev.U, ev.w, ev.rate, pass + 1 >= passes / 2, worst);
+          contact_.update_states(near, ev.U, ev.w, ev.rate,
+                                 pass + 1 >= passes / 2 ? ContactTerm::SetMode::freeze : ContactTerm::SetMode::free, worst);
       if (changed == 0 && refined) break;
       if (changed == 0) {
         refined = true;  // the set holds at the trial tolerance: refine on the same matrix
         continue;
       }
       assembled = false;
+      // a refined pass that moved the set: back to the trial tolerance
+      refined = !implicit || trial <= p_.solver.tol;
       if (pass + 1 >= passes) {
         const ContactRecord& r = contact_.records()[worst];
         std::ostringstream m;
@@ -193,21 +196,34 @@ class ForceBalance {
   bool compact_ = true;  // the simplified form's pair blocks in compact storage (CompactPair)
 
  private:
-  // The matrix and the sources at the prepared terms.
-  void assemble(const std::vector<NearPair>& near, const std::vector<double>& a, std::int64_t step) {
+  // The matrix and the sources at the prepared terms.  fresh: a new
+  // configuration (drag and lubrication are assembled; with `keep` they are
+  // kept, so that a later pass of the contact set only re-adds the contacts
+  // to them and keeps the solver's numbering).
+  void assemble(const std::vector<NearPair>& near, const std::vector<double>& a, std::int64_t step, bool fresh,
+                bool keep) {
     const std::size_t n = a.size();
-    A_.reset(n, near.size(), lub_.symmetric(), lub_.closed_form() && compact_);
-    for (std::size_t k = 0; k < near.size(); ++k) {
-      A_.set_pair(k, static_cast<std::uint32_t>(near[k].i), static_cast<std::uint32_t>(near[k].j));
-      if (A_.compact()) A_.compact_pair(k).n = (1.0 / near[k].r) * near[k].d;
+    if (fresh) {
+      A_.reset(n, near.size(), lub_.symmetric(), lub_.closed_form() && compact_);
+      for (std::size_t k = 0; k < near.size(); ++k) {
+        A_.set_pair(k, static_cast<std::uint32_t>(near[k].i), static_cast<std::uint32_t>(near[k].j));
+        if (A_.compact()) A_.compact_pair(k).n = (1.0 / near[k].r) * near[k].d;
+      }
+      A_.finalize();
+      b1_.assign(6 * n, 0.0);
+      drag_.add_to(A_, a.data(), threads_);
+      lub_.add_to(A_, b1_.data(), threads_);
+      if (keep) {
+        base_ = A_;
+        b1_base_ = b1_;
+      }
+    } else {
+      A_ = base_;
+      b1_ = b1_base_;
     }
-    A_.finalize();
     b0_.assign(6 * n, 0.0);
-    b1_.assign(6 * n, 0.0);
-    drag_.add_to(A_, a.data(), threads_);
-    lub_.add_to(A_, b1_.data(), threads_);
     contact_.add_to(A_, b0_.data(), b1_.data(), threads_);
-    const std::size_t bad = solver_.set_matrix(A_, threads_, &keys_);
+    const std::size_t bad = solver_.set_matrix(A_, threads_, &keys_, !fresh);
     if (bad < n) fail(step, "the diagonal block of body " + std::to_string(bad) + " is singular", 0.0, bad, near);
   }
 
@@ -346,7 +362,8 @@ class ForceBalance {
   LubricationTerm lub_;
   ContactTerm contact_;
   Solver solver_;
-  BlockMatrix A_;
+  BlockMatrix A_, base_;  // base_: drag and lubrication of the configuration (the contact set's passes)
+  std::vector<double> b1_base_;
   std::vector<double> b0_, b1_, rhs_, guess_, guess0_, guess1_;
   std::vector<double> prev_[3];
   std::vector<std::uint64_t> keys_;

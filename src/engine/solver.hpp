@@ -63,7 +63,10 @@ class Solver {
   // Factors the diagonal blocks, colours the pair graph and copies A into the
   // solver's row storage.  `key` (optional, one per body): a spatial order.
   // Returns the first body whose diagonal block is singular, or A.bodies().
-  std::size_t set_matrix(const BlockMatrix& A, int threads, const std::vector<std::uint64_t>* key = nullptr) {
+  // same_pattern: A has the pairs of the last matrix set (a later pass of the
+  // contact set); its numbering and colouring are kept.
+  std::size_t set_matrix(const BlockMatrix& A, int threads, const std::vector<std::uint64_t>* key = nullptr,
+                         bool same_pattern = false) {
     A_ = &A;
     threads_ = threads;
     const std::size_t n = A.bodies();
@@ -72,9 +75,10 @@ class Solver {
     par_for(n, threads, [&](std::size_t b) { bad_[b] = fac_[b].factor(A.diag(b), A.symmetric()) ? 0 : 1; });
     for (std::size_t b = 0; b < n; ++b)
       if (bad_[b]) return b;
+    const bool was_sgs = sgs_;
     sgs_ = A.symmetric() && p_.preconditioner == Preconditioner::sgs;
     for (const BlockFactor& f : fac_) sgs_ = sgs_ && !f.lu;
-    number(A, key);
+    if (!same_pattern || sgs_ != was_sgs || order_.size() != n) number(A, key);
     build_rows(A);
     build_extras(A);
     inv_.resize(n);

@@ -1,0 +1,28 @@
+"""The default solver tolerance is converged: over a stretch of strain short
+enough that the trajectories stay together, a run at the default tolerance
+reproduces the stress of a run at 1e-10 far below any other error (the
+figures at N = 200: docs/validation.md §2.8)."""
+
+import numpy as np
+import pytest
+
+import polylub
+from polylub.simulation import DEFAULT_TOL
+
+
+@pytest.mark.parametrize("phi,mu", [(0.52, 1.0), (0.60, 0.0)])
+def test_default_tolerance_reproduces_the_tight_solve(phi, mu):
+    susp = polylub.Suspension.random(60, phi, size_ratio=1.4, large_fraction=0.5, seed=3)
+    runs = {}
+    for tol in (1e-10, DEFAULT_TOL):
+        sim = polylub.Simulation(susp, friction=mu, threads=1, tol=tol)
+        sim.run(0.01)
+        h = sim.stress_history()
+        runs[tol] = (np.asarray(h.strain), np.asarray(h.eta_r), np.asarray(h.iterations))
+    s0, e0, it0 = runs[1e-10]
+    s1, e1, it1 = runs[DEFAULT_TOL]
+    assert len(s0) > 20
+    assert np.all(np.isfinite(e1))
+    d = np.abs(np.interp(s0, s1, e1) - e0) / np.abs(e0)
+    assert d.max() < 1e-4 * max(1.0, DEFAULT_TOL / 1e-6)
+    assert it1.sum() < it0.sum()  # and it is what makes the default cheaper
