@@ -245,3 +245,65 @@ TEST(StiffnessControl, RelaxesKnToTheOverlapTargetWithoutOvershoot) {
     }
   }
 }
+
+namespace {
+// One contact between spheres 1 and 1.4 overlapping by 1e-3 along z, implicit
+// springs over dt = 1e-3, fresh (sticking) history.
+engine::ContactTerm one_contact(std::vector<engine::NearPair>& near) {
+  ContactParams p = frictional();
+  p.mu_r = 0.0;
+  engine::ContactTerm ct(p, {engine::ContactScheme::implicit});
+  const double a[2] = {1.0, 1.4};
+  const Vec3 d{0, 0, 2.4 - 1e-3};
+  near = {engine::NearPair{0, 1, 0, norm(d), norm(d) - 2.4, d}};
+  ct.prepare(near, a, engine::HistoryList{}, nullptr, 0.0, 1);
+  ct.set_step(1e-3);
+  return ct;
+}
+// Sphere 2 slides along x at speed v relative to sphere 1 (no rate, no spin).
+void slide(double v, std::vector<Vec3>& U, std::vector<Vec3>& w) {
+  U = {Vec3{}, Vec3{v, 0, 0}};
+  w = {Vec3{}, Vec3{}};
+}
+}  // namespace
+
+// The fallback of the set iteration moves flags one way only, so that it
+// ends, and never leaves a contact sliding against its slip: a sticking
+// contact stays stuck, a sliding one whose slip reversed sticks, an open one
+// stays open.  The free iteration follows the solve.
+TEST(ContactImplicit, FrozenSetSticksAndEnds) {
+  using Mode = engine::ContactTerm::SetMode;
+  std::vector<engine::NearPair> near;
+  std::vector<Vec3> U, w;
+  std::size_t worst = 0;
+  {  // a sticking contact whose trial force leaves the cone
+    engine::ContactTerm ct = one_contact(near);
+    ASSERT_TRUE(ct.records()[0].st.stick);
+    slide(3e3, U, w);
+    EXPECT_EQ(ct.update_states(near, U, w, 0.0, Mode::freeze, worst), 0u);
+    EXPECT_TRUE(ct.records()[0].st.stick);
+    EXPECT_EQ(ct.update_states(near, U, w, 0.0, Mode::free, worst), 1u);
+    EXPECT_FALSE(ct.records()[0].st.stick);
+    EXPECT_NEAR(ct.records()[0].st.s.x, 1.0, 1e-12);
+    // now sliding along +x: the slip reverses; frozen, it sticks (and that counts)
+    slide(-3e3, U, w);
+    EXPECT_EQ(ct.update_states(near, U, w, 0.0, Mode::freeze, worst), 1u);
+    EXPECT_TRUE(ct.records()[0].st.stick);
+    // and stays stuck however it is pushed
+    slide(3e3, U, w);
+    EXPECT_EQ(ct.update_states(near, U, w, 0.0, Mode::freeze, worst), 0u);
+    EXPECT_TRUE(ct.records()[0].st.stick);
+  }
+  {  // a contact that opens within the step stays open once frozen
+    engine::ContactTerm ct = one_contact(near);
+    U = {Vec3{}, Vec3{0, 0, 5.0}};  // separating faster than δ/dt
+    w = {Vec3{}, Vec3{}};
+    EXPECT_EQ(ct.update_states(near, U, w, 0.0, Mode::free, worst), 1u);
+    ASSERT_FALSE(ct.records()[0].st.normal);
+    U = {Vec3{}, Vec3{0, 0, -5.0}};
+    EXPECT_EQ(ct.update_states(near, U, w, 0.0, Mode::freeze, worst), 0u);
+    EXPECT_FALSE(ct.records()[0].st.normal);
+    EXPECT_EQ(ct.update_states(near, U, w, 0.0, Mode::free, worst), 1u);
+    EXPECT_TRUE(ct.records()[0].st.normal);
+  }
+}
