@@ -11,6 +11,7 @@ import polylub
     dict(friction=0.5, integrator="predictor_corrector", rolling=0.1),
     dict(control="stress", stress=20.0, friction=1.0, critical_load=0.5, repulsion=0.2),
     dict(friction=0.0, regularization="shift", einstein=False, dashpot=1.0),
+    dict(friction=1.0, kn=1e8, max_passes=4),  # stiff, few passes: the set's step factor is below 1
 ])
 def test_restore_is_bitwise(kw):
     s = polylub.Suspension.random(120, 0.52, seed=3)
@@ -18,6 +19,8 @@ def test_restore_is_bitwise(kw):
     a.run(0.04)
     ck = a.checkpoint()
     assert ck["history_i"].size > 0  # contacts with histories are carried
+    if "max_passes" in kw:
+        assert ck["run_state"][9] < 1.0  # the contact set's step factor is carried
     a.run(0.06)
     b = polylub.Simulation.from_checkpoint(ck)
     assert b.step == int(ck["step"]) and b.strain == ck["strain"] and b.time == ck["time"]

@@ -57,3 +57,18 @@ def test_overlap_target_sets_the_stiffness():
             polylub.Simulation(s, overlap=bad)
     with pytest.raises(ValueError, match="tangential_dashpot"):
         polylub.Simulation(s, tangential_dashpot=-1.0)
+
+
+def test_stiff_contacts_keep_their_set_converged_and_their_step():
+    """At kn = 1e8 a set that does not hold within half of max_passes halves
+    the step (the solve is repeated at it): almost every step ends with a
+    converged set, and no step collapses (a set frozen towards sliding once
+    drove slips of 1e3 and steps of 1e-9)."""
+    s = polylub.Suspension.random(120, 0.54, size_ratio=1.4, large_fraction=0.5, seed=2)
+    sim = polylub.Simulation(s, friction=1.0, kn=1e8, threads=1)
+    sim.run(0.15)
+    h = sim.stress_history()
+    body = np.asarray(h.dt)[1:-1]  # not the first, nor the step that lands on the strain
+    assert np.mean(np.asarray(h.passes) >= 12) < 0.01
+    assert body.min() > 0.02 * np.median(body)
+    assert np.asarray(h.frictional).max() > 0

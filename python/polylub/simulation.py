@@ -31,7 +31,7 @@ CONTROLS = ("rate", "stress")
 INTEGRATORS = ("euler", "predictor_corrector")
 IN_CONTACT = ("frozen", "off")
 CONTACT_SCHEMES = ("implicit", "explicit")
-CHECKPOINT_FORMAT = 2  # bump when the checkpoint contents change
+CHECKPOINT_FORMAT = 3  # bump when the checkpoint contents change
 # The default contact stiffness: kn follows the largest overlap to this target,
 # a fraction of the smaller radius (docs/contact.md §6; its convergence:
 # docs/validation.md §2.4).
@@ -359,8 +359,8 @@ class Simulation:
         params = dict(data["params"])
         perturbation = params.pop("perturbation", 0.0)
         run_state = np.asarray(data["run_state"], float).reshape(-1)
-        if run_state.shape != (9,) or not np.all(np.isfinite(run_state)):
-            raise ValueError("checkpoint: run_state must hold 9 finite numbers")
+        if run_state.shape != (10,) or not np.all(np.isfinite(run_state)):
+            raise ValueError("checkpoint: run_state must hold 10 finite numbers")
         susp = Suspension(np.asarray(data["positions"], float), np.asarray(data["radii"], float),
                           np.asarray(data["box"], float))
         sim = cls(susp, **params, strain=float(np.asarray(data["strain"])))

@@ -97,6 +97,8 @@ class Simulation {
   // The step the current solve was made for (the implicit contact springs
   // are taken over it; 0 with the explicit scheme).
   double next_dt() const noexcept { return dt_next_; }
+  // The contact set's share of the step (before the last solve: for checkpoints).
+  double step_factor() const noexcept { return factor_in_; }
   const StiffnessControl& stiffness() const noexcept { return stiff_; }
 
   void step() {
@@ -223,7 +225,10 @@ class Simulation {
   // dt_next, the stiffness in force (kn, kt, kr) and the controller's state:
   // those of the checkpointed run (dt_next <= 0, null: none stored).
   void restore(double time, std::int64_t step, const std::vector<Vec3>& angles, HistoryList histories,
-               double dt_next = 0.0, const StiffnessState* stiffness = nullptr, const double* in_force = nullptr) {
+               double dt_next = 0.0, const StiffnessState* stiffness = nullptr, const double* in_force = nullptr,
+               double step_factor = 1.0) {
+    if (!(step_factor >= kMinFactor && step_factor <= 1.0))
+      throw std::invalid_argument("step_factor: must be in [1/64, 1]");
     if (angles.size() != s_.size()) throw std::invalid_argument("angles: expected one per sphere");
     if (!std::isfinite(time)) throw std::invalid_argument("time: must be finite");
     for (std::size_t k = 0; k < histories.size(); ++k) {
@@ -238,6 +243,7 @@ class Simulation {
       set_stiffness(in_force[0], in_force[1], in_force[2]);
     }
     dt_guess_ = dt_next > 0.0 ? dt_next : 0.0;
+    set_factor_ = factor_in_ = step_factor;
     s_.time = time;
     s_.step = step;
     s_.angle = angles;
@@ -325,17 +331,26 @@ class Simulation {
     }
     const IntegratorParams& ip = p_.integrator;
     const double rate = p_.dynamics.control == Control::rate ? p_.dynamics.shear_rate : s_.shear_rate;
-    double dt = dt_guess_ > 0.0 ? dt_guess_ : choose_dt(ip, 0.0, rate, length());
+    double dt = dt_guess_ > 0.0 ? dt_guess_ : set_factor_ * choose_dt(ip, 0.0, rate, length());
+    const int frozen_at = fb_.contacts().solve_params().max_passes / 2;
     for (int t = 0;; ++t) {
+      factor_in_ = set_factor_;
       fb_.evaluate(box, x, s_.a, nl_, base, kin, dt_carry, stepno, ev_, dt, t > 0);
-      const double want = choose_dt(ip, vmax(ev_), ev_.rate, length());
+      // a set that had to be frozen halves the step (and the solve is repeated
+      // at it), one that held within a quarter of max_passes lets it grow back
+      if (ip.dt <= 0.0) {
+        if (ev_.contacts.passes >= frozen_at) set_factor_ = std::max(kMinFactor, 0.5 * set_factor_);
+        else if (ev_.contacts.passes <= frozen_at / 2) set_factor_ = std::min(1.0, kGrow * set_factor_);
+      }
+      const double want = set_factor_ * choose_dt(ip, vmax(ev_), ev_.rate, length());
       if (ip.dt > 0.0 || want * kSlack >= dt || t == 4) break;
       dt = want;
     }
     dt_next_ = dt;
-    dt_guess_ = choose_dt(ip, vmax(ev_), ev_.rate, length());  // for the next configuration
+    dt_guess_ = set_factor_ * choose_dt(ip, vmax(ev_), ev_.rate, length());  // for the next configuration
   }
   static constexpr double kSlack = 1.5;
+  static constexpr double kMinFactor = 1.0 / 64, kGrow = 1.2;
 
   // The overlap control (stiffness.hpp) observes a committed step of strain
   // dgamma; its stiffness takes force at the next step (apply_stiffness), so
@@ -392,6 +407,10 @@ class Simulation {
   std::vector<StepRecord> hist_;
   StiffnessControl stiff_;
   double dt_next_ = 0.0, dt_guess_ = 0.0;
+  // The share of the displacement-limited step that the contact set's
+  // convergence allows (implicit scheme), and its value before the last solve
+  // (what a checkpoint stores, so that the restored first solve updates it alike).
+  double set_factor_ = 1.0, factor_in_ = 1.0;
   std::vector<Vec3> xs_, xn_;
   const double* target_ = nullptr;
 };
