@@ -204,6 +204,27 @@ class ContactTerm {
     return out;
   }
 
+  // Body b's contact parts: its diagonal block, its sources s0 (springs,
+  // friction, repulsion) and s1 (affine part), over its entries in pair order.
+  void accumulate_body(BlockMatrix& A, std::size_t b, double* s0, double* s1) const {
+    for (std::size_t e = A.entries_begin(b); e < A.entries_end(b); ++e) {
+      const std::uint32_t code = A.entry(e);
+      const std::size_t k = code >> 1;
+      const ContactRecord& r = rec_[k];
+      const bool first = (code & 1u) == 0u;
+      const double sgn = first ? 1.0 : -1.0;
+      const Vec3 F = sgn * (r.F1 + r.Frep1);
+      const Vec3 T = first ? r.T1 : r.T2;
+      s0[0] += F.x; s0[1] += F.y; s0[2] += F.z;
+      s0[3] += T.x; s0[4] += T.y; s0[5] += T.z;
+      if (!r.in_contact) continue;
+      add_compact_diag(A.diag(b), compact_of(r.n, coef_[k]), coef_[k].YC11, coef_[k].YC22, first);
+      const Vec3 Fa = sgn * aff_[k].F1, Ta = first ? aff_[k].T1 : aff_[k].T2;
+      s1[0] += Fa.x; s1[1] += Fa.y; s1[2] += Fa.z;
+      s1[3] += Ta.x; s1[4] += Ta.y; s1[5] += Ta.z;
+    }
+  }
+
   // Resistance blocks into A (pairs = near, finalized), the sources into b0
   // (springs, friction, repulsion) and the resistance's affine part per unit
   // rate into b1.
@@ -229,26 +250,7 @@ class ContactTerm {
           contact::contact_kinematics(r.g, Vec3{}, unit.omega(), unit.relative_velocity(r.R * r.n), unit.omega());
       contact::implicit_linear_force(p_, r.g, state(k), dt_, ka, aff_[k].F1, aff_[k].T1, aff_[k].T2);
     });
-    par_for(A.bodies(), threads, [&](std::size_t b) {
-      double* s0 = b0 + 6 * b;
-      double* s1 = b1 + 6 * b;
-      for (std::size_t e = A.entries_begin(b); e < A.entries_end(b); ++e) {
-        const std::uint32_t code = A.entry(e);
-        const std::size_t k = code >> 1;
-        const ContactRecord& r = rec_[k];
-        const bool first = (code & 1u) == 0u;
-        const double sgn = first ? 1.0 : -1.0;
-        const Vec3 F = sgn * (r.F1 + r.Frep1);
-        const Vec3 T = first ? r.T1 : r.T2;
-        s0[0] += F.x; s0[1] += F.y; s0[2] += F.z;
-        s0[3] += T.x; s0[4] += T.y; s0[5] += T.z;
-        if (!r.in_contact) continue;
-        add_compact_diag(A.diag(b), compact_of(r.n, coef_[k]), coef_[k].YC11, coef_[k].YC22, first);
-        const Vec3 Fa = sgn * aff_[k].F1, Ta = first ? aff_[k].T1 : aff_[k].T2;
-        s1[0] += Fa.x; s1[1] += Fa.y; s1[2] += Fa.z;
-        s1[3] += Ta.x; s1[4] += Ta.y; s1[5] += Ta.z;
-      }
-    });
+    par_for(A.bodies(), threads, [&](std::size_t b) { accumulate_body(A, b, b0 + 6 * b, b1 + 6 * b); });
     // the anisotropic (rank-one) parts of the sliding contacts (C6), in pair order
     if (!implicit()) return;
     for (std::size_t k = 0; k < rec_.size(); ++k) {
@@ -259,6 +261,63 @@ class ContactTerm {
       for (int t = 0; t < m; ++t) A.add_rank_one(k, ro[t].c, ro[t].w, ro[t].w + 6);
     }
   }
+
+  // A later pass of the set on a compact matrix: A, b0 and b1 hold the last
+  // pass's assembly, `base` and `b1_base` the drag and lubrication alone.
+  // Re-adds the contacts that update_states changed (changed()) and rebuilds
+  // the diagonal blocks and sources of their bodies, in the order add_to adds
+  // them, so the matrix is the one add_to would give, bit for bit.  Returns
+  // the rebuilt bodies, sorted.
+  std::vector<std::size_t> update_to(BlockMatrix& A, const BlockMatrix& base, double* b0, double* b1,
+                                     const double* b1_base) const {
+    std::vector<std::size_t> bodies;
+    for (std::size_t k : changed_) {
+      const ContactRecord& r = rec_[k];
+      coef_[k] = r.in_contact ? contact::implicit_coefficients(p_, r.g, state(k), dt_) : contact::ContactCoefficients{};
+      aff_[k] = Affine{};
+      CompactPair& cp = A.compact_pair(k);
+      cp = base.compact_pair(k);
+      bodies.push_back(r.i);
+      bodies.push_back(r.j);
+      if (!r.in_contact) continue;
+      const contact::ContactCoefficients& c = coef_[k];
+      cp.XA += c.XA; cp.YA += c.YA; cp.YB11 += c.YB11; cp.YB21 += c.YB21; cp.YC12 += c.YC12; cp.YC21 += c.YC21;
+      const SimpleShear unit{1.0};
+      const contact::ContactKinematics ka =
+          contact::contact_kinematics(r.g, Vec3{}, unit.omega(), unit.relative_velocity(r.R * r.n), unit.omega());
+      contact::implicit_linear_force(p_, r.g, state(k), dt_, ka, aff_[k].F1, aff_[k].T1, aff_[k].T2);
+    }
+    std::sort(bodies.begin(), bodies.end());
+    bodies.erase(std::unique(bodies.begin(), bodies.end()), bodies.end());
+    for (std::size_t b : bodies) {
+      A.diag(b) = base.diag(b);
+      double* s0 = b0 + 6 * b;
+      double* s1 = b1 + 6 * b;
+      for (int t = 0; t < 6; ++t) { s0[t] = 0.0; s1[t] = b1_base[6 * b + t]; }
+      accumulate_body(A, b, s0, s1);
+    }
+    A.clear_rank_ones();
+    for (std::size_t k = 0; k < rec_.size(); ++k) {  // the list in pair order, as add_to builds it
+      const ContactRecord& r = rec_[k];
+      if (!r.in_contact || (r.st.stick && r.st.roll_stick)) continue;
+      contact::RankOne ro[2];
+      const int m = contact::sliding_rank_one(p_, r.g, r.st, ro);
+      for (int t = 0; t < m; ++t) A.push_rank_one(k, ro[t].c, ro[t].w, ro[t].w + 6);
+    }
+    for (std::size_t b : bodies)  // their diagonal parts, in pair order (add_rank_one's order for one body)
+      for (std::size_t e = A.entries_begin(b); e < A.entries_end(b); ++e) {
+        const std::size_t k = A.entry(e) >> 1;
+        const ContactRecord& r = rec_[k];
+        if (!r.in_contact || (r.st.stick && r.st.roll_stick)) continue;
+        contact::RankOne ro[2];
+        const int m = contact::sliding_rank_one(p_, r.g, r.st, ro);
+        const bool first = (A.entry(e) & 1u) == 0u;
+        for (int t = 0; t < m; ++t) add_outer(A.diag(b), -ro[t].c, ro[t].w + (first ? 0 : 6), ro[t].w + (first ? 0 : 6));
+      }
+    return bodies;
+  }
+  // The contacts whose state the last update_states changed, in pair order.
+  const std::vector<std::size_t>& changed() const noexcept { return changed_; }
 
   // Implicit scheme: the end of the step for the solved velocities, and the
   // states it calls for.  Returns the number of contacts whose state changed
@@ -292,6 +351,7 @@ class ContactTerm {
     std::size_t count = 0;
     double worst_move = -1.0;
     worst = 0;
+    changed_.clear();
     for (std::size_t k = 0; k < m; ++k) {
       ContactRecord& r = rec_[k];
       if (!r.in_contact) continue;
@@ -316,6 +376,7 @@ class ContactTerm {
                                 : contact::state_changed(r.st, nx, p_, s_.set_tol, scale);
       if (moved) {
         ++count;
+        changed_.push_back(k);
         const double move = std::fabs(nx.load - r.st.load) + (nx.normal != r.st.normal || nx.stick != r.st.stick) * (scale + 1.0);
         if (move > worst_move) { worst_move = move; worst = k; }
         r.st = nx;
@@ -459,6 +520,7 @@ class ContactTerm {
   std::vector<contact::ActiveState> next_;
   mutable std::vector<contact::ContactCoefficients> coef_;
   mutable std::vector<Affine> aff_;
+  std::vector<std::size_t> changed_;  // contacts the last update_states changed
 };
 
 }  // namespace polylub::engine

@@ -194,12 +194,15 @@ class ForceBalance {
   bool extrapolate_ = true;
   static constexpr double kTrialTol = 1e-4;  // solver tolerance of the contact set's trial passes
   bool compact_ = true;  // the simplified form's pair blocks in compact storage (CompactPair)
+  bool incremental_ = true;  // a later pass of the contact set rebuilds only what the set changed (same result)
 
  private:
   // The matrix and the sources at the prepared terms.  fresh: a new
   // configuration (drag and lubrication are assembled; with `keep` they are
   // kept, so that a later pass of the contact set only re-adds the contacts
-  // to them and keeps the solver's numbering).
+  // to them and keeps the solver's numbering; on a compact matrix it re-adds
+  // only the contacts whose state changed and refills the rows of their
+  // bodies, with the same result).
   void assemble(const std::vector<NearPair>& near, const std::vector<double>& a, std::int64_t step, bool fresh,
                 bool keep) {
     const std::size_t n = a.size();
@@ -217,6 +220,17 @@ class ForceBalance {
         base_ = A_;
         b1_base_ = b1_;
       }
+    } else if (incremental_ && A_.compact()) {
+      // only the contacts the set changed, and the rows of their bodies
+      const std::vector<std::size_t> bodies = contact_.update_to(A_, base_, b0_.data(), b1_.data(), b1_base_.data());
+      bool done = false;
+      const std::size_t bad = solver_.update_matrix(A_, bodies, done);
+      if (bad < n) fail(step, "the diagonal block of body " + std::to_string(bad) + " is singular", 0.0, bad, near);
+      if (!done) {
+        const std::size_t bad2 = solver_.set_matrix(A_, threads_, &keys_, true);
+        if (bad2 < n) fail(step, "the diagonal block of body " + std::to_string(bad2) + " is singular", 0.0, bad2, near);
+      }
+      return;
     } else {
       A_ = base_;
       b1_ = b1_base_;

@@ -108,6 +108,14 @@ class BlockMatrix {
     add_outer(up_[k], -c, wi, wj);
     if (!symmetric_) add_outer(lo_[k], -c, wj, wi);
   }
+  // The rank-one list alone (the diagonal parts are added by the caller):
+  // for a pass that rebuilds only some diagonal blocks (ContactTerm::update_to).
+  void clear_rank_ones() noexcept { r1_.clear(); }
+  void push_rank_one(std::size_t k, double c, const double* wi, const double* wj) {
+    PairRankOne e{static_cast<std::uint32_t>(k), c, {}, {}};
+    for (int t = 0; t < 6; ++t) { e.wi[t] = wi[t]; e.wj[t] = wj[t]; }
+    r1_.push_back(e);
+  }
   const std::vector<PairRankOne>& rank_ones() const noexcept { return r1_; }
   bool compact() const noexcept { return compact_; }
   CompactPair& compact_pair(std::size_t k) noexcept { return cp_[k]; }

@@ -82,6 +82,7 @@ class Simulation {
   const std::vector<StepRecord>& history() const noexcept { return hist_; }
   const NeighborList& neighbors() const noexcept { return nl_; }
   const ForceBalance& balance() const noexcept { return fb_; }
+  ForceBalance& balance() noexcept { return fb_; }
   int threads() const noexcept { return fb_.threads(); }
   void set_threads(int t) { fb_.set_threads(t); }
 

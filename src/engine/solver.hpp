@@ -85,6 +85,29 @@ class Solver {
     par_for(n, threads, [&](std::size_t p) { fac_[order_[p]].inverse(inv_[p]); });  // column-major
     return n;
   }
+  // A matrix that differs from the last one set only in the diagonal blocks
+  // of `bodies` (sorted), the pair blocks among their entries and the rank-one
+  // list (a later pass of the contact set): refactors and refills those rows
+  // only; the result is the one set_matrix would give.  Returns the first
+  // singular body, or n; false in `done` when the full set_matrix is needed.
+  std::size_t update_matrix(const BlockMatrix& A, const std::vector<std::size_t>& bodies, bool& done) {
+    const std::size_t n = A.bodies();
+    done = false;
+    if (A_ != &A || fac_.size() != n || !A.compact()) return n;
+    for (std::size_t b : bodies) {
+      const bool was_lu = fac_[b].lu;
+      if (!fac_[b].factor(A.diag(b), A.symmetric())) { bad_[b] = 1; return b; }
+      if (fac_[b].lu != was_lu) return n;  // the preconditioner's kind may change: set it afresh
+    }
+    for (std::size_t b : bodies) {
+      const std::size_t p = pos_[b];
+      fac_[b].inverse(inv_[p]);
+      fill_row(A, p);
+    }
+    build_extras(A);
+    done = true;
+    return n;
+  }
   int colors() const noexcept { return sgs_ ? static_cast<int>(color_start_.size()) - 1 : 0; }
 
   // Solves A x = b; x holds the initial guess on entry.  tol > 0 replaces
@@ -223,7 +246,11 @@ class Solver {
     blk_.resize(compact_ ? 0 : row_[n]);
     cgrp_.resize(compact_ ? row_[n] / 4 : 0);
     dcm_.resize(n);
-    par_for(n, threads_, [&](std::size_t p) {
+    par_for(n, threads_, [&](std::size_t p) { fill_row(A, p); });
+  }
+  // Row p's diagonal block and entries (build_rows' layout).
+  void fill_row(const BlockMatrix& A, std::size_t p) {
+    {
       const std::size_t b = order_[p];
       const Block6& D = A.diag(b);
       for (int r = 0; r < 6; ++r)
@@ -254,7 +281,7 @@ class Solver {
           rcol_[k[h]] = static_cast<std::uint32_t>(p);
           cgrp_[k[h] / 4].set(static_cast<int>(k[h] % 4), RowCompact{0, 0, 0, 0, 0, 0, 0, 0});
         }
-    });
+    }
   }
 
   // The rank-one couplings (A.rank_ones(), sliding contacts) per internal row,

@@ -307,3 +307,48 @@ TEST(ContactImplicit, FrozenSetSticksAndEnds) {
     EXPECT_TRUE(ct.records()[0].st.normal);
   }
 }
+
+// A later pass of the contact set re-adds only the contacts it changed and
+// refills the rows of their bodies: the run is bit-identical to one that
+// assembles every pass afresh (dense frictional suspension, stiff contacts,
+// sliding and rolling friction).
+TEST(ContactImplicit, IncrementalPassesEqualFreshAssembly) {
+  auto run = [](bool incremental) {
+    std::mt19937_64 g(4);
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    const double L = 9.0;
+    std::vector<Vec3> x;
+    std::vector<double> a;
+    for (int i = 0; i < 4; ++i)  // a loose lattice of 64, compressed below into contact
+      for (int j = 0; j < 4; ++j)
+        for (int k = 0; k < 4; ++k) {
+          x.push_back(Vec3{(i + 0.5 + 0.1 * u(g)) * L / 4, (j + 0.5 + 0.1 * u(g)) * L / 4, (k + 0.5 + 0.1 * u(g)) * L / 4});
+          a.push_back(((i + j + k) % 2) ? 1.2 : 1.0);
+        }
+    engine::State s = engine::make_state(x, a, Vec3{L, L, L});
+    engine::SimulationParams p;
+    p.contact.kn = 1e7;
+    p.contact.kt = 5e6;
+    p.contact.kr = 5e6;
+    p.contact.mu_s = 1.0;
+    p.contact.mu_r = 0.1;
+    p.contact_solve.scheme = engine::ContactScheme::implicit;
+    p.dynamics.threads = 1;
+    engine::Simulation sim(std::move(s), p);
+    sim.balance().incremental_ = incremental;
+    int passes = 0;
+    for (int k = 0; k < 150; ++k) {
+      sim.step();
+      passes = std::max(passes, sim.history().back().contacts.passes);
+    }
+    return std::make_pair(sim.state().x, passes);
+  };
+  const auto a = run(true), b = run(false);
+  EXPECT_GT(a.second, 2);  // passes after the first were taken
+  ASSERT_EQ(a.first.size(), b.first.size());
+  for (std::size_t i = 0; i < a.first.size(); ++i) {
+    EXPECT_EQ(a.first[i].x, b.first[i].x);
+    EXPECT_EQ(a.first[i].y, b.first[i].y);
+    EXPECT_EQ(a.first[i].z, b.first[i].z);
+  }
+}
