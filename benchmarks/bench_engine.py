@@ -5,8 +5,8 @@
     python benchmarks/bench_engine.py --sizes 500 1000 --steps 20
 
 Setup (the issue's anchor): bidisperse 1:1.4, equal volumes, phi = 0.55, the
-default physics (simplified form, order "log", h_min = 1e-3, h_max = 0.5,
-kn = 1e4, kt = 5e3), tolerance 1e-10, adaptive dt with the largest
+physics of the figures (simplified form, order "log", h_min = 1e-3, h_max = 0.5,
+explicit springs kn = 1e4, kt = 5e3), tolerance 1e-10, adaptive dt with the largest
 non-affine displacement h_min * a_min = 1e-3 per step (LF_DEM's criterion).
 Each case starts from the same seeded packing, takes `--warmup` steps, then
 times `--steps` steps (wall clock).  "per unit strain" = time per step x steps
@@ -33,7 +33,10 @@ from polylub import _core
 
 def case(n, phi, mu, threads, integrator, warmup, steps, seed=0):
     susp = polylub.Suspension.random(n, phi, seed=seed)
-    sim = polylub.Simulation(susp, friction=mu, threads=threads, integrator=integrator)
+    # the settings of docs/benchmarks.md's figures (the defaults since then are
+    # implicit contacts at an overlap target and tol 1e-6; issue 13 re-measures)
+    sim = polylub.Simulation(susp, friction=mu, threads=threads, integrator=integrator, kn=1e4, kt=5e3,
+                             contact_scheme="explicit", tol=1e-10)
     t0 = time.perf_counter()
     sim.compute_stress()
     first = time.perf_counter() - t0

@@ -43,7 +43,8 @@ from polylub import io  # noqa: E402
 def engine_case(data, steps, warmup=20):
     fr = io.read_lammps_data(data)
     susp = polylub.Suspension(fr.positions, fr.radii, fr.box)
-    sim = polylub.Simulation(susp, shear_rate=0.1, kn=1e4, kt=5e3, h_min=0.002, h_max=1.0, threads=1)
+    sim = polylub.Simulation(susp, shear_rate=0.1, kn=1e4, kt=5e3, h_min=0.002, h_max=1.0, threads=1,
+                             contact_scheme="explicit", tol=1e-10)  # as the plugin: explicit Hookean springs
     sim.step_once(warmup)
     g0, k0 = sim.strain, sim.step
     t0 = time.perf_counter()
