@@ -250,3 +250,18 @@ def test_sweep_interrupted_then_resumed(tmp_path):
     for phi in ("0.4", "0.45", "0.5"):
         s = json.loads((out / f"phi={phi}" / "summary.json").read_text())
         assert s["completed"] and s["strain"] == pytest.approx(0.6)
+
+
+def test_summary_reports_frozen_contact_sets(finished, tmp_path):
+    """summary.json says how many steps ended with a frozen contact set, and the
+    CLI warns when more than 1 % did (here forced by max_passes = 4, so that a
+    set that needs two solves counts as frozen)."""
+    cfg, out, p = finished
+    s = json.loads((out / "summary.json").read_text())
+    assert 0.0 <= s["contacts"]["frozen_share"] < 0.01 and "warning" not in p.stdout
+    q = run("run", str(cfg), "--out", str(tmp_path / "o"), "--set", "contact.max_passes=4", "--set", "run.strain=0.05",
+            "--set", "run.skip_strain=0.0")
+    assert q.returncode == 0, q.stderr
+    s2 = json.loads((tmp_path / "o" / "summary.json").read_text())
+    assert s2["contacts"]["frozen_share"] > 0.01
+    assert "frozen contact set" in q.stdout

@@ -92,6 +92,10 @@ def _report(summary):
         print(f"contacts: {c['scheme']} springs, {target}kn = {c['kn_mean']:.3g} (range {c['kn_min']:.3g} to "
               f"{c['kn_max']:.3g}), largest overlap {c['overlap_max']:.3g} (median of the per-step maxima "
               f"{c['overlap_max_median']:.3g}, mean 99th percentile {c['overlap_p99_mean']:.3g}) of the smaller radius")
+        if c.get("frozen_share", 0.0) > 0.01:
+            print(f"warning: {100 * c['frozen_share']:.1f} % of the steps ended with a frozen contact set (it did not "
+                  f"hold within contact.max_passes/2 solves; docs/contact.md §5): check the result against a smaller "
+                  f"run.max_displacement")
 
 
 def _dispatch(a):

@@ -301,7 +301,9 @@ def summarize(out, cfg=None, wall=None, completed=None) -> dict:
             kn_mean=float(np.mean(h.kn[w])), kn_min=float(np.min(h.kn[w])), kn_max=float(np.max(h.kn[w])),
             kt_mean=float(np.mean(h.kt[w])), overlap_max=float(np.max(h.overlap_max[w])),
             overlap_max_median=float(np.median(h.overlap_max[w])), overlap_p99_mean=float(np.mean(h.overlap_p99[w])),
-            passes_mean=float(np.mean(h.passes[w])))
+            passes_mean=float(np.mean(h.passes[w])),
+            # steps whose contact set had to be frozen (docs/contact.md §5: the set did not hold)
+            frozen_share=(float(np.mean(h.passes[w] >= c["max_passes"] // 2)) if c["scheme"] == "implicit" else 0.0))
     if wall is not None:
         steps = summary["steps"]
         summary["timing"] = dict(wall_s=wall, steps_per_s=steps / wall if wall > 0 else None,
