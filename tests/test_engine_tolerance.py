@@ -24,5 +24,5 @@ def test_default_tolerance_reproduces_the_tight_solve(phi, mu):
     assert len(s0) > 20
     assert np.all(np.isfinite(e1))
     d = np.abs(np.interp(s0, s1, e1) - e0) / np.abs(e0)
-    assert d.max() < 1e-4 * max(1.0, DEFAULT_TOL / 1e-6)
+    assert d.max() < 1e-5  # 4.6e-7 and 1.7e-7 measured
     assert it1.sum() < it0.sum()  # and it is what makes the default cheaper

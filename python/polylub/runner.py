@@ -302,7 +302,8 @@ def summarize(out, cfg=None, wall=None, completed=None) -> dict:
             kt_mean=float(np.mean(h.kt[w])), overlap_max=float(np.max(h.overlap_max[w])),
             overlap_max_median=float(np.median(h.overlap_max[w])), overlap_p99_mean=float(np.mean(h.overlap_p99[w])),
             passes_mean=float(np.mean(h.passes[w])),
-            # steps whose contact set had to be frozen (docs/contact.md §5: the set did not hold)
+            # steps whose contact set had to be frozen (docs/contact.md §5): those that took
+            # ContactSolveParams::frozen_from() = max_passes // 2 solves or more
             frozen_share=(float(np.mean(h.passes[w] >= c["max_passes"] // 2)) if c["scheme"] == "implicit" else 0.0))
     if wall is not None:
         steps = summary["steps"]

@@ -37,8 +37,8 @@ CHECKPOINT_FORMAT = 3  # bump when the checkpoint contents change
 # docs/validation.md §2.4).
 DEFAULT_OVERLAP = 1e-3
 DEFAULT_KT_RATIO = 0.5  # kt = kt_ratio kn unless kt is given
-# The default relative residual of the force balance.  Its error in the stress
-# is about tol/20, 1e4 below the step's before a trajectory decorrelates
+# The default relative residual of the force balance: over the strain for which
+# trajectories stay together, the stress equals a 1e-10 solve's to about tol/20
 # (docs/validation.md §2.8, tests/test_engine_tolerance.py).
 DEFAULT_TOL = 1e-6
 

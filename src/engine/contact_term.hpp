@@ -44,6 +44,10 @@ struct ContactSolveParams {
   double set_tol = 1e-2;  // the set iteration ends when no sliding load or direction moves by more (relative)
   int max_passes = 24;    // solves per configuration for the set; from half of them on, the set is frozen
 
+  // The solve from which the set is frozen: a configuration that took this many
+  // solves ended with a frozen set.
+  int frozen_from() const noexcept { return max_passes / 2; }
+
   void validate() const {
     if (!(set_tol > 0.0 && set_tol < 1.0)) throw std::invalid_argument("set_tol: must be in (0, 1)");
     if (max_passes < 2) throw std::invalid_argument("max_passes: must be >= 2");
@@ -204,6 +208,34 @@ class ContactTerm {
     return out;
   }
 
+  // Contact k's resistance coefficients and affine forces (coef_, aff_),
+  // added to its pair block of A (which holds drag and lubrication only).
+  void pair_coefficients(BlockMatrix& A, std::size_t k) const {
+    const ContactRecord& r = rec_[k];
+    coef_[k] = r.in_contact ? contact::implicit_coefficients(p_, r.g, state(k), dt_) : contact::ContactCoefficients{};
+    aff_[k] = Affine{};
+    if (!r.in_contact) return;
+    const contact::ContactCoefficients& c = coef_[k];
+    if (A.compact()) {
+      CompactPair& cp = A.compact_pair(k);
+      cp.XA += c.XA; cp.YA += c.YA; cp.YB11 += c.YB11; cp.YB21 += c.YB21; cp.YC12 += c.YC12; cp.YC21 += c.YC21;
+    } else {
+      add_block(A.upper(k), BlockMatrix::expand(compact_of(r.n, c), false));
+      if (!A.symmetric()) add_block(A.lower(k), BlockMatrix::expand(compact_of(r.n, c), true));
+    }
+    // the forces of the pair moving affinely at unit rate: U1 = 0, U2 = d_y e_x, ω = Ω∞
+    const SimpleShear unit{1.0};
+    const contact::ContactKinematics ka =
+        contact::contact_kinematics(r.g, Vec3{}, unit.omega(), unit.relative_velocity(r.R * r.n), unit.omega());
+    contact::implicit_linear_force(p_, r.g, state(k), dt_, ka, aff_[k].F1, aff_[k].T1, aff_[k].T2);
+  }
+  // The rank-one parts of contact k (C6; 0 unless it slides or rolls).
+  int pair_rank_ones(std::size_t k, contact::RankOne ro[2]) const noexcept {
+    const ContactRecord& r = rec_[k];
+    if (!r.in_contact || (r.st.stick && r.st.roll_stick)) return 0;
+    return contact::sliding_rank_one(p_, r.g, r.st, ro);
+  }
+
   // Body b's contact parts: its diagonal block, its sources s0 (springs,
   // friction, repulsion) and s1 (affine part), over its entries in pair order.
   void accumulate_body(BlockMatrix& A, std::size_t b, double* s0, double* s1) const {
@@ -231,33 +263,13 @@ class ContactTerm {
   void add_to(BlockMatrix& A, double* b0, double* b1, int threads) const {
     coef_.resize(rec_.size());
     aff_.resize(rec_.size());
-    par_for(rec_.size(), threads, [&](std::size_t k) {
-      const ContactRecord& r = rec_[k];
-      coef_[k] = r.in_contact ? contact::implicit_coefficients(p_, r.g, state(k), dt_) : contact::ContactCoefficients{};
-      aff_[k] = Affine{};
-      if (!r.in_contact) return;
-      const contact::ContactCoefficients& c = coef_[k];
-      if (A.compact()) {
-        CompactPair& cp = A.compact_pair(k);
-        cp.XA += c.XA; cp.YA += c.YA; cp.YB11 += c.YB11; cp.YB21 += c.YB21; cp.YC12 += c.YC12; cp.YC21 += c.YC21;
-      } else {
-        add_block(A.upper(k), BlockMatrix::expand(compact_of(r.n, c), false));
-        if (!A.symmetric()) add_block(A.lower(k), BlockMatrix::expand(compact_of(r.n, c), true));
-      }
-      // the forces of the pair moving affinely at unit rate: U1 = 0, U2 = d_y e_x, ω = Ω∞
-      const SimpleShear unit{1.0};
-      const contact::ContactKinematics ka =
-          contact::contact_kinematics(r.g, Vec3{}, unit.omega(), unit.relative_velocity(r.R * r.n), unit.omega());
-      contact::implicit_linear_force(p_, r.g, state(k), dt_, ka, aff_[k].F1, aff_[k].T1, aff_[k].T2);
-    });
+    par_for(rec_.size(), threads, [&](std::size_t k) { pair_coefficients(A, k); });
     par_for(A.bodies(), threads, [&](std::size_t b) { accumulate_body(A, b, b0 + 6 * b, b1 + 6 * b); });
     // the anisotropic (rank-one) parts of the sliding contacts (C6), in pair order
     if (!implicit()) return;
     for (std::size_t k = 0; k < rec_.size(); ++k) {
-      const ContactRecord& r = rec_[k];
-      if (!r.in_contact || (r.st.stick && r.st.roll_stick)) continue;
       contact::RankOne ro[2];
-      const int m = contact::sliding_rank_one(p_, r.g, r.st, ro);
+      const int m = pair_rank_ones(k, ro);
       for (int t = 0; t < m; ++t) A.add_rank_one(k, ro[t].c, ro[t].w, ro[t].w + 6);
     }
   }
@@ -272,20 +284,10 @@ class ContactTerm {
                                      const double* b1_base) const {
     std::vector<std::size_t> bodies;
     for (std::size_t k : changed_) {
-      const ContactRecord& r = rec_[k];
-      coef_[k] = r.in_contact ? contact::implicit_coefficients(p_, r.g, state(k), dt_) : contact::ContactCoefficients{};
-      aff_[k] = Affine{};
-      CompactPair& cp = A.compact_pair(k);
-      cp = base.compact_pair(k);
-      bodies.push_back(r.i);
-      bodies.push_back(r.j);
-      if (!r.in_contact) continue;
-      const contact::ContactCoefficients& c = coef_[k];
-      cp.XA += c.XA; cp.YA += c.YA; cp.YB11 += c.YB11; cp.YB21 += c.YB21; cp.YC12 += c.YC12; cp.YC21 += c.YC21;
-      const SimpleShear unit{1.0};
-      const contact::ContactKinematics ka =
-          contact::contact_kinematics(r.g, Vec3{}, unit.omega(), unit.relative_velocity(r.R * r.n), unit.omega());
-      contact::implicit_linear_force(p_, r.g, state(k), dt_, ka, aff_[k].F1, aff_[k].T1, aff_[k].T2);
+      A.compact_pair(k) = base.compact_pair(k);
+      pair_coefficients(A, k);
+      bodies.push_back(rec_[k].i);
+      bodies.push_back(rec_[k].j);
     }
     std::sort(bodies.begin(), bodies.end());
     bodies.erase(std::unique(bodies.begin(), bodies.end()), bodies.end());
@@ -298,26 +300,19 @@ class ContactTerm {
     }
     A.clear_rank_ones();
     for (std::size_t k = 0; k < rec_.size(); ++k) {  // the list in pair order, as add_to builds it
-      const ContactRecord& r = rec_[k];
-      if (!r.in_contact || (r.st.stick && r.st.roll_stick)) continue;
       contact::RankOne ro[2];
-      const int m = contact::sliding_rank_one(p_, r.g, r.st, ro);
+      const int m = pair_rank_ones(k, ro);
       for (int t = 0; t < m; ++t) A.push_rank_one(k, ro[t].c, ro[t].w, ro[t].w + 6);
     }
     for (std::size_t b : bodies)  // their diagonal parts, in pair order (add_rank_one's order for one body)
       for (std::size_t e = A.entries_begin(b); e < A.entries_end(b); ++e) {
-        const std::size_t k = A.entry(e) >> 1;
-        const ContactRecord& r = rec_[k];
-        if (!r.in_contact || (r.st.stick && r.st.roll_stick)) continue;
         contact::RankOne ro[2];
-        const int m = contact::sliding_rank_one(p_, r.g, r.st, ro);
-        const bool first = (A.entry(e) & 1u) == 0u;
-        for (int t = 0; t < m; ++t) add_outer(A.diag(b), -ro[t].c, ro[t].w + (first ? 0 : 6), ro[t].w + (first ? 0 : 6));
+        const int m = pair_rank_ones(A.entry(e) >> 1, ro);
+        const int half = (A.entry(e) & 1u) == 0u ? 0 : 6;  // this body's half of w
+        for (int t = 0; t < m; ++t) add_outer(A.diag(b), -ro[t].c, ro[t].w + half, ro[t].w + half);
       }
     return bodies;
   }
-  // The contacts whose state the last update_states changed, in pair order.
-  const std::vector<std::size_t>& changed() const noexcept { return changed_; }
 
   // Implicit scheme: the end of the step for the solved velocities, and the
   // states it calls for.  Returns the number of contacts whose state changed

@@ -138,7 +138,7 @@ class ForceBalance {
       std::size_t worst = 0;
       const std::size_t changed =
           contact_.update_states(near, ev.U, ev.w, ev.rate,
-                                 pass + 1 >= passes / 2 ? ContactTerm::SetMode::freeze : ContactTerm::SetMode::free, worst);
+                                 pass + 1 >= contact_.solve_params().frozen_from() ? ContactTerm::SetMode::freeze : ContactTerm::SetMode::free, worst);
       if (changed == 0 && refined) break;
       if (changed == 0) {
         refined = true;  // the set holds at the trial tolerance: refine on the same matrix
@@ -224,12 +224,9 @@ class ForceBalance {
       // only the contacts the set changed, and the rows of their bodies
       const std::vector<std::size_t> bodies = contact_.update_to(A_, base_, b0_.data(), b1_.data(), b1_base_.data());
       bool done = false;
-      const std::size_t bad = solver_.update_matrix(A_, bodies, done);
+      std::size_t bad = solver_.update_matrix(A_, bodies, done);
+      if (bad == n && !done) bad = solver_.set_matrix(A_, threads_, &keys_, true);
       if (bad < n) fail(step, "the diagonal block of body " + std::to_string(bad) + " is singular", 0.0, bad, near);
-      if (!done) {
-        const std::size_t bad2 = solver_.set_matrix(A_, threads_, &keys_, true);
-        if (bad2 < n) fail(step, "the diagonal block of body " + std::to_string(bad2) + " is singular", 0.0, bad2, near);
-      }
       return;
     } else {
       A_ = base_;

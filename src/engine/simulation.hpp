@@ -333,7 +333,7 @@ class Simulation {
     const IntegratorParams& ip = p_.integrator;
     const double rate = p_.dynamics.control == Control::rate ? p_.dynamics.shear_rate : s_.shear_rate;
     double dt = dt_guess_ > 0.0 ? dt_guess_ : set_factor_ * choose_dt(ip, 0.0, rate, length());
-    const int frozen_at = fb_.contacts().solve_params().max_passes / 2;
+    const int frozen_at = fb_.contacts().solve_params().frozen_from();
     for (int t = 0;; ++t) {
       factor_in_ = set_factor_;
       fb_.evaluate(box, x, s_.a, nl_, base, kin, dt_carry, stepno, ev_, dt, t > 0);

@@ -250,38 +250,36 @@ class Solver {
   }
   // Row p's diagonal block and entries (build_rows' layout).
   void fill_row(const BlockMatrix& A, std::size_t p) {
-    {
-      const std::size_t b = order_[p];
-      const Block6& D = A.diag(b);
-      for (int r = 0; r < 6; ++r)
-        for (int c = 0; c < 6; ++c) dcm_[p][6 * c + r] = D[6 * r + c];
-      std::size_t k[2] = {row_[p], mid_[p]};  // next slot of the lower and the upper half
-      for (std::size_t e = A.entries_begin(b); e < A.entries_end(b); ++e) {
-        std::size_t kp, c;
-        bool lower;
-        A.entry_pair(e, kp, lower, c);
-        const std::size_t q = pos_[c], slot = k[q < p ? 0 : 1]++;
-        rcol_[slot] = static_cast<std::uint32_t>(q);
-        if (compact_) {
-          const CompactPair& cp = A.compact_pair(kp);
-          cgrp_[slot / 4].set(static_cast<int>(slot % 4),
-                              {cp.n.x, cp.n.y, cp.n.z, cp.XA - cp.YA, cp.YA, lower ? -cp.YB11 : cp.YB21,
-                               lower ? -cp.YB21 : cp.YB11, lower ? cp.YC21 : cp.YC12});
-        } else {
-          const Block6* blk; bool tr;
-          A.entry_block(e, blk, tr, c);
-          Block6& o = blk_[slot];
-          for (int r = 0; r < 6; ++r)
-            for (int t = 0; t < 6; ++t) o[6 * t + r] = tr ? (*blk)[6 * t + r] : (*blk)[6 * r + t];
-        }
+    const std::size_t b = order_[p];
+    const Block6& D = A.diag(b);
+    for (int r = 0; r < 6; ++r)
+      for (int c = 0; c < 6; ++c) dcm_[p][6 * c + r] = D[6 * r + c];
+    std::size_t k[2] = {row_[p], mid_[p]};  // next slot of the lower and the upper half
+    for (std::size_t e = A.entries_begin(b); e < A.entries_end(b); ++e) {
+      std::size_t kp, c;
+      bool lower;
+      A.entry_pair(e, kp, lower, c);
+      const std::size_t q = pos_[c], slot = k[q < p ? 0 : 1]++;
+      rcol_[slot] = static_cast<std::uint32_t>(q);
+      if (compact_) {
+        const CompactPair& cp = A.compact_pair(kp);
+        cgrp_[slot / 4].set(static_cast<int>(slot % 4),
+                            {cp.n.x, cp.n.y, cp.n.z, cp.XA - cp.YA, cp.YA, lower ? -cp.YB11 : cp.YB21,
+                             lower ? -cp.YB21 : cp.YB11, lower ? cp.YC21 : cp.YC12});
+      } else {
+        const Block6* blk; bool tr;
+        A.entry_block(e, blk, tr, c);
+        Block6& o = blk_[slot];
+        for (int r = 0; r < 6; ++r)
+          for (int t = 0; t < 6; ++t) o[6 * t + r] = tr ? (*blk)[6 * t + r] : (*blk)[6 * r + t];
       }
-      if (!compact_) return;
-      for (int h = 0; h < 2; ++h)  // padding: zero entries pointing at the row
-        for (const std::size_t end = h == 0 ? mid_[p] : row_[p + 1]; k[h] < end; ++k[h]) {
-          rcol_[k[h]] = static_cast<std::uint32_t>(p);
-          cgrp_[k[h] / 4].set(static_cast<int>(k[h] % 4), RowCompact{0, 0, 0, 0, 0, 0, 0, 0});
-        }
     }
+    if (!compact_) return;
+    for (int h = 0; h < 2; ++h)  // padding: zero entries pointing at the row
+      for (const std::size_t end = h == 0 ? mid_[p] : row_[p + 1]; k[h] < end; ++k[h]) {
+        rcol_[k[h]] = static_cast<std::uint32_t>(p);
+        cgrp_[k[h] / 4].set(static_cast<int>(k[h] % 4), RowCompact{0, 0, 0, 0, 0, 0, 0, 0});
+      }
   }
 
   // The rank-one couplings (A.rank_ones(), sliding contacts) per internal row,
