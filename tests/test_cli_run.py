@@ -9,7 +9,7 @@ import gsd.hoomd
 import numpy as np
 import pytest
 
-from polylub.sweep import fit_divergence, parse_range
+from polylub.sweep import parse_range
 from polylub.table import COLUMNS, read_table
 
 CONFIG = """
@@ -160,14 +160,9 @@ def test_sweep_and_resume(tmp_path):
     assert (out / "flow_curve.csv").read_text().splitlines() == lines  # resumed: nothing re-run
 
 
-def test_parse_range_and_fit():
+def test_parse_range():
     assert parse_range("system.phi=0.45:0.60:0.05")[1] == [0.45, 0.5, 0.55, 0.6]
     assert parse_range("contact.friction=0,0.5,1")[1] == [0, 0.5, 1]
-    phi = np.array([0.40, 0.45, 0.50, 0.52, 0.54, 0.56, 0.58])
-    eta = 1.3 * (1 - phi / 0.62) ** -2
-    f = fit_divergence(phi, eta * (1 + 0.01 * np.sin(7 * phi)), 0.02 * eta)
-    assert f["phi_J"] == pytest.approx(0.62, abs=3 * f["phi_J_err"] + 1e-3)
-    assert 0 < f["phi_J_err"] < 0.01 and f["C"] == pytest.approx(1.3, rel=0.05)
 
 
 def test_freud_reads_the_sheared_box(finished):

@@ -1,5 +1,5 @@
-"""validation/jamming.py: the free-exponent divergence fit and the isostatic extrapolation, on synthetic data
-whose answer is known."""
+"""validation/jamming.py: the isostatic extrapolation and run_validation's jamming diagnostics, on synthetic data
+whose answer is known (the divergence fits themselves: test_flowcurve.py)."""
 
 import os
 import sys
@@ -12,51 +12,6 @@ sys.path.insert(0, os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(
 import jamming as jm  # noqa: E402
 
 PHI = np.array([0.50, 0.52, 0.54, 0.56, 0.58, 0.60, 0.62])
-
-
-def _curve(beta, phi_j, C, rel_noise=0.0, seed=0):
-    rng = np.random.default_rng(seed)
-    eta = C * (1 - PHI / phi_j) ** -beta
-    eta = eta * (1 + rel_noise * rng.standard_normal(PHI.size))
-    return eta, np.full(PHI.size, max(rel_noise, 1e-3)) * eta
-
-
-@pytest.mark.parametrize("beta,phi_j", [(2.0, 0.66), (2.0, 0.686), (1.5, 0.645), (2.8, 0.70)])
-def test_fit_power_recovers_exact_curve(beta, phi_j):
-    eta, err = _curve(beta, phi_j, 1.3)
-    f = jm.fit_power(PHI, eta, err)
-    assert f["beta"] == pytest.approx(beta, abs=0.03)
-    assert f["phi_J"] == pytest.approx(phi_j, abs=1.5e-3)
-    assert f["C"] == pytest.approx(1.3, rel=0.05)
-    assert f["chi2"] < 1e-2
-
-
-def test_fit_power_with_noise_brackets_truth():
-    hits = 0
-    for seed in range(12):
-        eta, err = _curve(2.0, 0.66, 1.3, rel_noise=0.02, seed=seed)
-        f = jm.fit_power(PHI, eta, err)
-        assert np.isfinite(f["phi_J_err"]) and f["phi_J_err"] > 0
-        hits += abs(f["phi_J"] - 0.66) <= 2 * f["phi_J_err"]
-    assert hits >= 9  # roughly 2-sigma coverage over 12 noisy realisations
-
-
-def test_profile_prefers_true_exponent():
-    eta, err = _curve(2.0, 0.66, 1.3, rel_noise=0.01, seed=3)
-    prof = jm.profile_beta(PHI, eta, err)
-    best = min(prof, key=lambda p: p["chi2"])
-    assert best["beta"] == 2.0
-    p2 = [p for p in prof if p["beta"] == 2.0][0]
-    assert p2["phi_J"] == pytest.approx(0.66, abs=0.01)
-    # a larger assumed exponent pushes phi_J up, a smaller one down
-    pj = [p["phi_J"] for p in prof]
-    assert np.all(np.diff(pj) > 0)
-
-
-def test_fit_power_refuses_too_few_or_bad_points():
-    assert jm.fit_power(PHI[:3], [1.0, 2.0, 3.0]) is None
-    assert jm.fit_power(PHI[:4], [1.0, 2.0, -3.0, 4.0]) is None
-    assert jm.fit_power(PHI[:4], [1.0, 2.0, np.nan, 4.0]) is None
 
 
 def test_isostatic_crossing_linear():

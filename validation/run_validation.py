@@ -248,12 +248,9 @@ def _write_curve(path, rows):
 
 
 def _fit(rows, hi=1.0, lo=FIT_MIN):
-    import polylub.sweep as sw
+    from polylub.flowcurve import fit_divergence
     ok = [r for r in rows if np.isfinite(r["eta_r"]) and lo - 1e-9 <= r["phi"] <= hi + 1e-9]
-    if len(ok) < 3:
-        return None
-    f = sw.fit_divergence([r["phi"] for r in ok], [r["eta_r"] for r in ok], [r["eta_r_err"] for r in ok])
-    return dict(f, phi_range=[min(r["phi"] for r in ok), max(r["phi"] for r in ok)])
+    return fit_divergence([r["phi"] for r in ok], [r["eta_r"] for r in ok], [r["eta_r_err"] for r in ok])
 
 
 def collect():
@@ -301,15 +298,16 @@ def collect():
 
 def jamming_diagnostics(frictionless, stiff):
     """phi_J without assuming the exponent (free-beta fit, fixed-beta profile) and the contact numbers of the
-    spheres that carry contacts against the isostatic Z = 6 (validation/jamming.py)."""
+    spheres that carry contacts against the isostatic Z = 6 (polylub.flowcurve, validation/jamming.py)."""
     import jamming as jm
+    from polylub.flowcurve import fit_divergence, profile_beta
     dense = [r for r in frictionless if FIT_MIN - 1e-9 <= r["phi"] <= FRICTIONLESS_FIT[1] + 1e-9]
     args = ([r["phi"] for r in dense], [r["eta_r"] for r in dense], [r["eta_r_err"] for r in dense])
     windows = [dict(f, lo=lo, hi=hi) for lo, hi in FIT_WINDOWS if (f := _fit(frictionless, hi, lo))]
     z = lambda rows: [dict(phi=r["phi"], z=r["contact_number"] / max(r["contact_fraction"], 1e-12))  # noqa: E731
                       for r in rows]
     zf = z(frictionless)
-    return dict(free_beta=jm.fit_power(*args), profile=jm.profile_beta(*args), windows=windows,
+    return dict(free_beta=fit_divergence(*args, beta=None), profile=profile_beta(*args), windows=windows,
                 isostatic=jm.isostatic_crossing([r["phi"] for r in zf], [r["z"] for r in zf]),
                 z_frictionless=zf, z_frictional=z(stiff))
 

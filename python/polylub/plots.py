@@ -12,6 +12,7 @@ import os
 import numpy as np
 
 from ._atomic import atomic_path
+from .flowcurve import read_flow_curve
 
 __all__ = ["plot_rheology", "plot_run", "plot_flow_curve", "plot_sweep"]
 
@@ -103,7 +104,6 @@ def plot_flow_curve(rows: list, fit: dict | None = None, key="system.phi", ax=No
 
 def plot_sweep(out):
     """Redraws DIR/flow_curve.png from DIR/flow_curve.csv (and the fit in DIR/flow_curve.json)."""
-    from .sweep import read_flow_curve
     rows, fit, key = read_flow_curve(out)
     fig = plot_flow_curve(rows, fit, key, path=os.path.join(out, "flow_curve.png"))
     _mpl().close(fig)

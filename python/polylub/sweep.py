@@ -5,15 +5,12 @@ Each state point is an ordinary run directory ``DIR/<key>=<value>[,...]``
 is interrupted resumes point by point: finished points are kept, checkpointed
 ones are resumed, the others start.  The flow curve is ``flow_curve.csv``; for
 a sweep of ``system.phi`` the divergence eta_r = C (1 - phi/phi_J)^-2 is
-fitted (weighted least squares on ln eta_r) into ``flow_curve.json`` and drawn
-in ``flow_curve.png``.
+fitted (flowcurve.py) into ``flow_curve.json`` and drawn in ``flow_curve.png``.
 """
 
 from __future__ import annotations
 
 import concurrent.futures as cf
-import csv
-import io
 import itertools
 import json
 import os
@@ -26,8 +23,10 @@ import numpy as np
 
 from ._atomic import write_text
 from .config import ConfigError, load_config, parse_override
+from .flowcurve import CURVE_COLUMNS, fit_divergence, write_flow_curve
+from .plots import plot_sweep
 
-__all__ = ["parse_range", "run_sweep", "collect", "fit_divergence", "read_flow_curve", "SweepInterrupted"]
+__all__ = ["parse_range", "run_sweep", "collect", "SweepInterrupted"]
 
 
 class SweepInterrupted(Exception):
@@ -70,9 +69,6 @@ class _Children:
             p.send_signal(signal.SIGINT)
         for p in procs:
             p.wait()
-
-CURVE_COLUMNS = ("eta_r", "eta_r_err", "N1", "N1_err", "N2", "N2_err", "pressure", "pressure_err",
-                 "contact_number", "n_particles", "strain", "completed")
 
 
 def parse_range(text):
@@ -200,84 +196,11 @@ def collect(out):
         row["strain"] = s.get("strain")
         row["completed"] = bool(s.get("completed"))
         rows.append(row)
-    buf = io.StringIO()
-    w = csv.writer(buf, lineterminator="\n")
-    w.writerow(list(keys) + list(CURVE_COLUMNS))
-    for r in rows:
-        w.writerow([r[k] for k in keys] + [r[c] for c in CURVE_COLUMNS])
-    write_text(os.path.join(out, "flow_curve.csv"), buf.getvalue())
     fit = None
     if keys[0] == "system.phi" and len(keys) == 1:
         ok = [r for r in rows if np.isfinite(r["eta_r"]) and r["eta_r"] > 0]
-        if len(ok) >= 3:
-            fit = fit_divergence([r["system.phi"] for r in ok], [r["eta_r"] for r in ok],
-                                 [r["eta_r_err"] for r in ok])
-    write_text(os.path.join(out, "flow_curve.json"), json.dumps(dict(key=keys[0], fit=fit), indent=2) + "\n")
+        fit = fit_divergence([r["system.phi"] for r in ok], [r["eta_r"] for r in ok], [r["eta_r_err"] for r in ok])
+    write_flow_curve(out, keys, rows, fit)
     if rows:
-        from .plots import plot_sweep
         plot_sweep(out)
     return rows, fit
-
-
-def log_weights(eta, err=None):
-    """Weights of a least-squares fit on ln eta: 1/(relative error)^2, the relative error at
-    least 1 % (systematics), and 5 % where no usable error is given."""
-    eta = np.asarray(eta, float)
-    if err is None:
-        return np.full(eta.shape, 1.0 / 0.05 ** 2)
-    e = np.asarray(err, float)
-    s = np.where(np.isfinite(e) & (e > 0), e / eta, np.nan)
-    s = np.where(np.isfinite(s), np.maximum(s, 0.01), 0.05)
-    return 1.0 / s ** 2
-
-
-def fit_divergence(phi, eta, err=None):
-    """Fit eta = C (1 - phi/phi_J)^-2 by weighted least squares on ln eta.
-
-    For each phi_J the best C is linear; phi_J minimises chi^2 (a fine scan
-    above max(phi), refined by golden section).  The error of phi_J is where
-    chi^2 rises by max(1, chi^2_min/dof) (Delta chi^2 = 1 scaled by the
-    goodness of fit).  Returns dict(phi_J, phi_J_err, C, chi2, dof)."""
-    x = np.asarray(phi, float)
-    y = np.log(np.asarray(eta, float))
-    w = log_weights(eta, err)
-
-    def chi2(pj):
-        z = -2.0 * np.log1p(-x / pj)
-        lnC = np.sum(w * (y - z)) / np.sum(w)
-        return float(np.sum(w * (y - z - lnC) ** 2)), lnC
-
-    lo = x.max() * (1 + 1e-6)
-    grid = lo + np.geomspace(1e-5, 1.0, 400)
-    vals = np.array([chi2(g)[0] for g in grid])
-    k = int(np.argmin(vals))
-    a, b = grid[max(k - 1, 0)], grid[min(k + 1, grid.size - 1)]
-    gr = (np.sqrt(5) - 1) / 2
-    for _ in range(80):
-        c, d = b - gr * (b - a), a + gr * (b - a)
-        if chi2(c)[0] < chi2(d)[0]:
-            b = d
-        else:
-            a = c
-    pj = 0.5 * (a + b)
-    c2, lnC = chi2(pj)
-    dof = max(x.size - 2, 1)
-    rise = max(1.0, c2 / dof)
-    fine = np.linspace(max(lo, pj - 0.2), pj + 0.2, 4001)
-    inside = fine[np.array([chi2(g)[0] for g in fine]) <= c2 + rise]
-    half = 0.5 * (inside.max() - inside.min()) if inside.size > 1 else float("nan")
-    return dict(phi_J=float(pj), phi_J_err=float(half), C=float(np.exp(lnC)), chi2=c2, dof=int(dof))
-
-
-def read_flow_curve(out):
-    """(rows, fit, key) of a sweep directory."""
-    path = os.path.join(out, "flow_curve.csv")
-    try:
-        with open(path, encoding="utf-8") as f:
-            rd = list(csv.DictReader(f))
-        with open(os.path.join(out, "flow_curve.json"), encoding="utf-8") as f:
-            meta = json.load(f)
-    except (OSError, ValueError) as e:
-        raise ValueError(f"{path}: not a readable flow curve ({e})") from None
-    rows = [{k: (float(v) if k != "completed" else v == "True") for k, v in r.items()} for r in rd]
-    return rows, meta.get("fit"), meta.get("key", "system.phi")
