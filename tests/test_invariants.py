@@ -17,7 +17,7 @@ from hypothesis import strategies as st
 sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
 from reference import ref_kernels as RK  # noqa: E402
 
-polylub = pytest.importorskip("polylub", reason="polylub is not importable (core not built yet)")
+import polylub  # noqa: E402
 
 I3 = np.eye(3)
 Z3 = np.zeros(3)

@@ -216,20 +216,8 @@ def test_live_lammps_shear_across_periodic_boundary():
 # --------------------------------------------------------------------------
 
 def _polylub_pair():
-    try:
-        import polylub
-    except Exception as exc:  # pragma: no cover - depends on build state
-        pytest.skip(f"polylub does not import yet: {exc!r}")
-    f = getattr(polylub, "pair_lubrication", None)
-    if f is None:
-        pytest.skip("polylub has no pair_lubrication yet")
-    c = STATIC[0]
-    try:
-        f(_arr(c, "x1"), _arr(c, "x2"), c["a"], c["b"], _arr(c, "U1"), _arr(c, "U2"),
-          _arr(c, "w1"), _arr(c, "w2"), form="lammps_poly", order="log")
-    except ValueError as exc:
-        pytest.skip(f"polylub.pair_lubrication has no form='lammps_poly' yet: {exc}")
-    return f
+    import polylub
+    return polylub.pair_lubrication
 
 
 def _polylub_case(f, c, x1=None, x2=None, U2=None, E=None, Omega=None, order=None):

@@ -247,9 +247,8 @@ def test_cpp_table_vs_series(ref, cpp_values, name):
 def test_exchange_symmetry_of_12_constants(cpp_values, name, power, lam):
     """A, C, M are even in n and symmetric: f^12(a,b) = f^21(a,b) = f^12(b,a), so in
     our normalisation c12(lambda) = lambda^p c12(1/lambda), p = 1 (A), 3 (C, M)."""
-    inv = 1 / lam if (name, 1 / lam) in cpp_values else None
-    if inv is None:
-        pytest.skip("reciprocal not evaluated")
+    inv = 1 / lam
+    assert (name, inv) in cpp_values, "the driver evaluates every lambda's reciprocal"
     c, cinv = cpp_values[(name, lam)][2], cpp_values[(name, inv)][2]
     assert c == pytest.approx(lam ** power * cinv, rel=1e-7)
 

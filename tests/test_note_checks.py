@@ -18,7 +18,7 @@ sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
 from reference import ref_kernels as RK  # noqa: E402
 from reference import ref_resistance as RR  # noqa: E402
 
-polylub = pytest.importorskip("polylub", reason="polylub is not importable (core not built yet)")
+import polylub  # noqa: E402
 
 PI = math.pi
 I3 = np.eye(3)

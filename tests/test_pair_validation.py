@@ -17,7 +17,6 @@ import pytest
 
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), ".."))
 sys.path.insert(0, os.path.join(ROOT, "validation"))
-pytest.importorskip("polylub")
 import pair_validation as pv  # noqa: E402
 
 TOWNS = pv.townsend_table()

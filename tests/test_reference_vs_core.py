@@ -30,37 +30,20 @@ sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
 from reference import ref_kernels as RK  # noqa: E402
 from reference import ref_resistance as RR  # noqa: E402
 
-try:
-    import polylub  # noqa: F401
-except ImportError:  # core not built yet
-    polylub = None
-
-needs_core = pytest.mark.skipif(polylub is None, reason="polylub is not importable (core not built yet)")
+import polylub  # noqa: E402
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 SERIES_PATH = ROOT / "tools" / "series" / "resistance_series.py"
 
 
 def _load_series():
-    if not SERIES_PATH.exists():
-        return None
     spec = importlib.util.spec_from_file_location("resistance_series_under_test", SERIES_PATH)
     mod = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(mod)
     return mod
 
 
-try:
-    SERIES = _load_series()
-    SERIES_ERR = None
-except Exception as exc:  # pragma: no cover - reported through the skip reason
-    SERIES = None
-    SERIES_ERR = repr(exc)
-
-needs_series = pytest.mark.skipif(
-    SERIES is None,
-    reason=("tools/series/resistance_series.py not present" if SERIES_ERR is None
-            else f"tools/series/resistance_series.py failed to import: {SERIES_ERR}"))
+SERIES = _load_series()
 
 
 NF_REFERENCE = json.loads((ROOT / "tests" / "data" / "near_field_reference.json").read_text())
@@ -262,7 +245,6 @@ RES_CASES = [(1.0, 1.0, 1e-2), (1.0, 1.4, 1e-3), (0.7, 7.0, 0.05), (2.0, 0.2, 1e
              (1.0, 10.0, 0.1), (1.0, 0.1, 0.3), (3.3, 3.3 * 2.5, 1e-5)]
 
 
-@needs_core
 @pytest.mark.parametrize("order", ["leading", "log"])
 @pytest.mark.parametrize("a,b,xi", RES_CASES)
 def test_resistance_vs_reference(order, a, b, xi):
@@ -277,7 +259,6 @@ def test_resistance_vs_reference(order, a, b, xi):
         assert float(po[k]) == pytest.approx(ref[k], rel=1e-12, abs=1e-15 * RR.norm(k[:2], max(a, b))), k
 
 
-@needs_core
 @pytest.mark.parametrize("order", ["leading", "log"])
 def test_resistance_random_vs_reference(order):
     rng = np.random.default_rng(21)
@@ -291,7 +272,6 @@ def test_resistance_random_vs_reference(order):
             assert abs(float(core[k]) - ref[k]) <= _scalar_tol(k, ref[k], a, b, 1e-12), (k, a, b, xi)
 
 
-@needs_core
 @pytest.mark.parametrize("order", ["leading", "log"])
 def test_resistance_broadcast(order):
     rng = np.random.default_rng(22)
@@ -313,8 +293,6 @@ def test_resistance_broadcast(order):
                                    [RR.resistance(1.0, 2.0, x, order)[k] for x in xi], rtol=1e-12)
 
 
-@needs_core
-@needs_series
 @pytest.mark.parametrize("pair_only", [False, True])
 def test_resistance_full_vs_series_reference(pair_only):
     """Core full-order scalars vs reference fed with the independent series (1e-8)."""
@@ -333,7 +311,6 @@ def test_resistance_full_vs_series_reference(pair_only):
     assert not bad, bad[:20]
 
 
-@needs_series
 def test_series_leading_and_log_coefficients_match_closed_forms():
     """g1, g2 of the series module == physics.md §2 (a-normalised)."""
     for lam in (0.1, 0.25, 0.5, 1.0, 1.4, 2.0, 4.0, 10.0):
@@ -358,7 +335,6 @@ PUBLISHED = {1.0: {"XA11": 0.9954, "XA12": -0.3502, "YA11": 0.9983, "YA12": -0.2
 PUBLISHED_TOL = 1.5e-4
 
 
-@needs_series
 def test_series_published_constants():
     """physics.md §4 published O(1) constants (4 digits)."""
     pub = PUBLISHED
@@ -401,7 +377,6 @@ KERNEL_CASES = [(form, order, sc, po)
                 for po in ((False, True) if order == "full" else (False,))]
 
 
-@needs_core
 @pytest.mark.parametrize("form,order,strain_correction,pair_only", KERNEL_CASES)
 def test_pair_single_vs_reference(form, order, strain_correction, pair_only):
     rng = np.random.default_rng(31)
@@ -414,7 +389,6 @@ def test_pair_single_vs_reference(form, order, strain_correction, pair_only):
                                    f"a={c['a']:.4g} b={c['b']:.4g}")
 
 
-@needs_core
 @pytest.mark.parametrize("form,order,strain_correction,pair_only", KERNEL_CASES)
 def test_pair_batched_vs_reference(form, order, strain_correction, pair_only):
     rng = np.random.default_rng(32)
@@ -433,7 +407,6 @@ def test_pair_batched_vs_reference(form, order, strain_correction, pair_only):
         _compare(tuple(x[m] for x in core), ref, 1e-12, f"{form}/{order}/sc={strain_correction} batch row {m}")
 
 
-@needs_core
 @pytest.mark.parametrize("form", ["full", "simplified"])
 def test_pair_batched_with_shared_scalars_and_single_E(form):
     """(M,3) positions with scalar a, b, a single (3,3) E and (3,) Omega broadcast over M."""
@@ -457,7 +430,6 @@ def test_pair_batched_with_shared_scalars_and_single_E(form):
         _compare(tuple(x[m] for x in core), ref, 1e-12, f"{form} broadcast row {m}")
 
 
-@needs_core
 @pytest.mark.parametrize("form", ["full", "simplified", "ball_melrose"])
 @pytest.mark.parametrize("order", ["log", "full"])
 def test_pair_tiny_gaps_vs_reference(form, order):
@@ -471,7 +443,6 @@ def test_pair_tiny_gaps_vs_reference(form, order):
         _compare(core, ref, 1e-9, f"{form}/{order} tiny gap case {i}")
 
 
-@needs_core
 @pytest.mark.parametrize("form", ["full", "simplified"])
 def test_pair_h_min_floor(form):
     """h_min floors the dimensionless gap used in the scalars: xi -> max(xi, h_min); the strain
@@ -490,7 +461,6 @@ def test_pair_h_min_floor(form):
         _compare(core2, ref2, 1e-9, f"{form} h_min inactive")
 
 
-@needs_core
 def test_pair_defaults_E_Omega_none():
     """E=None, Omega=None mean zero; default form simplified, order log."""
     rng = np.random.default_rng(36)
@@ -517,7 +487,6 @@ def _core_near_field():
     return nf
 
 
-@needs_core
 @pytest.mark.parametrize("pair_only", [False, True])
 def test_resistance_full_vs_reference_fed_with_core_table(pair_only):
     """Core-constant feed-back (stated): the reference is given the core's OWN table
@@ -525,8 +494,6 @@ def test_resistance_full_vs_reference_fed_with_core_table(pair_only):
     builds the dimensional 11/12 blocks, the 21/22 blocks by exchange and pair_only itself.  This
     does not check the constants, only that ``polylub.resistance(order='full')`` is consistent
     with the core's table and with the contract's normalisation / exchange / pair_only rules."""
-    if not hasattr(polylub, "_core") or not hasattr(polylub._core, "near_field_terms"):
-        pytest.skip("polylub._core.near_field_terms not exposed")
     nf = _core_near_field()
     bad = []
     for a, b, xi in RES_CASES:
@@ -538,11 +505,8 @@ def test_resistance_full_vs_reference_fed_with_core_table(pair_only):
     assert not bad, f"{len(bad)} mismatches, e.g. " + "; ".join(bad[:8])
 
 
-@needs_core
 def test_core_table_leading_log_coefficients_match_closed_forms():
     """g1, g2 of the core's table == physics.md §2 (a-normalised)."""
-    if not hasattr(polylub, "_core") or not hasattr(polylub._core, "near_field_terms"):
-        pytest.skip("polylub._core.near_field_terms not exposed")
     nf = _core_near_field()
     bad = []
     for lam in (0.1, 0.5, 1.0, 1.4, 2.0, 10.0):
@@ -556,7 +520,6 @@ def test_core_table_leading_log_coefficients_match_closed_forms():
     assert not bad, f"{len(bad)} mismatches, e.g. " + "; ".join(bad[:6])
 
 
-@needs_core
 def test_core_published_constants():
     """physics.md §4 published O(1) constants, read off polylub.resistance(order='full') as
     (full - log - g3 xi L)/norm at a tiny gap: the xi L term is < 1e-7 there, so this
