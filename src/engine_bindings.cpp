@@ -11,6 +11,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "engine/options.hpp"
 #include "engine/packing.hpp"
 #include "engine/simulation.hpp"
 
@@ -69,78 +70,51 @@ Out from_sym(const Sym3& s) {
   return to_numpy(std::vector<double>{s.xx, s.xy, s.xz, s.xy, s.yy, s.yz, s.xz, s.yz, s.zz}, {3, 3});
 }
 
-double opt_num(const nb::dict& o, const char* key, double fallback) {
-  return o.contains(key) ? nb::cast<double>(o[key]) : fallback;
-}
-bool opt_bool(const nb::dict& o, const char* key, bool fallback) {
-  return o.contains(key) ? nb::cast<bool>(o[key]) : fallback;
-}
-int opt_int(const nb::dict& o, const char* key, int fallback) {
-  return o.contains(key) ? nb::cast<int>(o[key]) : fallback;
+// The options of a run (engine/options.hpp): every key is optional and
+// defaults to the engine's own default; choices travel by name.
+engine::SimulationParams parse_params(const nb::dict& o) {
+  using K = engine::EngineOption::Kind;
+  engine::SimulationParams p;
+  for (auto item : o) {
+    const engine::EngineOption& opt = engine::engine_option(nb::cast<std::string>(item.first));
+    const nb::handle v = item.second;
+    double x = 0.0;
+    switch (opt.kind) {
+      case K::choice:
+        if (!nb::isinstance<nb::str>(v)) throw std::invalid_argument(std::string(opt.name) + ": expected a name");
+        x = engine::choice_index(opt, nb::cast<std::string>(v));
+        break;
+      case K::flag: x = nb::cast<bool>(v) ? 1.0 : 0.0; break;
+      case K::integer: x = static_cast<double>(nb::cast<long long>(v)); break;
+      case K::number: x = nb::cast<double>(v); break;
+    }
+    opt.set(p, x);
+  }
+  return p;
 }
 
-engine::SimulationParams parse_params(const nb::dict& o) {
-  static const char* known[] = {"shear_rate", "control", "stress", "einstein", "tol", "max_iter", "threads",
-                                "lubrication", "form", "order", "regularization", "in_contact", "h_min", "h_max",
-                                "strain_correction", "viscosity", "kn", "kt", "dashpot", "friction", "rolling", "kr",
-                                "critical_load", "critical_load_shifted", "repulsion", "debye_length",
-                                "repulsion_derjaguin", "scheme", "dt", "max_displacement", "max_strain_step", "skin",
-                                "contact_scheme", "tangential_dashpot", "overlap", "overlap_memory", "overlap_relax",
-                                "set_tol", "max_passes"};
-  for (auto item : o) {
-    const std::string k = nb::cast<std::string>(item.first);
-    bool ok = false;
-    for (const char* q : known) ok = ok || k == q;
-    if (!ok) throw std::invalid_argument(k + ": unknown engine option");
+// [{name, kind, default, choices}] of engine/options.hpp, the defaults read
+// off a default-constructed SimulationParams.
+nb::list engine_option_table() {
+  using K = engine::EngineOption::Kind;
+  const engine::SimulationParams d;
+  nb::list out;
+  for (const engine::EngineOption& o : engine::engine_options()) {
+    nb::dict r;
+    r["name"] = o.name;
+    const double v = o.get(d);
+    nb::list ch;
+    for (const char* c : o.choices) ch.append(c);
+    switch (o.kind) {
+      case K::choice: r["kind"] = "choice"; r["default"] = o.choices[static_cast<std::size_t>(v)]; break;
+      case K::flag: r["kind"] = "bool"; r["default"] = v != 0.0; break;
+      case K::integer: r["kind"] = "int"; r["default"] = static_cast<long long>(v); break;
+      case K::number: r["kind"] = "float"; r["default"] = v; break;
+    }
+    r["choices"] = ch;
+    out.append(r);
   }
-  engine::SimulationParams p;
-  p.dynamics.shear_rate = opt_num(o, "shear_rate", 1.0);
-  p.dynamics.control = static_cast<engine::Control>(opt_int(o, "control", 0));
-  p.dynamics.stress = opt_num(o, "stress", 0.0);
-  p.dynamics.einstein = opt_bool(o, "einstein", true);
-  p.dynamics.solver.tol = opt_num(o, "tol", 1e-10);
-  p.dynamics.solver.max_iter = opt_int(o, "max_iter", 5000);
-  p.dynamics.threads = opt_int(o, "threads", 0);
-  auto& l = p.lubrication;
-  l.enabled = opt_bool(o, "lubrication", true);
-  const int form = opt_int(o, "form", 1), order = opt_int(o, "order", 1);
-  if (form < 0 || form > 3) throw std::invalid_argument("form: expected 0..3");
-  if (order < 0 || order > 2) throw std::invalid_argument("order: expected 0..2");
-  l.form = static_cast<Form>(form);
-  l.order = static_cast<Order>(order);
-  l.regularization = static_cast<engine::Regularization>(opt_int(o, "regularization", 0));
-  l.in_contact = static_cast<engine::ContactLubrication>(opt_int(o, "in_contact", 0));
-  l.h_min = opt_num(o, "h_min", 1e-3);
-  l.h_max = opt_num(o, "h_max", 0.5);
-  l.strain_correction = opt_bool(o, "strain_correction", false);
-  l.mu = opt_num(o, "viscosity", 1.0);
-  auto& c = p.contact;
-  c.kn = opt_num(o, "kn", 1e4);
-  c.kt = opt_num(o, "kt", 5e3);
-  c.gamma_n = opt_num(o, "dashpot", 0.0);
-  c.mu_s = opt_num(o, "friction", 0.0);
-  c.mu_r = opt_num(o, "rolling", 0.0);
-  c.kr = opt_num(o, "kr", 0.0);
-  c.F_CL = opt_num(o, "critical_load", 0.0);
-  c.critical_load_shifted = opt_bool(o, "critical_load_shifted", false);
-  c.F_R = opt_num(o, "repulsion", 0.0);
-  c.lambda_R = opt_num(o, "debye_length", 0.02);
-  c.repulsion_derjaguin = opt_bool(o, "repulsion_derjaguin", false);
-  c.gamma_t = opt_num(o, "tangential_dashpot", 0.0);
-  const int cs = opt_int(o, "contact_scheme", 0);
-  if (cs < 0 || cs > 1) throw std::invalid_argument("contact_scheme: expected 0..1");
-  p.contact_solve.scheme = static_cast<engine::ContactScheme>(cs);
-  p.contact_solve.set_tol = opt_num(o, "set_tol", p.contact_solve.set_tol);
-  p.contact_solve.max_passes = opt_int(o, "max_passes", p.contact_solve.max_passes);
-  p.stiffness.overlap = opt_num(o, "overlap", 0.0);
-  p.stiffness.memory = opt_num(o, "overlap_memory", p.stiffness.memory);
-  p.stiffness.relax = opt_num(o, "overlap_relax", p.stiffness.relax);
-  p.integrator.scheme = static_cast<engine::Scheme>(opt_int(o, "scheme", 0));
-  p.integrator.dt = opt_num(o, "dt", 0.0);
-  p.integrator.max_displacement = opt_num(o, "max_displacement", 1.0);
-  p.integrator.max_strain_step = opt_num(o, "max_strain_step", 1e-2);
-  p.skin = opt_num(o, "skin", 0.0);
-  return p;
+  return out;
 }
 
 class Engine {
@@ -464,6 +438,8 @@ void bind_engine(nb::module_& m) {
         nb::arg("seed"), "Random non-overlapping periodic packing at volume fraction phi.");
 
   nb::exception<engine::ConvergenceError>(m, "ConvergenceError", PyExc_RuntimeError);
+  m.def("engine_options", &engine_option_table,
+        "The engine's options: [{name, kind, default, choices}] (src/engine/options.hpp).");
   m.def("_par_threshold", []() { return engine::par_threshold(); },
         "Loops up to this size run serially (tests lower it to exercise the parallel paths).");
   m.def("_set_par_threshold", [](std::size_t n) { engine::par_threshold() = n; }, nb::arg("n"));

@@ -48,7 +48,7 @@ struct ContactParams {
   double kr = 0.0;        // rolling spring                                        [F0/a]
   double F_CL = 0.0;      // critical load: friction only while F_n > F_CL         [F0]
   double F_R = 0.0;       // repulsion amplitude, F = F_R exp(−h/λ_R)              [F0]
-  double lambda_R = 1.0;  // repulsion (Debye) length                              [a]
+  double lambda_R = 0.02; // repulsion (Debye) length                              [a]
   // Coulomb cap above the critical load: μ F_n (false, the default) or
   // μ (F_n − F_CL) (true), the variant LF_DEM's `frictionlaw_criticalload` codes.
   bool critical_load_shifted = false;

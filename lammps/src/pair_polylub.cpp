@@ -38,6 +38,7 @@
 #include "utils.h"
 
 #include "polylub/kernels/simplified.hpp"
+#include "polylub/single.hpp"
 #include "polylub/simd.hpp"
 
 #ifdef _OPENMP
@@ -48,7 +49,6 @@ using namespace LAMMPS_NS;
 
 namespace {
 
-using polylub::kPi;
 
 // Pairs per SIMD pack (POLYLUB_LANES): 8 was the fastest on AVX-512 and
 // AVX2 machines (two 256-bit registers per component).
@@ -445,7 +445,9 @@ void PairPolylub::one_body(int nthreads, bool stresslet, const Flow &fl)
   double **const f = atom->f;
   double **const torque = atom->torque;
   const int nlocal = atom->nlocal;
-  const double ct = 6.0 * kPi * mu_, cr = 8.0 * kPi * mu_, cs = (20.0 / 3.0) * kPi * mu_;
+  // single.hpp (S1), (S2) per unit radius power: 6πμ, 8πμ, (20/3)πμ
+  const double ct = polylub::single::translational_drag(mu_, 1.0), cr = polylub::single::rotational_drag(mu_, 1.0),
+               cs = polylub::single::einstein_stresslet(mu_, 1.0);
   const bool va = stresslet && vflag_atom;
   for_shares(nthreads, nlocal, [&](long begin, long end, int) {
     for (long i = begin; i < end; i++) {

@@ -12,9 +12,10 @@ import numpy as np
 
 from . import _core
 from ._checks import as_float_array, choice, per_pair_scalar, positive, strain_rate, vector
+from .params import choices
 
-FORMS = ("full", "simplified", "ball_melrose", "lammps_poly")
-ORDERS = ("leading", "log", "full")
+FORMS = choices("form")  # the core's names, in the order of its enums (src/engine/options.hpp)
+ORDERS = choices("order")
 _FORM_CODE = {name: i for i, name in enumerate(FORMS)}
 _ORDER_CODE = {name: i for i, name in enumerate(ORDERS)}
 

@@ -28,7 +28,7 @@ import numpy as np
 from . import __version__
 from ._atomic import append_copy, atomic_path, write_text
 from .checkpoint import load_checkpoint, save_checkpoint
-from .simulation import DEFAULT_OVERLAP
+from .params import DEFAULT_OVERLAP
 from .config import ConfigError, dump_toml, load_config, simulation_kwargs
 from .progress import Progress
 from .rheology import Rheology

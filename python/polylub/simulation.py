@@ -19,6 +19,7 @@ import numpy as np
 from . import _core
 from ._checks import as_float_array, choice
 from ._pair import FORMS, ORDERS
+from .params import DEFAULT_OVERLAP, choices, kw_default
 from .rheology import Rheology, Stress, StressHistory
 from .suspension import Suspension
 
@@ -26,21 +27,13 @@ __all__ = ["Simulation", "ConvergenceError", "REGULARIZATIONS", "CONTROLS", "INT
 
 ConvergenceError = _core.ConvergenceError
 
-REGULARIZATIONS = ("floor", "shift")
-CONTROLS = ("rate", "stress")
-INTEGRATORS = ("euler", "predictor_corrector")
-IN_CONTACT = ("frozen", "off")
-CONTACT_SCHEMES = ("implicit", "explicit")
+REGULARIZATIONS = choices("regularization")
+CONTROLS = choices("control")
+INTEGRATORS = choices("integrator")
+IN_CONTACT = choices("lubrication_in_contact")
+CONTACT_SCHEMES = choices("contact_scheme")
 CHECKPOINT_FORMAT = 3  # bump when the checkpoint contents change
-# The default contact stiffness: kn follows the largest overlap to this target,
-# a fraction of the smaller radius (docs/contact.md §6; its convergence:
-# docs/validation.md §2.4).
-DEFAULT_OVERLAP = 1e-3
-DEFAULT_KT_RATIO = 0.5  # kt = kt_ratio kn unless kt is given
-# The default relative residual of the force balance: over the strain for which
-# trajectories stay together, the stress equals a 1e-10 solve's to about tol/20
-# (docs/validation.md §2.8, tests/test_engine_tolerance.py).
-DEFAULT_TOL = 1e-6
+DEFAULT_TOL = kw_default("tol")  # the engine's (src/engine/solver.hpp), converged: docs/validation.md §2.8
 
 
 def initial_kn(overlap, a_min, viscosity, shear_rate, stress=None) -> float:
@@ -74,6 +67,9 @@ def _flag(value, name) -> bool:
     return bool(value)
 
 
+_D = kw_default  # every keyword default is the registry's (params.py)
+
+
 class Simulation:
     """A rate- or stress-controlled simple-shear run of ``suspension``.
 
@@ -93,24 +89,30 @@ class Simulation:
     xi = h_min for overlapping pairs, "off": none); ``strain_correction``;
     ``integrator`` ("euler" or "predictor_corrector"); ``dt`` (fixed step,
     None: adaptive) with ``max_displacement`` (largest non-affine
-    displacement per step, in units of h_min * a_min) and
+    displacement per step, in units of ``step_length`` * a_min) and
     ``max_strain_step``; ``tol`` and ``max_iter`` of the solver;
     ``threads`` (0: all; results do not depend on it); ``skin`` of the
     Verlet list (units of a_min); ``perturbation``: displaces every sphere
-    by a random vector of length ``perturbation * h_min * a_min`` drawn
+    by a random vector of length ``perturbation * step_length * a_min`` drawn
     from ``seed`` (replicas of one configuration; 0, the default, leaves
     the configuration as it is and the run does not depend on ``seed``).
     """
 
-    def __init__(self, suspension, shear_rate=1.0, friction=0.0, kn=None, kt=None, h_min=1e-3, h_max=0.5,
-                 form="simplified", order="log", regularization="floor", einstein=True, control="rate",
-                 stress=None, seed=0, *, viscosity=1.0, dashpot=0.0, rolling=0.0, kr=None, critical_load=0.0,
-                 critical_load_shifted=False, repulsion=0.0, debye_length=0.02, repulsion_derjaguin=False,
-                 lubrication=True, lubrication_in_contact="frozen", strain_correction=False, integrator="euler",
-                 dt=None, max_displacement=1.0, max_strain_step=0.01, tol=DEFAULT_TOL, max_iter=5000, threads=0,
-                 skin=0.2, perturbation=0.0, strain=0.0, overlap=None, kt_ratio=DEFAULT_KT_RATIO,
-                 contact_scheme="implicit", tangential_dashpot=0.0, overlap_memory=0.02, overlap_relax=0.1,
-                 set_tol=1e-2, max_passes=24):
+    def __init__(self, suspension, shear_rate=_D("shear_rate"), friction=_D("friction"), kn=None, kt=None,
+                 h_min=_D("h_min"), h_max=_D("h_max"), form=_D("form"), order=_D("order"),
+                 regularization=_D("regularization"), einstein=_D("einstein"), control=_D("control"), stress=None,
+                 seed=_D("seed"), *, viscosity=_D("viscosity"), dashpot=_D("dashpot"), rolling=_D("rolling"),
+                 kr=None, critical_load=_D("critical_load"), critical_load_shifted=_D("critical_load_shifted"),
+                 repulsion=_D("repulsion"), debye_length=_D("debye_length"),
+                 repulsion_derjaguin=_D("repulsion_derjaguin"), lubrication=_D("lubrication"),
+                 lubrication_in_contact=_D("lubrication_in_contact"), strain_correction=_D("strain_correction"),
+                 integrator=_D("integrator"), dt=None, max_displacement=_D("max_displacement"),
+                 step_length=_D("step_length"),
+                 max_strain_step=_D("max_strain_step"), tol=_D("tol"), max_iter=_D("max_iter"),
+                 threads=_D("threads"), skin=_D("skin"), perturbation=_D("perturbation"), strain=0.0, overlap=None,
+                 kt_ratio=_D("kt_ratio"), contact_scheme=_D("contact_scheme"),
+                 tangential_dashpot=_D("tangential_dashpot"), overlap_memory=_D("overlap_memory"),
+                 overlap_relax=_D("overlap_relax"), set_tol=_D("set_tol"), max_passes=_D("max_passes")):
         if not isinstance(suspension, Suspension):
             raise ValueError(f"suspension: expected a polylub.Suspension, got {type(suspension).__name__}")
         choice(form, "form", FORMS)
@@ -182,13 +184,14 @@ class Simulation:
             raise ValueError(f"tol: must be in (0, 1), got {tol:g}")
         dt_v = 0.0 if dt is None else _number(dt, "dt", positive=True)
         perturbation = _number(perturbation, "perturbation", nonneg=True)
+        step_length = _number(step_length, "step_length", positive=True)
 
         pos = np.array(suspension.positions, dtype=float)
         if perturbation > 0:
             rng = np.random.default_rng(int(seed))
             v = rng.normal(size=pos.shape)
             v /= np.linalg.norm(v, axis=1)[:, None]
-            pos = pos + perturbation * h_min * float(suspension.radii.min()) * v
+            pos = pos + perturbation * step_length * float(suspension.radii.min()) * v
 
         self._control = control
         self._stress_target = target
@@ -204,7 +207,7 @@ class Simulation:
             debye_length=_number(debye_length, "debye_length", positive=True),
             lubrication=_flag(lubrication, "lubrication"), lubrication_in_contact=lubrication_in_contact,
             strain_correction=_flag(strain_correction, "strain_correction"), integrator=integrator, dt=dt,
-            max_displacement=_number(max_displacement, "max_displacement", positive=True),
+            max_displacement=_number(max_displacement, "max_displacement", positive=True), step_length=step_length,
             max_strain_step=_number(max_strain_step, "max_strain_step", positive=True), tol=tol,
             max_iter=int(max_iter), threads=int(threads), skin=_number(skin, "skin", positive=True),
             perturbation=perturbation, critical_load_shifted=_flag(critical_load_shifted, "critical_load_shifted"),
@@ -216,18 +219,17 @@ class Simulation:
             max_passes=int(max_passes))
         p = self._params
         options = dict(
-            shear_rate=shear_rate, control=CONTROLS.index(control), stress=target, einstein=p["einstein"], tol=tol,
-            max_iter=int(max_iter), threads=int(threads), lubrication=p["lubrication"], form=FORMS.index(form),
-            order=ORDERS.index(order), regularization=REGULARIZATIONS.index(regularization),
-            in_contact=IN_CONTACT.index(lubrication_in_contact), h_min=h_min, h_max=h_max,
+            shear_rate=shear_rate, control=control, stress=target, einstein=p["einstein"], tol=tol,
+            max_iter=int(max_iter), threads=int(threads), lubrication=p["lubrication"], form=form,
+            order=order, regularization=regularization, in_contact=lubrication_in_contact, h_min=h_min, h_max=h_max,
             strain_correction=p["strain_correction"], viscosity=viscosity, kn=kn_now, kt=kt_now,
             dashpot=p["dashpot"], friction=friction, rolling=rolling, kr=kr_now, critical_load=p["critical_load"],
             critical_load_shifted=_flag(critical_load_shifted, "critical_load_shifted"),
             repulsion=p["repulsion"], debye_length=p["debye_length"],
             repulsion_derjaguin=_flag(repulsion_derjaguin, "repulsion_derjaguin"),
-            scheme=INTEGRATORS.index(integrator), dt=dt_v, max_displacement=p["max_displacement"],
+            scheme=integrator, dt=dt_v, max_displacement=p["max_displacement"], step_length=step_length,
             max_strain_step=p["max_strain_step"], skin=p["skin"], overlap=0.0 if overlap is None else overlap,
-            contact_scheme=CONTACT_SCHEMES.index(contact_scheme), tangential_dashpot=p["tangential_dashpot"],
+            contact_scheme=contact_scheme, tangential_dashpot=p["tangential_dashpot"],
             overlap_memory=p["overlap_memory"], overlap_relax=p["overlap_relax"], set_tol=set_tol,
             max_passes=int(max_passes))
         strain = _number(strain, "strain")

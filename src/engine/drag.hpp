@@ -1,7 +1,6 @@
-// polylub engine: one-body Stokes drag (the isolated-sphere resistance).
-//
-//     F_i = −6πμ a_i (U_i − v∞(x_i)) = −6πμ a_i U'_i,
-//     T_i = −8πμ a_i³ (ω_i − Ω∞)     = −8πμ a_i³ ω'_i.
+// polylub engine: one-body Stokes drag (the isolated-sphere resistance of
+// include/polylub/single.hpp, (S1)), in the fluctuation unknowns:
+//     F_i = −6πμ a_i U'_i,   T_i = −8πμ a_i³ ω'_i.
 //
 // In the fluctuation unknowns (state.hpp) it is a diagonal resistance with no
 // source.  Its stresslet is the Einstein one, (20/3)πμ a_i³ E∞ (stress.hpp):
@@ -13,7 +12,7 @@
 
 #include "engine/parallel.hpp"
 #include "engine/resistance_matrix.hpp"
-#include "polylub/resistance.hpp"
+#include "polylub/single.hpp"
 #include "polylub/vec.hpp"
 
 namespace polylub::engine {
@@ -21,8 +20,8 @@ namespace polylub::engine {
 struct DragTerm {
   double mu = 1.0;
 
-  double translational(double a) const noexcept { return 6.0 * kPi * mu * a; }
-  double rotational(double a) const noexcept { return 8.0 * kPi * mu * a * a * a; }
+  double translational(double a) const noexcept { return single::translational_drag(mu, a); }
+  double rotational(double a) const noexcept { return single::rotational_drag(mu, a); }
 
   void add_to(BlockMatrix& A, const double* a, int threads) const {
     par_for(A.bodies(), threads, [&](std::size_t b) {

@@ -46,7 +46,7 @@ struct DynamicsParams {
   double stress = 0.0;      // target σ_xy, dimensional (stress control)
   bool einstein = true;     // include the one-body stresslet (20/3)πμa³E∞
   SolverParams solver;
-  int threads = 1;          // ≤ 0: all
+  int threads = 0;          // ≤ 0: all (results do not depend on it)
 
   void validate() const {
     if (!std::isfinite(shear_rate)) throw std::invalid_argument("shear_rate: must be finite");

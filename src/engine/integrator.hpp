@@ -8,8 +8,8 @@
 //    two solves per step (the contact springs are carried the same way,
 //    simulation.hpp).
 //  * Adaptive step: the largest non-affine displacement of a step is limited,
-//      dt·max(max_i |U'_i|, max_contacts |v_slip|) ≤ c·h_min·a_min,
-//    (LF_DEM's disp_max criterion, c = `max_displacement`), and the strain of
+//      dt·max(max_i |U'_i|, max_contacts |v_slip|) ≤ c·ℓ·a_min,
+//    (LF_DEM's disp_max criterion, c = `max_displacement`, ℓ = `step_length`), and the strain of
 //    a step by |γ̇| dt ≤ `max_strain_step`.  A fixed dt > 0 overrides both.
 // The predictor is not wrapped into the box: v∞(x*) is then the flow along
 // the continuous trajectory; the final positions are wrapped (the
@@ -33,7 +33,8 @@ enum class Scheme : int { euler = 0, predictor_corrector = 1 };
 struct IntegratorParams {
   Scheme scheme = Scheme::euler;
   double dt = 0.0;                // > 0: fixed time step
-  double max_displacement = 1.0;  // c: largest non-affine displacement c·h_min·a_min per step
+  double max_displacement = 1.0;  // c: largest non-affine displacement c·ℓ·a_min per step
+  double step_length = 1e-3;      // ℓ: the displacement scale of the adaptive step, units of a_min
   double max_strain_step = 1e-2;  // largest |γ̇| dt per step
 
   void validate() const {
@@ -42,6 +43,8 @@ struct IntegratorParams {
       throw std::invalid_argument("max_displacement: must be finite and > 0");
     if (!(max_strain_step > 0.0) || !std::isfinite(max_strain_step))
       throw std::invalid_argument("max_strain_step: must be finite and > 0");
+    if (!(step_length > 0.0) || !std::isfinite(step_length))
+      throw std::invalid_argument("step_length: must be finite and > 0");
   }
 };
 
@@ -53,7 +56,7 @@ inline double max_speed(const std::vector<Vec3>& U) noexcept {
 }
 
 // The step for velocities with largest non-affine speed vmax (translation or
-// sliding) at shear rate γ̇, displacement scale h_min·a_min.
+// sliding) at shear rate γ̇, displacement scale `length` = ℓ·a_min.
 inline double choose_dt(const IntegratorParams& p, double vmax, double rate, double length) noexcept {
   if (p.dt > 0.0) return p.dt;
   double dt = std::numeric_limits<double>::infinity();

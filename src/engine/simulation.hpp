@@ -30,6 +30,7 @@
 #include "engine/state.hpp"
 #include "engine/stiffness.hpp"
 #include "engine/stress.hpp"
+#include "polylub/single.hpp"
 
 namespace polylub::engine {
 
@@ -40,7 +41,7 @@ struct SimulationParams {
   ContactSolveParams contact_solve{ContactScheme::implicit};
   StiffnessParams stiffness;
   IntegratorParams integrator;
-  double skin = 0.0;  // Verlet skin in units of the smallest radius (0: 0.2)
+  double skin = 0.2;  // Verlet skin in units of the smallest radius
 };
 
 // One committed configuration.
@@ -188,7 +189,7 @@ class Simulation {
     const double mu = p_.lubrication.mu;
     if (p_.dynamics.einstein)
       for (std::size_t i = 0; i < n; ++i)
-        ps.einstein[i] = ((20.0 / 3.0) * kPi * mu * s_.a[i] * s_.a[i] * s_.a[i]) * flow.strain_rate();
+        ps.einstein[i] = single::einstein_stresslet(mu, s_.a[i]) * flow.strain_rate();
     const std::vector<NearPair>& near = ev_.near;
     for (std::size_t k = 0; k < near.size(); ++k) {
       const std::size_t i = near[k].i, j = near[k].j;
@@ -294,10 +295,10 @@ class Simulation {
     if (s.a.empty()) throw std::invalid_argument("radii: need at least one sphere");
     p.lubrication.validate();
     const double amin = *std::min_element(s.a.begin(), s.a.end());
-    if (!(p.skin >= 0.0) || !std::isfinite(p.skin)) throw std::invalid_argument("skin: must be finite and >= 0");
+    if (!(p.skin > 0.0) || !std::isfinite(p.skin)) throw std::invalid_argument("skin: must be finite and > 0");
     NeighborParams n;
     n.h_max = p.lubrication.h_max;
-    n.skin = (p.skin > 0.0 ? p.skin : 0.2) * amin;
+    n.skin = p.skin * amin;
     return n;
   }
 
@@ -315,14 +316,14 @@ class Simulation {
     hist_.push_back(record(ev, dt));
   }
 
-  double length() const noexcept { return p_.lubrication.h_min * a_min_; }
+  double length() const noexcept { return p_.integrator.step_length * a_min_; }
   double vmax(const Evaluation& ev) const { return std::max(max_speed(ev.U), fb_.contacts().max_slip(ev.kin)); }
 
   // Solves the configuration; under the implicit scheme with a step dt_next_
   // consistent with the solved velocities: starting from dt_guess_, the solve
   // is repeated with the step they call for while that is shorter than the
   // one solved for by more than kSlack (a step then moves a sphere by at most
-  // kSlack·max_displacement·h_min·a_min).
+  // kSlack·max_displacement·step_length·a_min).
   void evaluate_at(const LeesEdwardsBox& box, const std::vector<Vec3>& x, const HistoryList& base,
                    const KinematicsList* kin, double dt_carry, std::int64_t stepno) {
     if (!fb_.contacts().implicit()) {

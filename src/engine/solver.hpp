@@ -39,7 +39,10 @@ namespace polylub::engine {
 enum class Preconditioner : int { sgs = 0, jacobi = 1 };
 
 struct SolverParams {
-  double tol = 1e-10;   // relative residual ‖b − A V‖/‖b‖
+  // relative residual ‖b − A V‖/‖b‖.  The default is converged: over the
+  // strain for which trajectories stay together, the stress equals a 1e-10
+  // solve's to about tol/20 (docs/validation.md §2.8, test_engine_tolerance.py).
+  double tol = 1e-6;
   int max_iter = 5000;  // iterations per solve
   Preconditioner preconditioner = Preconditioner::sgs;
 };

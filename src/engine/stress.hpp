@@ -20,6 +20,7 @@
 #include <cmath>
 
 #include "polylub/resistance.hpp"
+#include "polylub/single.hpp"
 #include "polylub/vec.hpp"
 
 namespace polylub::engine {
@@ -35,9 +36,9 @@ struct StressParts {
 };
 
 inline Sym3 solvent_stress(double mu, const Sym3& E) noexcept { return (2.0 * mu) * E; }
-// (1/V) Σ_i (20/3)πμ a_i³ E∞.
+// (1/V) Σ_i S_i, S_i the Einstein stresslet of single.hpp (S2), linear in a_i³.
 inline Sym3 einstein_stress(double mu, double sum_a3, double volume, const Sym3& E) noexcept {
-  return ((20.0 / 3.0) * kPi * mu * sum_a3 / volume) * E;
+  return (single::einstein_stresslet(mu, 1.0) * sum_a3 / volume) * E;
 }
 
 // η_r = σ_xy/(μγ̇), N1 = σ_xx − σ_yy, N2 = σ_yy − σ_zz, Π = −tr σ/3.

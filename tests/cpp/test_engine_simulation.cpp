@@ -24,6 +24,7 @@ SimulationParams frictional() {
   p.contact.mu_s = 0.5;
   p.contact.gamma_n = 10.0;
   p.dynamics.threads = 1;
+  p.dynamics.solver.tol = 1e-10;  // the balance is checked to 1e-8
   return p;
 }
 }  // namespace

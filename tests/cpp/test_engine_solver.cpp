@@ -185,7 +185,7 @@ TEST(EngineSolver, SgsSolveOfAnEngineMatrixMatchesADenseReferenceSolve) {
     e[c] = 0.0;
   }
   const std::vector<double> ref = dense_solve(M, s.b);
-  Solver sv;
+  Solver sv(SolverParams{1e-10});  // the balance checked to 1e-10
   ASSERT_EQ(sv.set_matrix(s.A, 1, &s.key), s.A.bodies());
   EXPECT_GT(sv.colors(), 1);
   std::vector<double> x(m, 0.0);
@@ -234,7 +234,7 @@ TEST(EngineSolver, SlidingContactsRankOneCouplingsSolveExactly) {
   const std::vector<double> ref = dense_solve(M, c.b);
   std::vector<double> sol[2];
   for (int threads : {1, 2}) {
-    Solver sv;
+    Solver sv(SolverParams{1e-10});  // the balance checked to 1e-10
     ASSERT_EQ(sv.set_matrix(c.A, threads, &c.key), c.A.bodies());
     sol[threads - 1].assign(m, 0.0);
     const SolveReport r = sv.solve(c.b, sol[threads - 1]);
@@ -258,6 +258,7 @@ TEST(EngineSolver, SgsNeedsFewerIterationsThanJacobiAndIsThreadIndependent) {
   int k = 0;
   for (Preconditioner pc : {Preconditioner::sgs, Preconditioner::jacobi}) {
     SolverParams sp;
+    sp.tol = 1e-10;
     sp.preconditioner = pc;
     for (int threads : {1, 2}) {
       if (pc == Preconditioner::jacobi && threads == 2) continue;

@@ -1,0 +1,26 @@
+// polylub core: the isolated sphere in Stokes flow, the one-body part of the
+// resistance and of the stress (Kim & Karrila 1991, §2.2 and §2.4; Batchelor &
+// Green 1972 for the stresslet).  A sphere of radius a in a linear ambient
+// flow v∞ = Ω∞×x + E∞·x, moving with U and ω:
+//
+//   F = −6πμa (U − v∞(x)),     T = −8πμa³ (ω − Ω∞),                    (S1)
+//   S = (20/3)πμa³ E∞   (its stresslet: the Einstein term; independent of U, ω)   (S2)
+//
+// The coefficients below are the ones the engine, the plugin and the tests
+// use; nothing else writes them.
+#pragma once
+
+#include "resistance.hpp"
+
+namespace polylub::single {
+
+// 6πμa: F = −translational_drag (U − v∞)                                  (S1)
+inline constexpr double translational_drag(double mu, double a) noexcept { return 6.0 * kPi * mu * a; }
+// 8πμa³: T = −rotational_drag (ω − Ω∞)                                    (S1)
+inline constexpr double rotational_drag(double mu, double a) noexcept { return 8.0 * kPi * mu * a * a * a; }
+// (20/3)πμa³: S = einstein_stresslet E∞                                    (S2)
+inline constexpr double einstein_stresslet(double mu, double a) noexcept {
+  return (20.0 / 3.0) * kPi * mu * a * a * a;
+}
+
+}  // namespace polylub::single

@@ -1,0 +1,107 @@
+"""The parameter registry (python/polylub/params.py): one home per default, and everything derives from it.
+
+The engine's options and their defaults come from the engine (src/engine/options.hpp); the registry maps every
+one of them to a TOML key and a Simulation keyword, the TOML schema and the docs/cli.md tables are generated
+from it, and choices travel to the engine by name."""
+
+import inspect
+import os
+import sys
+
+import numpy as np
+import pytest
+
+import polylub
+from polylub import _core, config, params
+from polylub.simulation import Simulation
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+sys.path.insert(0, os.path.join(ROOT, "tools"))
+import params_doc  # noqa: E402
+
+
+def test_every_engine_option_has_one_row():
+    rows = [p.engine for p in params.PARAMS if p.engine]
+    assert sorted(rows) == sorted(set(rows)), "an engine option mapped twice"
+    # the engine options a row does not map are the ones Simulation sets itself
+    assert set(params.ENGINE) - set(rows) == set()
+
+
+def test_engine_defaults_are_the_engines():
+    for p in params.PARAMS:
+        if p.engine and not p.optional:
+            assert p.default == params.ENGINE[p.engine]["default"], p.name
+        if p.kind == "str" and p.engine:
+            assert p.choices == tuple(params.ENGINE[p.engine]["choices"]), p.name
+    # the defaults the docs promise
+    assert params.default("run.tol") == 1e-6 and params.default("contact.debye_length") == 0.02
+    assert params.default("run.threads") == 0 and params.default("run.skin") == 0.2
+
+
+def test_simulation_keywords_default_to_the_registry():
+    sig = inspect.signature(Simulation.__init__).parameters
+    sentinel = {"kn", "kt", "kr", "overlap", "stress", "dt"}  # None: not given (derived or required)
+    kws = {p.kw for p in params.PARAMS if p.kw}
+    for kw in kws:
+        assert kw in sig, kw
+        want = None if kw in sentinel else params.kw_default(kw)
+        assert sig[kw].default == want, kw
+    # every keyword but the suspension and the start strain is a registry row
+    assert set(sig) - kws == {"self", "suspension", "strain"}
+
+
+def test_config_schema_is_the_registry():
+    assert config.SCHEMA == params.schema()
+    assert list(config.SCHEMA) == list(params.SECTIONS)
+    cfg = config.resolve({})
+    kw = config.simulation_kwargs(cfg)
+    assert kw["stress"] is None and kw["dt"] is None and kw["tol"] == params.kw_default("tol")
+
+
+def test_cli_doc_tables_are_generated():
+    with open(params_doc.DOC, encoding="utf-8") as f:
+        text = f.read()
+    assert params_doc.rewrite(text) == text, "run: .venv/bin/python tools/params_doc.py"
+    for sec in params.SECTIONS:
+        assert f"### [{sec}]" in text
+
+
+def _engine(options):
+    s = polylub.Suspension.random(20, 0.2, seed=0)
+    return _core.Engine(np.ascontiguousarray(s.positions), np.ascontiguousarray(s.radii),
+                        [float(v) for v in s.box], 0.0, options)
+
+
+def test_choices_travel_by_name():
+    e = _engine({"form": "full", "order": "full", "control": "rate", "scheme": "predictor_corrector"})
+    e.evaluate()
+    with pytest.raises(ValueError, match=r"^form: unknown value 'simple'; expected one of full, simplified, "
+                                         r"ball_melrose, lammps_poly$"):
+        _engine({"form": "simple"})
+    with pytest.raises(ValueError, match=r"^order: expected a name$"):
+        _engine({"order": 1})
+    with pytest.raises(ValueError, match=r"^bogus: unknown engine option$"):
+        _engine({"bogus": 1.0})
+
+
+def test_pair_api_names_are_the_engines():
+    assert polylub.FORMS == tuple(params.ENGINE["form"]["choices"])
+    assert polylub.ORDERS == tuple(params.ENGINE["order"]["choices"])
+
+
+def test_step_length_is_its_own_scale():
+    """The adaptive step scales with run.step_length, not with the lubrication's h_min (issue 12)."""
+    s = polylub.Suspension.random(40, 0.3, seed=2)
+
+    def first_dt(**kw):
+        sim = Simulation(s, kn=1e4, max_strain_step=1.0, threads=1, **kw)
+        sim.step_once(1)
+        return float(sim._engine.history()["dt"][1])
+
+    base = first_dt()
+    assert first_dt(step_length=2e-3) == pytest.approx(2.0 * base, rel=1e-12)
+    assert first_dt(step_length=2e-3, max_displacement=0.5) == pytest.approx(base, rel=1e-12)
+    with pytest.raises(ValueError, match=r"^step_length: must be > 0"):
+        Simulation(s, step_length=0.0)
+    with pytest.raises(config.ConfigError, match=r"^run.step_length: must be > 0"):
+        config.resolve({"run": {"step_length": 0.0}})
