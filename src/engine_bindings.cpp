@@ -13,6 +13,7 @@
 
 #include "engine/options.hpp"
 #include "engine/packing.hpp"
+#include "engine/records.hpp"
 #include "engine/simulation.hpp"
 
 namespace nb = nanobind;
@@ -196,50 +197,25 @@ class Engine {
     return d;
   }
 
+  // The records by the names of engine/records.hpp: scalars (n,), stress parts (n, 6) as xx yy zz xy xz yz.
   nb::dict history() const {
     const auto& h = sim_->history();
     const size_t n = h.size();
-    std::vector<double> step(n), strain(n), time(n), rate(n), dt(n), res(n), it(n), pairs(n), con(n), fr(n), sl(n),
-        bic(n), ov(n), ova(n), ovp(n), kn(n), kt(n), passes(n);
-    std::vector<double> parts[5];
-    for (auto& v : parts) v.resize(6 * n);
-    for (size_t k = 0; k < n; ++k) {
-      const auto& r = h[k];
-      step[k] = static_cast<double>(r.step); strain[k] = r.strain; time[k] = r.time; rate[k] = r.rate; dt[k] = r.dt;
-      res[k] = r.residual; it[k] = r.iterations; pairs[k] = static_cast<double>(r.pairs);
-      con[k] = static_cast<double>(r.contacts.contacts); fr[k] = static_cast<double>(r.contacts.frictional);
-      sl[k] = static_cast<double>(r.contacts.sliding); bic[k] = static_cast<double>(r.contacts.bodies_in_contact);
-      ov[k] = r.contacts.max_overlap;
-      ova[k] = r.contacts.max_overlap_a; ovp[k] = r.contacts.p99_overlap_a;
-      kn[k] = r.kn; kt[k] = r.kt; passes[k] = r.contacts.passes;
-      const Sym3* s[5] = {&r.stress.solvent, &r.stress.einstein, &r.stress.lubrication, &r.stress.contact,
-                          &r.stress.repulsion};
-      for (int p = 0; p < 5; ++p) {
-        const double v[6] = {s[p]->xx, s[p]->yy, s[p]->zz, s[p]->xy, s[p]->xz, s[p]->yz};
-        for (int c = 0; c < 6; ++c) parts[p][6 * k + c] = v[c];
-      }
-    }
     nb::dict d;
-    d["step"] = to_numpy(std::move(step), {n});
-    d["strain"] = to_numpy(std::move(strain), {n});
-    d["time"] = to_numpy(std::move(time), {n});
-    d["shear_rate"] = to_numpy(std::move(rate), {n});
-    d["dt"] = to_numpy(std::move(dt), {n});
-    d["residual"] = to_numpy(std::move(res), {n});
-    d["iterations"] = to_numpy(std::move(it), {n});
-    d["pairs"] = to_numpy(std::move(pairs), {n});
-    d["contacts"] = to_numpy(std::move(con), {n});
-    d["frictional"] = to_numpy(std::move(fr), {n});
-    d["sliding"] = to_numpy(std::move(sl), {n});
-    d["bodies_in_contact"] = to_numpy(std::move(bic), {n});
-    d["max_overlap"] = to_numpy(std::move(ov), {n});
-    d["overlap_max"] = to_numpy(std::move(ova), {n});
-    d["overlap_p99"] = to_numpy(std::move(ovp), {n});
-    d["kn"] = to_numpy(std::move(kn), {n});
-    d["kt"] = to_numpy(std::move(kt), {n});
-    d["passes"] = to_numpy(std::move(passes), {n});
-    const char* names[5] = {"solvent", "einstein", "lubrication", "contact", "repulsion"};
-    for (int p = 0; p < 5; ++p) d[names[p]] = to_numpy(std::move(parts[p]), {n, 6});  // xx yy zz xy xz yz
+    for (const engine::RecordField& f : engine::record_fields()) {
+      std::vector<double> v(n);
+      for (size_t k = 0; k < n; ++k) v[k] = f.get(h[k]);
+      d[f.name] = to_numpy(std::move(v), {n});
+    }
+    for (const engine::StressPartField& f : engine::stress_parts()) {
+      std::vector<double> v(6 * n);
+      for (size_t k = 0; k < n; ++k) {
+        const Sym3& s = f.get(h[k]);
+        const double c[6] = {s.xx, s.yy, s.zz, s.xy, s.xz, s.yz};
+        for (int t = 0; t < 6; ++t) v[6 * k + t] = c[t];
+      }
+      d[f.name] = to_numpy(std::move(v), {n, 6});
+    }
     return d;
   }
 
@@ -438,6 +414,17 @@ void bind_engine(nb::module_& m) {
         nb::arg("seed"), "Random non-overlapping periodic packing at volume fraction phi.");
 
   nb::exception<engine::ConvergenceError>(m, "ConvergenceError", PyExc_RuntimeError);
+  m.def("record_fields", []() {
+          nb::list out;
+          for (const engine::RecordField& f : engine::record_fields())
+            out.append(nb::make_tuple(f.name, f.integer, f.clock));
+          return out;
+        }, "The per-step record's scalar fields: [(name, integer, clock)] (src/engine/records.hpp).");
+  m.def("stress_parts", []() {
+          nb::list out;
+          for (const engine::StressPartField& f : engine::stress_parts()) out.append(f.name);
+          return out;
+        }, "The names of the stress contributions, in the record's order (src/engine/records.hpp).");
   m.def("engine_options", &engine_option_table,
         "The engine's options: [{name, kind, default, choices}] (src/engine/options.hpp).");
   m.def("_par_threshold", []() { return engine::par_threshold(); },

@@ -18,9 +18,12 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-__all__ = ["Stress", "StressPart", "StressHistory", "Rheology", "block_average", "PARTS"]
+from . import _core
 
-PARTS = ("solvent", "einstein", "lubrication", "contact", "repulsion")
+__all__ = ["Stress", "StressPart", "StressHistory", "Rheology", "block_average", "PARTS", "FIELDS"]
+
+PARTS = tuple(_core.stress_parts())  # the engine's record order (src/engine/records.hpp)
+FIELDS = tuple(_core.record_fields())  # (name, integer, clock) of the record's scalar fields
 GROUPS = {"hydrodynamic": ("solvent", "einstein", "lubrication"), "contact": ("contact",),
           "repulsion": ("repulsion",), "total": PARTS}
 
@@ -113,7 +116,6 @@ def _tensor(six: np.ndarray) -> np.ndarray:
     return t
 
 
-@dataclass(frozen=True)
 class StressHistory:
     """Per-configuration records of a run, as arrays over the records (one per
     committed step, the starting configuration first).
@@ -121,58 +123,37 @@ class StressHistory:
     ``sigma`` (H, 3, 3) and ``parts[name]`` (H, 3, 3) are in units of
     mu*gamma_dot; ``eta_r``, ``N1``, ``N2``, ``pressure`` are their
     functions; ``eta_r_parts[name]`` for "hydrodynamic", "contact",
-    "repulsion" and the five elementary contributions.
+    "repulsion" and the five elementary contributions.  Every scalar field of
+    the engine's record (FIELDS: the clock ``step, strain, time, shear_rate,
+    dt`` and the diagnostics ``contacts, frictional, sliding, ..., kn, kt,
+    overlap_max, overlap_p99, passes``; src/engine/records.hpp is their one
+    definition) is an attribute of the same name, and ``records`` holds them
+    all.
     """
 
-    step: np.ndarray
-    strain: np.ndarray
-    time: np.ndarray
-    shear_rate: np.ndarray
-    dt: np.ndarray
-    sigma: np.ndarray
-    parts: dict
-    eta_r: np.ndarray
-    N1: np.ndarray
-    N2: np.ndarray
-    pressure: np.ndarray
-    eta_r_parts: dict
-    contacts: np.ndarray
-    frictional: np.ndarray
-    sliding: np.ndarray
-    bodies_in_contact: np.ndarray
-    max_overlap: np.ndarray
-    residual: np.ndarray
-    iterations: np.ndarray
-    pairs: np.ndarray
-    kn: np.ndarray           # contact stiffness in force (overlap control adapts it)
-    kt: np.ndarray
-    overlap_max: np.ndarray  # largest overlap / min(a_i, a_j) of the configuration
-    overlap_p99: np.ndarray  # its 99th percentile over the contacts
-    passes: np.ndarray       # solves of the contact active set
-    n: int = 0
-    viscosity: float = 1.0
+    def __init__(self, records: dict, parts: dict, n: int = 0, viscosity: float = 1.0, sigma=None):
+        self.records = {name: np.asarray(records[name]).astype(np.int64) if integer
+                        else np.asarray(records[name], dtype=float) for name, integer, _ in FIELDS}
+        self.parts = {k: parts[k] for k in PARTS}
+        self.parts["hydrodynamic"] = sum(self.parts[k] for k in GROUPS["hydrodynamic"])
+        self.sigma = sum(self.parts[k] for k in PARTS) if sigma is None else sigma
+        self.eta_r, self.N1, self.N2, self.pressure = _functions(self.sigma)
+        self.eta_r_parts = {k: v[:, 0, 1] for k, v in self.parts.items()}
+        self.n = int(n)
+        self.viscosity = float(viscosity)
+
+    def __getattr__(self, name):
+        records = self.__dict__.get("records")
+        if records is not None and name in records:
+            return records[name]
+        raise AttributeError(f"StressHistory has no field {name!r}")
 
     @classmethod
     def from_engine(cls, h: dict, n: int, viscosity: float) -> "StressHistory":
         rate = np.asarray(h["shear_rate"])
         unit = viscosity * np.where(rate != 0, rate, np.nan)
         parts = {k: _tensor(np.asarray(h[k])) / unit[:, None, None] for k in PARTS}
-        parts["hydrodynamic"] = sum(parts[k] for k in GROUPS["hydrodynamic"])
-        sigma = sum(parts[k] for k in PARTS)
-        e, n1, n2, p = _functions(sigma)
-        return cls(step=np.asarray(h["step"]).astype(np.int64), strain=np.asarray(h["strain"]),
-                   time=np.asarray(h["time"]), shear_rate=rate, dt=np.asarray(h["dt"]), sigma=sigma, parts=parts,
-                   eta_r=e, N1=n1, N2=n2, pressure=p,
-                   eta_r_parts={k: v[:, 0, 1] for k, v in parts.items()},
-                   contacts=np.asarray(h["contacts"]).astype(np.int64),
-                   frictional=np.asarray(h["frictional"]).astype(np.int64),
-                   sliding=np.asarray(h["sliding"]).astype(np.int64),
-                   bodies_in_contact=np.asarray(h["bodies_in_contact"]).astype(np.int64),
-                   max_overlap=np.asarray(h["max_overlap"]), residual=np.asarray(h["residual"]),
-                   iterations=np.asarray(h["iterations"]).astype(np.int64),
-                   pairs=np.asarray(h["pairs"]).astype(np.int64), kn=np.asarray(h["kn"]), kt=np.asarray(h["kt"]),
-                   overlap_max=np.asarray(h["overlap_max"]), overlap_p99=np.asarray(h["overlap_p99"]),
-                   passes=np.asarray(h["passes"]).astype(np.int64), n=int(n), viscosity=float(viscosity))
+        return cls(h, parts, n=n, viscosity=viscosity)
 
     def __len__(self) -> int:
         return int(self.strain.shape[0])

@@ -1,13 +1,16 @@
 """The rheology table of a run (``rheology.csv``): one row per committed step.
 
-Columns (stresses in units of mu*gamma_dot of the row's configuration):
-``step, strain, time, shear_rate, dt``; for each contribution P in
-solvent, einstein, lubrication, contact, repulsion the six components
-``P_xx P_yy P_zz P_xy P_xz P_yz``; the totals ``sigma_xx ... sigma_yz``;
-``eta_r, N1, N2, pressure``; ``eta_r_hydrodynamic, eta_r_contact,
-eta_r_repulsion``; ``contacts, frictional, sliding, bodies_in_contact,
-max_overlap, iterations, residual, pairs``.  Numbers are written with 12
-significant digits by one fixed format, so a resumed run writes the same bytes.
+The columns derive from the engine's record schema (src/engine/records.hpp,
+exported as rheology.FIELDS and PARTS), stresses in units of mu*gamma_dot of
+the row's configuration: the record's clock ``step, strain, time,
+shear_rate, dt``; for each contribution P in solvent, einstein, lubrication,
+contact, repulsion the six components ``P_xx P_yy P_zz P_xy P_xz P_yz``; the
+totals ``sigma_xx ... sigma_yz``; ``eta_r, N1, N2, pressure``;
+``eta_r_hydrodynamic, eta_r_contact, eta_r_repulsion``; then the record's
+diagnostics (``contacts, frictional, sliding, bodies_in_contact,
+max_overlap, iterations, residual, pairs, kn, kt, overlap_max, overlap_p99,
+passes``).  Numbers are written with 12 significant digits by one fixed
+format, so a resumed run writes the same bytes.
 """
 
 from __future__ import annotations
@@ -16,18 +19,17 @@ import io
 
 import numpy as np
 
-from .rheology import PARTS, StressHistory, _functions, _tensor
+from .rheology import FIELDS, PARTS, StressHistory, _tensor
 
 __all__ = ["COLUMNS", "rows_text", "read_table", "history_from_table"]
 
 _COMP = ("xx", "yy", "zz", "xy", "xz", "yz")
-COLUMNS = (["step", "strain", "time", "shear_rate", "dt"] + [f"{p}_{c}" for p in PARTS for c in _COMP]
-           + [f"sigma_{c}" for c in _COMP] + ["eta_r", "N1", "N2", "pressure", "eta_r_hydrodynamic",
-                                              "eta_r_contact", "eta_r_repulsion", "contacts", "frictional",
-                                              "sliding", "bodies_in_contact", "max_overlap", "iterations",
-                                              "residual", "pairs", "kn", "kt", "overlap_max", "overlap_p99",
-                                              "passes"])
-_INT = {"step", "contacts", "frictional", "sliding", "bodies_in_contact", "iterations", "pairs", "passes"}
+_DERIVED = ("eta_r", "N1", "N2", "pressure", "eta_r_hydrodynamic", "eta_r_contact", "eta_r_repulsion")
+_CLOCK = [name for name, _, clock in FIELDS if clock]
+_DIAG = [name for name, _, clock in FIELDS if not clock]
+COLUMNS = (_CLOCK + [f"{p}_{c}" for p in PARTS for c in _COMP] + [f"sigma_{c}" for c in _COMP] + list(_DERIVED)
+           + _DIAG)
+_INT = {name for name, integer, _ in FIELDS if integer}
 
 
 def header() -> str:
@@ -41,14 +43,13 @@ def _six(t):
 def rows_text(h: StressHistory, start: int = 0) -> str:
     """Rows of the records ``h[start:]`` as CSV text (no header)."""
     sl = slice(start, None)
-    cols = [h.step[sl], h.strain[sl], h.time[sl], h.shear_rate[sl], h.dt[sl]]
+    cols = [h.records[c][sl] for c in _CLOCK]
     for p in PARTS:
         cols += list(_six(h.parts[p][sl]).T)
     cols += list(_six(h.sigma[sl]).T)
     cols += [h.eta_r[sl], h.N1[sl], h.N2[sl], h.pressure[sl], h.eta_r_parts["hydrodynamic"][sl],
-             h.eta_r_parts["contact"][sl], h.eta_r_parts["repulsion"][sl], h.contacts[sl], h.frictional[sl],
-             h.sliding[sl], h.bodies_in_contact[sl], h.max_overlap[sl], h.iterations[sl], h.residual[sl],
-             h.pairs[sl], h.kn[sl], h.kt[sl], h.overlap_max[sl], h.overlap_p99[sl], h.passes[sl]]
+             h.eta_r_parts["contact"][sl], h.eta_r_parts["repulsion"][sl]]
+    cols += [h.records[c][sl] for c in _DIAG]
     out = io.StringIO()
     m = len(cols[0])
     for r in range(m):
@@ -80,15 +81,5 @@ def read_table(path) -> dict:
 def history_from_table(t: dict, n: int, viscosity: float = 1.0) -> StressHistory:
     """A StressHistory of the table's rows (for Rheology.from_history)."""
     parts = {p: _tensor(np.stack([t[f"{p}_{c}"] for c in _COMP], axis=1)) for p in PARTS}
-    parts["hydrodynamic"] = parts["solvent"] + parts["einstein"] + parts["lubrication"]
     sigma = _tensor(np.stack([t[f"sigma_{c}"] for c in _COMP], axis=1))
-    e, n1, n2, p = _functions(sigma)
-    i64 = {k: t[k].astype(np.int64) for k in _INT}
-    return StressHistory(step=i64["step"], strain=t["strain"], time=t["time"], shear_rate=t["shear_rate"],
-                         dt=t["dt"], sigma=sigma, parts=parts, eta_r=e, N1=n1, N2=n2, pressure=p,
-                         eta_r_parts={k: v[:, 0, 1] for k, v in parts.items()}, contacts=i64["contacts"],
-                         frictional=i64["frictional"], sliding=i64["sliding"],
-                         bodies_in_contact=i64["bodies_in_contact"], max_overlap=t["max_overlap"],
-                         residual=t["residual"], iterations=i64["iterations"], pairs=i64["pairs"], kn=t["kn"],
-                         kt=t["kt"], overlap_max=t["overlap_max"], overlap_p99=t["overlap_p99"],
-                         passes=i64["passes"], n=int(n), viscosity=float(viscosity))
+    return StressHistory(t, parts, n=n, viscosity=viscosity, sigma=sigma)

@@ -1,0 +1,61 @@
+"""The per-step record has one schema (src/engine/records.hpp): the engine's history, StressHistory and the
+rheology.csv columns all derive from it, and the table round-trips every field."""
+
+import io
+
+import numpy as np
+import pytest
+
+import polylub
+from polylub import table
+from polylub.rheology import FIELDS, PARTS, StressHistory
+
+
+@pytest.fixture(scope="module")
+def history():
+    s = polylub.Suspension.random(40, 0.5, seed=4)
+    sim = polylub.Simulation(s, friction=1.0, threads=1)
+    sim.run(0.05)
+    return sim._engine.history(), s
+
+
+def test_engine_history_is_the_schema(history):
+    h, _ = history
+    names = [f[0] for f in FIELDS]
+    assert len(names) == len(set(names)) and set(h) == set(names) | set(PARTS)
+    assert [f[0] for f in FIELDS if f[2]] == ["step", "strain", "time", "shear_rate", "dt"]
+    for p in PARTS:
+        assert np.asarray(h[p]).shape == (len(h["step"]), 6)
+
+
+def test_table_columns_come_from_the_schema():
+    cols = table.COLUMNS
+    assert len(cols) == len(set(cols))
+    for name, _, clock in FIELDS:
+        assert cols.count(name) == 1
+    clock = [f[0] for f in FIELDS if f[2]]
+    assert cols[:len(clock)] == clock
+    assert cols[len(clock):len(clock) + 6] == [f"{PARTS[0]}_{c}" for c in ("xx", "yy", "zz", "xy", "xz", "yz")]
+
+
+def test_stress_history_fields_and_round_trip(history, tmp_path):
+    h, s = history
+    sh = StressHistory.from_engine(h, len(s.radii), 1.0)
+    for name, integer, _ in FIELDS:
+        v = getattr(sh, name)
+        assert v.dtype == (np.int64 if integer else np.float64) and len(v) == len(sh)
+    with pytest.raises(AttributeError, match="no field 'bogus'"):
+        sh.bogus
+    path = tmp_path / "rheology.csv"
+    path.write_text(table.header() + table.rows_text(sh))
+    back = table.history_from_table(table.read_table(path), len(s.radii))
+    for name, integer, _ in FIELDS:
+        a, b = getattr(sh, name), getattr(back, name)
+        if integer:
+            assert np.array_equal(a, b), name
+        else:
+            assert np.allclose(a, b, rtol=1e-11, atol=0), name
+    assert np.allclose(back.sigma, sh.sigma, rtol=1e-11, atol=1e-12)
+    assert np.allclose(back.eta_r_parts["contact"], sh.eta_r_parts["contact"], rtol=1e-11, atol=1e-12)
+    rows = table.rows_text(sh).splitlines()
+    assert len(rows) == len(sh) and all(r.count(",") == len(table.COLUMNS) - 1 for r in rows)
