@@ -51,3 +51,15 @@ def test_normal_stresses_and_pressure(smoke):
         assert s["pressure"] > 0, key
         assert s["N2"] < 0, key
         assert s["contact_number"] > 0, key
+
+
+def test_stiffness_trajectories_smoke():
+    """validation/stiffness_trajectories.py: the stiff runs follow the stiffest over a short strain."""
+    import stiffness_trajectories as st
+
+    rows = st.run(40, 0.5, 0.03, 1.0, 0, points=6)
+    assert [r["stiffness"] for r in rows] == [c[0] for c in st.CASES]
+    by = {r["stiffness"]: r for r in rows}
+    assert by["kn = 1e9"]["median_dev"] == 0.0
+    assert by["kn = 1e8"]["median_dev"] < 0.05
+    assert all(r["mean_eta_r"] > 1.0 for r in rows)
