@@ -58,7 +58,7 @@ BatchArgs check_batch(int order, In<double>& x1, In<double>& x2, In<double>& a, 
     throw std::invalid_argument("a, b, mu: expected shape (M,)");
   if (E && rows(*E, 9, "E") != M) throw std::invalid_argument("E: expected shape (M, 9)");
   if (Omega && rows(*Omega, 3, "Omega") != M) throw std::invalid_argument("Omega: expected (M, 3)");
-  if (order < 0 || order > 2) throw std::invalid_argument("order: expected 0, 1 or 2");
+  if (order < 0 || order >= kOrders) throw std::invalid_argument("order: expected 0.." + std::to_string(kOrders - 1));
   BatchArgs r{{M, x1.data(), x2.data(), a.data(), b.data(), U1.data(), U2.data(), w1.data(),
                w2.data(), E ? E->data() : nullptr, Omega ? Omega->data() : nullptr, mu.data()},
               PairOptions{}};
@@ -71,7 +71,7 @@ BatchArgs check_batch(int order, In<double>& x1, In<double>& x2, In<double>& a, 
 }
 
 void run_checked(int form, const BatchArgs& args, const BatchOutput& out, int threads) {
-  if (form < 0 || form > 3) throw std::invalid_argument("form: expected 0..3");
+  if (form < 0 || form >= kForms) throw std::invalid_argument("form: expected 0.." + std::to_string(kForms - 1));
   nb::gil_scoped_release release;
   run_batch(static_cast<Form>(form), args.in, args.opt, out, threads);
 }

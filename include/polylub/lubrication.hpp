@@ -11,6 +11,10 @@
 namespace polylub {
 
 enum class Form : int { full = 0, simplified = 1, ball_melrose = 2, lammps_poly = 3 };
+// The forms' names, index = the enum's value: the one list the engine's options,
+// the pair API and Python's FORMS take them from.
+inline constexpr const char* kFormNames[] = {"full", "simplified", "ball_melrose", "lammps_poly"};
+inline constexpr int kForms = static_cast<int>(sizeof(kFormNames) / sizeof(kFormNames[0]));
 
 POLYLUB_INLINE PairOutput pair_lubrication(Form form, const PairInput& in, const PairOptions& opt) noexcept {
   switch (form) {

@@ -16,6 +16,8 @@
 namespace polylub {
 
 enum class Order : int { leading = 0, log = 1, full = 2 };
+inline constexpr const char* kOrderNames[] = {"leading", "log", "full"};  // index = the enum's value
+inline constexpr int kOrders = static_cast<int>(sizeof(kOrderNames) / sizeof(kOrderNames[0]));
 
 inline constexpr double kPi = 3.14159265358979323846;
 

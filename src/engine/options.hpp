@@ -10,6 +10,7 @@
 #pragma once
 
 #include <cstddef>
+#include <iterator>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -50,8 +51,8 @@ inline std::vector<EngineOption> make_options() {
       POLYLUB_OPT("max_iter", integer, dynamics.solver.max_iter),
       POLYLUB_OPT("threads", integer, dynamics.threads),
       POLYLUB_OPT("lubrication", flag, lubrication.enabled),
-      POLYLUB_ENUM("form", lubrication.form, Form, "full", "simplified", "ball_melrose", "lammps_poly"),
-      POLYLUB_ENUM("order", lubrication.order, Order, "leading", "log", "full"),
+      POLYLUB_ENUM("form", lubrication.form, Form, std::begin(kFormNames), std::end(kFormNames)),
+      POLYLUB_ENUM("order", lubrication.order, Order, std::begin(kOrderNames), std::end(kOrderNames)),
       POLYLUB_ENUM("regularization", lubrication.regularization, Regularization, "floor", "shift"),
       POLYLUB_ENUM("in_contact", lubrication.in_contact, ContactLubrication, "frozen", "off"),
       POLYLUB_OPT("h_min", number, lubrication.h_min),
