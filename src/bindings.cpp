@@ -4,11 +4,13 @@
 #include <nanobind/nanobind.h>
 #include <nanobind/ndarray.h>
 #include <nanobind/stl/optional.h>
+#include <nanobind/stl/string.h>
 
 #include <optional>
 #include <string>
 
 #include <cstring>
+#include <iterator>
 #include <stdexcept>
 
 #include "polylub/lubrication.hpp"
@@ -42,6 +44,16 @@ size_t rows(const In<double>& arr, size_t width, const char* name) {
 
 using OutArr = nb::ndarray<double, nb::c_contig, nb::device::cpu>;
 
+// pair.hpp's Regularization by name (kRegularizationNames).
+Regularization regularization_of(const std::string& name) {
+  std::string all;
+  for (int i = 0; i < static_cast<int>(std::size(kRegularizationNames)); ++i) {
+    if (name == kRegularizationNames[i]) return static_cast<Regularization>(i);
+    all += (i ? ", " : "") + std::string(kRegularizationNames[i]);
+  }
+  throw std::invalid_argument("regularization: unknown value '" + name + "'; expected one of " + all);
+}
+
 struct BatchArgs {
   BatchInput in;
   PairOptions opt;
@@ -50,7 +62,8 @@ struct BatchArgs {
 BatchArgs check_batch(int order, In<double>& x1, In<double>& x2, In<double>& a, In<double>& b,
                       In<double>& U1, In<double>& U2, In<double>& w1, In<double>& w2,
                       std::optional<In<double>>& E, std::optional<In<double>>& Omega, In<double>& mu,
-                      bool strain_correction, double h_min, bool pair_only, bool stresslet) {
+                      bool strain_correction, double h_min, bool pair_only, bool stresslet,
+                      const std::string& regularization) {
   const size_t M = rows(x1, 3, "x1");
   for (auto* p : {&x2, &U1, &U2, &w1, &w2})
     if (rows(*p, 3, "vector") != M) throw std::invalid_argument("vector inputs differ in length");
@@ -65,6 +78,7 @@ BatchArgs check_batch(int order, In<double>& x1, In<double>& x2, In<double>& a, 
   r.opt.order = static_cast<Order>(order);
   r.opt.strain_correction = strain_correction;
   r.opt.h_min = h_min;
+  r.opt.regularization = regularization_of(regularization);
   r.opt.pair_only = pair_only;
   r.opt.stresslet = stresslet;
   return r;
@@ -80,9 +94,9 @@ nb::tuple pair_batch(int form, int order, In<double> x1, In<double> x2, In<doubl
                      In<double> U1, In<double> U2, In<double> w1, In<double> w2,
                      std::optional<In<double>> E, std::optional<In<double>> Omega, In<double> mu,
                      bool strain_correction, double h_min, bool pair_only, bool stresslet,
-                     int threads) {
+                     int threads, const std::string& regularization) {
   const BatchArgs args = check_batch(order, x1, x2, a, b, U1, U2, w1, w2, E, Omega, mu,
-                                     strain_correction, h_min, pair_only, stresslet);
+                                     strain_correction, h_min, pair_only, stresslet, regularization);
   const size_t M = args.in.M;
   Out F1 = new_array({M, 3}), F2 = new_array({M, 3}), T1 = new_array({M, 3}), T2 = new_array({M, 3});
   if (!stresslet) {
@@ -100,10 +114,10 @@ void pair_batch_into(int form, int order, In<double> x1, In<double> x2, In<doubl
                      std::optional<In<double>> E, std::optional<In<double>> Omega, In<double> mu,
                      bool strain_correction, double h_min, bool pair_only, OutArr F1, OutArr F2,
                      OutArr T1, OutArr T2, std::optional<OutArr> S1, std::optional<OutArr> S2,
-                     int threads) {
+                     int threads, const std::string& regularization) {
   const bool stresslet = S1.has_value() && S2.has_value();
   const BatchArgs args = check_batch(order, x1, x2, a, b, U1, U2, w1, w2, E, Omega, mu,
-                                     strain_correction, h_min, pair_only, stresslet);
+                                     strain_correction, h_min, pair_only, stresslet, regularization);
   const size_t M = args.in.M;
   for (OutArr* o : {&F1, &F2, &T1, &T2})
     if (o->size() != 3 * M) throw std::invalid_argument("F1, F2, T1, T2: expected size 3M");
@@ -151,13 +165,15 @@ NB_MODULE(_core, m) {
         nb::arg("a"), nb::arg("b"), nb::arg("U1"), nb::arg("U2"), nb::arg("w1"), nb::arg("w2"),
         nb::arg("E").none(), nb::arg("Omega").none(), nb::arg("mu"), nb::arg("strain_correction"),
         nb::arg("h_min"), nb::arg("pair_only"), nb::arg("stresslet"), nb::arg("threads") = 0,
+        nb::arg("regularization") = "floor",
         "Batched pair kernel over M pairs; returns (F1, F2, T1, T2, S1, S2).");
   m.def("pair_batch_into", &pair_batch_into, nb::arg("form"), nb::arg("order"), nb::arg("x1"),
         nb::arg("x2"), nb::arg("a"), nb::arg("b"), nb::arg("U1"), nb::arg("U2"), nb::arg("w1"),
         nb::arg("w2"), nb::arg("E").none(), nb::arg("Omega").none(), nb::arg("mu"),
         nb::arg("strain_correction"), nb::arg("h_min"), nb::arg("pair_only"), nb::arg("F1"),
         nb::arg("F2"), nb::arg("T1"), nb::arg("T2"), nb::arg("S1").none(), nb::arg("S2").none(),
-        nb::arg("threads") = 0, "pair_batch into preallocated outputs; S1 = S2 = None skips stresslets.");
+        nb::arg("threads") = 0, nb::arg("regularization") = "floor",
+        "pair_batch into preallocated outputs; S1 = S2 = None skips stresslets.");
   m.def("resistance_batch", &resistance_batch, nb::arg("order"), nb::arg("a"), nb::arg("b"),
         nb::arg("xi"), nb::arg("pair_only"), nb::arg("threads") = 0,
         "All 44 resistance scalars for M pairs, shape (M, 44), in resistance_keys() order.");

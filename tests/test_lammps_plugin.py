@@ -124,12 +124,12 @@ def _rel(got, want, floor=1e-300):
     return float(np.linalg.norm(got - want) / max(np.linalg.norm(want), floor))
 
 
-def _reference(pairs, order, h_min, mu=1.0, strain_correction=False, E=None, Omega=None):
+def _reference(pairs, order, h_min, mu=1.0, strain_correction=False, E=None, Omega=None, regularization="floor"):
     key = lambda k: np.array([p[k] for p in pairs])  # noqa: E731
     return polylub.pair_lubrication(key("x1"), key("x2"), key("a"), key("b"), key("U1"), key("U2"),
                                     key("w1"), key("w2"), E=E, Omega=Omega, mu=mu, form="simplified",
                                     order=order, strain_correction=strain_correction, h_min=h_min,
-                                    pair_only=True)
+                                    pair_only=True, regularization=regularization)
 
 
 @pytest.mark.parametrize("order", ["leading", "log", "full"])
@@ -159,6 +159,23 @@ def test_two_body_matches_polylub(order):
     Ssum = _sym6(ref.S1.sum(axis=0) + ref.S2.sum(axis=0))
     assert _rel(got["P"] * got["vol"], -Ssum) < 1e-12
     assert worst < 1e-12
+
+
+def test_two_body_shift_regularization_matches_polylub():
+    """regularization shift: the plugin evaluates the scalars at max(xi, 0) + h_min, as the pair API and the
+    engine do (include/polylub/pair.hpp, regularized_gap); it differs from the floor."""
+    rng = np.random.default_rng(11)
+    pairs = _random_pairs(rng, 12)
+    for p, xi in zip(pairs[:3], (5e-3, 0.0, -0.01)):
+        nv = (p["x2"] - p["x1"]) / np.linalg.norm(p["x2"] - p["x1"])
+        p["x2"] = p["x1"] + (p["a"] + p["b"]) * (1 + 0.5 * xi) * nv
+    got = _run_pairs(pairs, "pair_style polylub 1.0 0.01 1.0 regularization shift")
+    ref = _reference(got["pairs"], "log", 1e-2, regularization="shift")
+    floor = _reference(got["pairs"], "log", 1e-2)
+    for k in range(len(pairs)):
+        assert _rel(got["F"][2 * k], ref.F1[k]) < 1e-12 and _rel(got["T"][2 * k + 1], ref.T2[k]) < 1e-12, k
+        assert _rel(got["S"][2 * k], _sym6(ref.S1[k])) < 1e-12, k
+    assert _rel(ref.F1[0], floor.F1[0]) > 0.1  # xi = 5e-3: shifted to 0.015, floored to 0.01
 
 
 def test_two_body_cutoff_and_strain_correction_without_flow():
@@ -593,6 +610,7 @@ def test_error_deform_without_remap_v():
     ("pair_style polylub 1.0 0.001 1.0 order cubic", "order"),
     ("pair_style polylub 1.0 0.001 1.0 drag maybe", "yes or no"),
     ("pair_style polylub 1.0 0.001 1.0 stresslet yes", "keyword"),
+    ("pair_style polylub 1.0 0.001 1.0 regularization clip", "regularization"),
 ])
 def test_error_bad_settings(style, fragment):
     _expect_error(BASE + [style], fragment)

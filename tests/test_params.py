@@ -105,3 +105,33 @@ def test_step_length_is_its_own_scale():
         Simulation(s, step_length=0.0)
     with pytest.raises(config.ConfigError, match=r"^run.step_length: must be > 0"):
         config.resolve({"run": {"step_length": 0.0}})
+
+
+@pytest.mark.parametrize("form", ["simplified", "full", "ball_melrose"])
+def test_pair_api_shift_regularization(form):
+    """regularization='shift' evaluates every scalar at max(xi, 0) + h_min with the true geometry: without an
+    ambient flow it equals the unregularised kernel with x2 moved to that gap, and in contact the value at
+    contact (include/polylub/pair.hpp, regularized_gap; the engine's and the plugin's rule)."""
+    rng = np.random.default_rng(5)
+    a, b = (1.0, 1.0) if form == "ball_melrose" else (1.0, 1.4)
+    n = rng.normal(size=3)
+    n /= np.linalg.norm(n)
+    U1, U2, w1, w2 = (rng.normal(size=3) for _ in range(4))
+    h_min = 0.02
+
+    def at(xi, **kw):
+        x2 = (a + b) * (1 + 0.5 * xi) * n
+        return polylub.pair_lubrication(np.zeros(3), x2, a, b, U1, U2, w1, w2, form=form, **kw)
+
+    for xi in (0.05, 0.003):
+        s = at(xi, h_min=h_min, regularization="shift")
+        m = at(xi + h_min)
+        for g, w in ((s.F1, m.F1), (s.T1, m.T1), (s.T2, m.T2), (s.S1, m.S1)):
+            assert np.allclose(g, w, rtol=1e-12, atol=1e-12 * np.abs(w).max())
+    c = at(0.0, h_min=h_min, regularization="shift")
+    o = at(-0.01, h_min=h_min, regularization="shift")
+    assert np.allclose(c.F1, at(h_min).F1, rtol=1e-12) and np.allclose(o.F1, c.F1, rtol=1e-12)
+    with pytest.raises(ValueError, match=r"^regularization: 'shift' needs h_min"):
+        at(0.1, regularization="shift")
+    with pytest.raises(ValueError, match="regularization"):
+        at(0.1, h_min=h_min, regularization="clip")

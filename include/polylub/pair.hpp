@@ -28,10 +28,15 @@ struct PairOutputT {
 };
 using PairOutput = PairOutputT<double>;
 
+// Gap regularisation (regularized_gap below).
+enum class Regularization : int { floor = 0, shift = 1 };
+inline constexpr const char* kRegularizationNames[] = {"floor", "shift"};  // index = the enum's value
+
 struct PairOptions {
   Order order = Order::log;
   bool strain_correction = false;  // physics.md §3 caveat: ΔU·n → (ΔU − hE·n)·n
-  double h_min = 0.0;              // floor on ξ; ≤ 0 means no floor
+  double h_min = 0.0;              // regularisation gap; ≤ 0 means none
+  Regularization regularization = Regularization::floor;
   bool pair_only = false;          // drop the one-body part of "full" constants
   bool stresslet = true;           // compute S1, S2 (kernels may skip them)
 };
@@ -42,17 +47,29 @@ struct PairFrameT {
   Vec3T<T> n;
   T R;   // centre-to-centre distance
   T h;   // geometric gap R − a − b (may be ≤ 0)
-  T xi;  // dimensionless gap 2h/(a+b), floored at h_min when h_min > 0
+  T xi;  // dimensionless gap 2h/(a+b) as the scalars see it: regularized_gap of the true one
 };
 using PairFrame = PairFrameT<double>;
 
+// The ξ at which the resistance scalars are evaluated, for the true ξ = 2h/(a+b)
+// and h_min > 0 (h_min ≤ 0: ξ itself):
+//   floor:  max(ξ, h_min);
+//   shift:  max(ξ, 0) + h_min, every scalar (the 1/ξ and the ln(1/ξ) terms alike)
+//           at the shifted gap, the geometry n, R, h the true one (LF_DEM's
+//           lub_reduce_parameter; at and beyond contact the value at contact).
 template <class T>
-POLYLUB_INLINE PairFrameT<T> make_frame(const PairInputT<T>& in, double h_min) noexcept {
+POLYLUB_INLINE T regularized_gap(T xi, const PairOptions& o) noexcept {
+  if (!(o.h_min > 0.0)) return xi;
+  if (o.regularization == Regularization::shift) return vmax(xi, T(0.0)) + T(o.h_min);
+  return vmax(xi, T(o.h_min));
+}
+
+template <class T>
+POLYLUB_INLINE PairFrameT<T> make_frame(const PairInputT<T>& in, const PairOptions& o) noexcept {
   const Vec3T<T> d = in.x2 - in.x1;
   const T R = norm(d);
   const T h = R - in.a - in.b;
-  T xi = 2.0 * h / (in.a + in.b);  // note Eq. 1
-  if (h_min > 0.0) xi = vmax(xi, T(h_min));
+  const T xi = regularized_gap(2.0 * h / (in.a + in.b), o);  // note Eq. 1
   return {(1.0 / R) * d, R, h, xi};  // note Eq. 2
 }
 

@@ -236,6 +236,7 @@ void PairPolylub::evaluate_share_simd(Share &sh, const Flow &flow)
   opt.order = static_cast<polylub::Order>(order_);
   opt.strain_correction = Strain;
   opt.h_min = h_min_;
+  opt.regularization = static_cast<polylub::Regularization>(regularization_);
   opt.pair_only = true;
   opt.stresslet = Stresslet;
 
@@ -318,6 +319,7 @@ void PairPolylub::evaluate_share_scalar(Share &sh, const Flow &flow)
   opt.order = static_cast<polylub::Order>(order_);
   opt.strain_correction = strain_correction_;
   opt.h_min = h_min_;
+  opt.regularization = static_cast<polylub::Regularization>(regularization_);
   opt.pair_only = true;
   opt.stresslet = Stresslet;
   for (int c = 0; c < 6; c++) sh.vir[c] = 0.0;

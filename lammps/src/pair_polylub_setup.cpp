@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <iterator>
 #include <string>
 
 #include "atom.h"
@@ -74,7 +75,7 @@ void PairPolylub::allocate()
 
 /* ----------------------------------------------------------------------
    pair_style polylub mu h_min h_max [order leading|log|full] [drag yes|no]
-                      [strain_correction yes|no]
+                      [strain_correction yes|no] [regularization floor|shift]
 ------------------------------------------------------------------------- */
 
 void PairPolylub::settings(int narg, char **arg)
@@ -82,13 +83,14 @@ void PairPolylub::settings(int narg, char **arg)
   if (narg < 3)
     error->all(FLERR,
                "Illegal pair_style polylub command: expected mu h_min h_max [order log|full] "
-               "[drag yes|no] [strain_correction yes|no]");
+               "[drag yes|no] [strain_correction yes|no] [regularization floor|shift]");
   mu_ = utils::numeric(FLERR, arg[0], false, lmp);
   h_min_ = utils::numeric(FLERR, arg[1], false, lmp);
   h_max_ = utils::numeric(FLERR, arg[2], false, lmp);
   order_ = 1;
   drag_ = false;
   strain_correction_ = false;
+  regularization_ = 0;
 
   for (int iarg = 3; iarg < narg; iarg += 2) {
     const std::string key(arg[iarg]);
@@ -105,9 +107,17 @@ void PairPolylub::settings(int narg, char **arg)
       drag_ = parse_yes_no(FLERR, "drag", val, lmp);
     } else if (key == "strain_correction") {
       strain_correction_ = parse_yes_no(FLERR, "strain_correction", val, lmp);
+    } else if (key == "regularization") {
+      const std::string v(val);
+      regularization_ = -1;
+      for (int i = 0; i < static_cast<int>(std::size(polylub::kRegularizationNames)); i++)
+        if (v == polylub::kRegularizationNames[i]) regularization_ = i;
+      if (regularization_ < 0)
+        error->all(FLERR, "Illegal pair_style polylub regularization '{}': expected floor or shift", v);
     } else {
       error->all(FLERR,
-                 "Illegal pair_style polylub keyword '{}': expected order, drag or strain_correction",
+                 "Illegal pair_style polylub keyword '{}': expected order, drag, strain_correction or "
+                 "regularization",
                  key);
     }
   }

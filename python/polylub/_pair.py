@@ -16,6 +16,7 @@ from .params import choices
 
 FORMS = choices("form")  # the core's names, in the order of its enums (src/engine/options.hpp)
 ORDERS = choices("order")
+REGULARIZATIONS = choices("regularization")
 _FORM_CODE = {name: i for i, name in enumerate(FORMS)}
 _ORDER_CODE = {name: i for i, name in enumerate(ORDERS)}
 
@@ -74,7 +75,7 @@ def _batch(arrays: dict, M: int, tail: tuple) -> dict:
 
 def pair_lubrication(x1, x2, a, b, U1, U2, w1, w2, E=None, Omega=None, mu=1.0,
                      form: str = "simplified", order: str = "log", strain_correction: bool = False,
-                     h_min=None, pair_only: bool = False) -> PairResult:
+                     h_min=None, pair_only: bool = False, regularization: str = "floor") -> PairResult:
     """Lubrication forces, torques and stresslets on two spheres.
 
     Inputs are single pairs or arrays broadcast over M pairs: positions and
@@ -84,10 +85,16 @@ def pair_lubrication(x1, x2, a, b, U1, U2, w1, w2, E=None, Omega=None, mu=1.0,
     default), "full" (grand-resistance contraction), "ball_melrose" (equal
     spheres) or "lammps_poly" (bug-for-bug LAMMPS lubricate/poly).  With
     ``h_min`` None, touching or overlapping spheres are an error; otherwise
-    the dimensionless gap is floored at ``h_min``.
+    the dimensionless gap xi = 2h/(a+b) is regularised at ``h_min``:
+    ``regularization`` "floor" evaluates the scalars at max(xi, h_min),
+    "shift" at max(xi, 0) + h_min (LF_DEM's), the geometry staying the true
+    one (include/polylub/pair.hpp, regularized_gap; the engine's rule too).
     """
     choice(form, "form", FORMS)
     choice(order, "order", ORDERS)
+    choice(regularization, "regularization", REGULARIZATIONS)
+    if regularization != "floor" and h_min is None:
+        raise ValueError(f"regularization: {regularization!r} needs h_min, the gap it shifts by")
     if form == "lammps_poly" and order == "full":
         raise ValueError("order: form='lammps_poly' reproduces lubricate/poly, which has only "
                          "order 'leading' (flaglog 0) or 'log' (flaglog 1)")
@@ -131,7 +138,7 @@ def pair_lubrication(x1, x2, a, b, U1, U2, w1, w2, E=None, Omega=None, mu=1.0,
     F1, F2, T1, T2, S1, S2 = _core.pair_batch(
         _FORM_CODE[form], _ORDER_CODE[order], V["x1"], V["x2"], S["a"], S["b"], V["U1"], V["U2"],
         V["w1"], V["w2"], Eb, Ob, S["mu"], bool(strain_correction),
-        0.0 if h_min is None else h_min, bool(pair_only), True)
+        0.0 if h_min is None else h_min, bool(pair_only), True, regularization=regularization)
     if single:
         return PairResult(F1[0], F2[0], T1[0], T2[0], S1[0], S2[0])
     return PairResult(F1, F2, T1, T2, S1, S2)

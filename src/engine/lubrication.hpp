@@ -22,9 +22,9 @@
 //           drops the pair's lubrication, as LF_DEM can.
 // Form "simplified" uses the closed form of kernels/pair_matrix.hpp
 // (physics.md §3), written here per pair from the scalars at the regularised
-// gap; the other forms probe the kernel (probe_matrix), with the shift done by
-// moving x2 along n to the regularised gap (exact: the kernel sees positions
-// only through n, R and v∞, and the local affine state is evaluated there).
+// gap; the other forms probe the kernel (probe_matrix) at the true geometry,
+// the kernel regularising the gap itself (pair.hpp, regularized_gap: the one
+// rule of floor and shift, which the pair API and the plugin share).
 // Order "full" always uses pair_only=True: the engine adds the Stokes drag.
 #pragma once
 
@@ -45,7 +45,7 @@
 
 namespace polylub::engine {
 
-enum class Regularization : int { floor = 0, shift = 1 };
+using polylub::Regularization;  // pair.hpp: floor or shift (regularized_gap)
 enum class ContactLubrication : int { frozen = 0, off = 1 };
 
 struct LubricationParams {
@@ -81,7 +81,10 @@ struct LubricationParams {
 inline double effective_gap(double xi, const LubricationParams& p) noexcept {
   if (!p.enabled || !(xi < p.h_max)) return -1.0;
   if (xi <= 0.0) return p.in_contact == ContactLubrication::off ? -1.0 : p.h_min;
-  return p.regularization == Regularization::floor ? std::max(xi, p.h_min) : xi + p.h_min;
+  PairOptions o;
+  o.h_min = p.h_min;
+  o.regularization = p.regularization;
+  return regularized_gap(xi, o);  // the core's rule (pair.hpp)
 }
 
 namespace lub_detail {
@@ -185,7 +188,7 @@ class LubricationTerm {
     if (!closed_form()) {
       PairInput in;
       in.x1 = Vec3{};
-      in.x2 = gen_x2(r, a[q.i], a[q.j]);
+      in.x2 = r.d;
       in.a = a[q.i];
       in.b = a[q.j];
       in.U1 = U[q.i];
@@ -271,14 +274,9 @@ class LubricationTerm {
     o.strain_correction = p_.strain_correction;
     o.pair_only = true;
     o.stresslet = stresslet;
-    // floor: the kernel floors the true geometry; shift: x2 is moved to the regularised gap.
-    o.h_min = p_.regularization == Regularization::floor ? p_.h_min : 0.0;
+    o.h_min = p_.h_min;  // the kernel regularises the true geometry (pair.hpp, regularized_gap)
+    o.regularization = p_.regularization;
     return o;
-  }
-  // x2 in the local frame at which a probed kernel is evaluated.
-  Vec3 gen_x2(const Rec& r, double ai, double aj) const noexcept {
-    if (p_.regularization == Regularization::floor) return r.d;
-    return (0.5 * (ai + aj) * (2.0 + r.xi)) * r.n;  // R' = (a+b)(1 + ξ'/2)
   }
 
   void closed(Rec& r, double ai, double aj) const noexcept {
@@ -327,7 +325,7 @@ class LubricationTerm {
     const SimpleShear unit{1.0};
     PairInput in;
     in.x1 = Vec3{};
-    in.x2 = gen_x2(r, ai, aj);
+    in.x2 = r.d;
     in.a = ai;
     in.b = aj;
     in.E = unit.strain_rate();

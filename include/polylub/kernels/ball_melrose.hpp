@@ -16,7 +16,7 @@ namespace polylub::kernels {
 
 template <class T>
 POLYLUB_INLINE PairOutputT<T> ball_melrose(const PairInputT<T>& in, const PairOptions& opt) noexcept {
-  const PairFrameT<T> f = make_frame(in, opt.h_min);
+  const PairFrameT<T> f = make_frame(in, opt);
   const ResistanceT<T> r = resistance(in.a, in.a, f.xi, opt.order, opt.pair_only,
                                               opt.stresslet ? kGroupABC | kGroupGH : kGroupABC);
   const T a = in.a, XA = r.XA11, YA = r.YA11, YC12 = r.YC12, mu = in.mu;

@@ -40,7 +40,7 @@ POLYLUB_INLINE Vec3T<T> flow(const PairInputT<T>& in, const Vec3T<T>& x) noexcep
 template <class T>
 POLYLUB_INLINE PairOutputT<T> full(const PairInputT<T>& in, const PairOptions& opt) noexcept {
   using namespace detail_full;
-  const PairFrameT<T> f = make_frame(in, opt.h_min);
+  const PairFrameT<T> f = make_frame(in, opt);
   const ResistanceT<T> r = resistance(in.a, in.b, f.xi, opt.order, opt.pair_only,
                                               opt.stresslet ? kGroupAll : kGroupABC | kGroupGH);
   const Vec3T<T> n = f.n;

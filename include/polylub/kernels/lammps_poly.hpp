@@ -69,7 +69,7 @@ POLYLUB_INLINE Side side(Vec3 xi, Vec3 xj, double ai, double aj, Vec3 Ui, Vec3 U
 
 POLYLUB_INLINE PairOutput lammps_poly(const PairInput& in, const PairOptions& opt) noexcept {
   using namespace detail_lammps;
-  const PairFrameT<double> f = make_frame(in, opt.h_min);
+  const PairFrameT<double> f = make_frame(in, opt);
   const double h = 0.5 * f.xi * (in.a + in.b);  // floored gap
   const bool with_log = opt.order != Order::leading;
   const Side s1 = side(in.x1, in.x2, in.a, in.b, in.U1, in.U2, in.w1, in.w2, in, f.n, h, with_log);

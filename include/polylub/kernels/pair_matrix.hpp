@@ -46,7 +46,7 @@ inline void skew(double s, Vec3 n, double out[3][3]) noexcept {
 // The matrix is symmetric (reciprocity).
 inline PairMatrix simplified_matrix(const PairInput& in, const PairOptions& opt) noexcept {
   using namespace detail_matrix;
-  const PairFrameT<double> f = make_frame(in, opt.h_min);
+  const PairFrameT<double> f = make_frame(in, opt);
   const Resistance r = resistance(in.a, in.b, f.xi, opt.order, opt.pair_only, kGroupABC);
   const double mu = in.mu;
   PairMatrix m{};

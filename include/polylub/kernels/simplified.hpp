@@ -16,7 +16,7 @@ namespace polylub::kernels {
 
 template <class T>
 POLYLUB_INLINE PairOutputT<T> simplified(const PairInputT<T>& in, const PairOptions& opt) noexcept {
-  const PairFrameT<T> f = make_frame(in, opt.h_min);
+  const PairFrameT<T> f = make_frame(in, opt);
   const ResistanceT<T> r = resistance(in.a, in.b, f.xi, opt.order, opt.pair_only,
                                               opt.stresslet ? kGroupABC | kGroupGH : kGroupABC);
   const Vec3T<T> n = f.n;
