@@ -60,7 +60,7 @@ def _e(name, kind, doc, engine=None, kw=None, **k):
 
 # The default contact stiffness: kn follows the largest overlap to this target, a fraction of the
 # smaller radius (docs/contact.md §6; its convergence: docs/validation.md §2.4 and §2.8).
-_OVERLAP_TARGET = 1e-3
+_OVERLAP_TARGET = 2e-4
 
 PARAMS = [
     # [system]: the packing (Python side)
