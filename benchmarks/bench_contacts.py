@@ -5,7 +5,8 @@ One frictional system (N spheres, 1:1.4 bidisperse at equal volumes, phi,
 mu_s = 1), run in this one process with:
   * the former soft default: explicit springs, kn = 1e4, kt = 5e3, tol = 1e-10;
   * implicit springs at fixed kn = 1e6, 1e7, 1e8 (kt = kn/2);
-  * implicit springs with the default overlap target (1e-3) and any others given.
+  * implicit springs with the default overlap target (the registry's, 2e-4) and the
+    --overlap targets (default: the former 1e-3).
 Prints, per run: wall seconds per strain, steps per strain, CG iterations per
 step, active-set passes per step, eta_r (block error), N1, N2, Pi, the sliding
 fraction of the frictional contacts and the largest overlap, averaged after
@@ -23,6 +24,7 @@ import time
 import numpy as np
 
 import polylub
+from polylub.params import DEFAULT_OVERLAP
 
 
 def run(susp, strain, skip, **kw):
@@ -48,13 +50,14 @@ def main():
     ap.add_argument("--skip", type=float, default=1.0)
     ap.add_argument("--seeds", type=int, nargs="+", default=[0])
     ap.add_argument("--kn", type=float, nargs="*", default=[1e6, 1e7, 1e8])
-    ap.add_argument("--overlap", type=float, nargs="*", default=[1e-3])
+    ap.add_argument("--overlap", type=float, nargs="*", default=[1e-3], help="overlap targets besides the default")
     ap.add_argument("--json", help="write the results here")
     a = ap.parse_args()
     # the former default: soft explicit springs, solved to 1e-10
     cases = [("explicit kn=1e4 tol=1e-10 (former default)", dict(kn=1e4, kt=5e3, contact_scheme="explicit", tol=1e-10))]
     cases += [(f"implicit kn={kn:g}", dict(kn=kn)) for kn in a.kn]
     cases += [(f"implicit overlap={o:g}", dict(overlap=o)) for o in a.overlap]
+    cases += [(f"implicit default (overlap={DEFAULT_OVERLAP:g})", {})]
     out = []
     for seed in a.seeds:
         susp = polylub.Suspension.random(a.n, a.phi, size_ratio=1.4, large_fraction=0.5, seed=seed)

@@ -57,6 +57,13 @@ using PairFrame = PairFrameT<double>;
 //   shift:  max(ξ, 0) + h_min, every scalar (the 1/ξ and the ln(1/ξ) terms alike)
 //           at the shifted gap, the geometry n, R, h the true one (LF_DEM's
 //           lub_reduce_parameter; at and beyond contact the value at contact).
+// The range of lubrication (the cut-off rule): a pair interacts while
+// ξ = 2h/(a+b) < h_max, that is R < (a + b)(1 + h_max/2).
+inline constexpr double range_factor(double h_max) noexcept { return 1.0 + 0.5 * h_max; }
+inline constexpr double interaction_distance(double a, double b, double h_max) noexcept {
+  return (a + b) * range_factor(h_max);
+}
+
 template <class T>
 POLYLUB_INLINE T regularized_gap(T xi, const PairOptions& o) noexcept {
   if (!(o.h_min > 0.0)) return xi;

@@ -103,7 +103,7 @@ void PairPolylub::trim_list()
   const int *const ilist = list->ilist;
   const int *const numneigh = list->numneigh;
   int **const firstneigh = list->firstneigh;
-  const double cf = 1.0 + 0.5 * h_max_, skin = neighbor->skin;
+  const double cf = polylub::range_factor(h_max_), skin = neighbor->skin;
   tfirst_.resize(inum + 1);
   long total = 0;
   for (int ii = 0; ii < inum; ii++) total += numneigh[ilist[ii]];
@@ -158,7 +158,7 @@ void PairPolylub::collect_share_t(Share &sh, long ii_begin, long ii_end)
   const int *const ilist = list->ilist;
   const long *const tfirst = tfirst_.data();
   const int *const tj = tj_.data();
-  const double cf = 1.0 + 0.5 * h_max_;
+  const double cf = polylub::range_factor(h_max_);
   const double cf2 = cf * cf;
 
   long m = 0;

@@ -217,7 +217,7 @@ double PairPolylub::init_one(int i, int j)
   if (setflag[i][j] == 0 && setflag[std::min(i, j)][std::max(i, j)] == 0)
     error->all(FLERR, "Pair style polylub: all pair coeffs are not set, use pair_coeff * *");
   // ξ < h_max  ⇔  R < (a_i + a_j)(1 + h_max/2)
-  return (maxrad_[i] + maxrad_[j]) * (1.0 + 0.5 * h_max_);
+  return polylub::interaction_distance(maxrad_[i], maxrad_[j], h_max_);
 }
 
 /* ----------------------------------------------------------------------

@@ -36,6 +36,7 @@
 #include <vector>
 
 #include "engine/box.hpp"
+#include "polylub/pair.hpp"
 #include "polylub/vec.hpp"
 
 namespace polylub::engine {
@@ -83,7 +84,7 @@ class NeighborList {
 
   const NeighborParams& params() const noexcept { return p_; }
   // Interaction distance c_ij: the pair interacts when R < c_ij.
-  double cutoff(double ai, double aj) const noexcept { return (ai + aj) * (1.0 + 0.5 * p_.h_max); }
+  double cutoff(double ai, double aj) const noexcept { return interaction_distance(ai, aj, p_.h_max); }  // pair.hpp
   const std::vector<VerletPair>& pairs() const noexcept { return pairs_; }
   const NeighborStats& stats() const noexcept { return stats_; }
   bool built() const noexcept { return built_; }
