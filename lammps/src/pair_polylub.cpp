@@ -227,18 +227,26 @@ void PairPolylub::collect_share_t(Share &sh, long ii_begin, long ii_end)
    lane-wise over the packs in order and then over the lanes in order
 ------------------------------------------------------------------------- */
 
+// The core's options for this style's settings (pair terms only: the one-body
+// part is `drag`'s job).
+polylub::PairOptions PairPolylub::pair_options(bool strain_correction, bool stresslet) const
+{
+  polylub::PairOptions opt;
+  opt.order = static_cast<polylub::Order>(order_);
+  opt.strain_correction = strain_correction;
+  opt.h_min = h_min_;
+  opt.regularization = static_cast<polylub::Regularization>(regularization_);
+  opt.pair_only = true;
+  opt.stresslet = stresslet;
+  return opt;
+}
+
 template <int W, bool Stresslet, bool Strain, bool StoreS>
 void PairPolylub::evaluate_share_simd(Share &sh, const Flow &flow)
 {
   using P = polylub::simd::Pack<W>;
   static_assert(kBlock % W == 0, "block size must be a multiple of the lanes");
-  polylub::PairOptions opt;
-  opt.order = static_cast<polylub::Order>(order_);
-  opt.strain_correction = Strain;
-  opt.h_min = h_min_;
-  opt.regularization = static_cast<polylub::Regularization>(regularization_);
-  opt.pair_only = true;
-  opt.stresslet = Stresslet;
+  const polylub::PairOptions opt = pair_options(Strain, Stresslet);
 
   auto load = [](const double *p) {
     P r;
@@ -315,13 +323,7 @@ void PairPolylub::evaluate_share_simd(Share &sh, const Flow &flow)
 template <bool Stresslet>
 void PairPolylub::evaluate_share_scalar(Share &sh, const Flow &flow)
 {
-  polylub::PairOptions opt;
-  opt.order = static_cast<polylub::Order>(order_);
-  opt.strain_correction = strain_correction_;
-  opt.h_min = h_min_;
-  opt.regularization = static_cast<polylub::Regularization>(regularization_);
-  opt.pair_only = true;
-  opt.stresslet = Stresslet;
+  const polylub::PairOptions opt = pair_options(strain_correction_, Stresslet);
   for (int c = 0; c < 6; c++) sh.vir[c] = 0.0;
   for (long k = 0; k < sh.m; k++) {
     const long blk = k / kBlock, q = k % kBlock;

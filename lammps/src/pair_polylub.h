@@ -24,6 +24,7 @@ PairStyle(polylub/omp,PairPolylubOMP);
 #include <vector>
 
 #include "pair.h"
+#include "polylub/pair.hpp"
 
 namespace LAMMPS_NS {
 
@@ -89,6 +90,7 @@ class PairPolylub : public Pair {
   template <bool Canonical>
   void collect_share_t(Share &, long ii_begin, long ii_end);
   void evaluate_share(Share &, bool stresslet, const Flow &);
+  polylub::PairOptions pair_options(bool strain_correction, bool stresslet) const;
   template <int W, bool Stresslet, bool Strain, bool StoreS>
   void evaluate_share_simd(Share &, const Flow &);
   template <bool Stresslet>
