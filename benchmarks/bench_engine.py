@@ -7,7 +7,7 @@
 Setup (the issue's anchor): bidisperse 1:1.4, equal volumes, phi = 0.55, the
 physics of the figures (simplified form, order "log", h_min = 1e-3, h_max = 0.5,
 explicit springs kn = 1e4, kt = 5e3), tolerance 1e-10, adaptive dt with the largest
-non-affine displacement h_min * a_min = 1e-3 per step (LF_DEM's criterion).
+non-affine displacement step_length * a_min = 1e-3 per step (LF_DEM's criterion).
 Each case starts from the same seeded packing, takes `--warmup` steps, then
 times `--steps` steps (wall clock).  "per unit strain" = time per step x steps
 per unit strain measured over the timed steps (from a fresh packing this is

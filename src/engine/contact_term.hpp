@@ -250,7 +250,7 @@ class ContactTerm {
       s0[0] += F.x; s0[1] += F.y; s0[2] += F.z;
       s0[3] += T.x; s0[4] += T.y; s0[5] += T.z;
       if (!r.in_contact) continue;
-      add_compact_diag(A.diag(b), compact_of(r.n, coef_[k]), coef_[k].YC11, coef_[k].YC22, first);
+      add_diagonal_block(A.diag(b), compact_of(r.n, coef_[k]), coef_[k].YC11, coef_[k].YC22, first);
       const Vec3 Fa = sgn * aff_[k].F1, Ta = first ? aff_[k].T1 : aff_[k].T2;
       s1[0] += Fa.x; s1[1] += Fa.y; s1[2] += Fa.z;
       s1[3] += Ta.x; s1[4] += Ta.y; s1[5] += Ta.z;

@@ -286,15 +286,14 @@ class LubricationTerm {
     r.YC11 = mu * s.YC11; r.YC12 = mu * s.YC12; r.YC21 = mu * s.YC21; r.YC22 = mu * s.YC22;
     r.XGs = s.XG11 + s.XG21; r.YGs = s.YG11 + s.YG21;
     r.YH1s = s.YH11 + s.YH21; r.YH2s = s.YH12 + s.YH22;
-    // s = f0 − R·(0, Ω1, u2, Ω1), u2 = d_y e_x, Ω1 = −e_z/2 (unit rate).
+    // s = f0 − R·(0, Ω1, u2, Ω1), u2 = d_y e_x, Ω1 = −e_z/2 (unit rate): the
+    // core's pair operator (pair_operator.hpp, P1) and the strain correction.
     const SimpleShear unit{1.0};
     const Vec3 n = r.n, u2 = unit.relative_velocity(r.d), Om = unit.omega();
-    const Vec3 Au2 = r.XA * dot(n, u2) * n + r.YA * tangential(n, u2);
-    Vec3 F1 = Au2 - cross(n, (r.YB11 + r.YB21) * Om);
-    const Vec3 T1 = -((r.YC11 + r.YC12) * tangential(n, Om)) - r.YB11 * cross(n, u2);
-    const Vec3 T2 = -((r.YC21 + r.YC22) * tangential(n, Om)) - r.YB21 * cross(n, u2);
+    const PairForces f = apply(compact(r), r.YC11, r.YC22, Vec3{}, Om, u2, Om);
+    Vec3 F1 = f.F1;
     if (p_.strain_correction) F1 -= (r.XA * r.h * dot(n, unit.strain_rate() * n)) * n;
-    const Vec3 out[4] = {F1, T1, -F1, T2};
+    const Vec3 out[4] = {F1, f.T1, -F1, f.T2};
     for (int t = 0; t < 4; ++t) { r.src[3 * t] = out[t].x; r.src[3 * t + 1] = out[t].y; r.src[3 * t + 2] = out[t].z; }
   }
 
@@ -309,7 +308,7 @@ class LubricationTerm {
     return c;
   }
   static void diag_closed(const Rec& r, bool first, Block6& D) noexcept {
-    add_compact_diag(D, compact(r), r.YC11, r.YC22, first);
+    add_diagonal_block(D, compact(r), r.YC11, r.YC22, first);
   }
   static void upper_closed(const Rec& r, Block6& B) noexcept {
     const Block6 E = BlockMatrix::expand(compact(r), false);

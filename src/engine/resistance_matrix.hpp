@@ -16,51 +16,16 @@
 #include <vector>
 
 #include "engine/parallel.hpp"
+#include "polylub/pair_operator.hpp"
 #include "polylub/vec.hpp"
 
 namespace polylub::engine {
 
-using Block6 = std::array<double, 36>;  // row-major 6×6
-
-// A pair coupling with the structure of the simplified form (kernels/
-// pair_matrix.hpp): with A = X_A nn + Y_A (I − nn) and [n]× the matrix of n×·,
-//     Up = [[−A, Y_B21 [n]×], [Y_B11 [n]×, Y_C12 P]]   (rows of i, columns of j)
-//     Lo = [[−A, −Y_B11 [n]×], [−Y_B21 [n]×, Y_C21 P]] (rows of j, columns of i)
-// 9 numbers instead of 72.  The normal dashpot adds to X_A.
-struct CompactPair {
-  Vec3 n;
-  double XA = 0, YA = 0, YB11 = 0, YB21 = 0, YC12 = 0, YC21 = 0;
-};
-
-// 3×3 sub-block (r0, c0) of a 6×6 block += s (X nn + Y (I − nn)).
-inline void put_axial(Block6& B, int r0, int c0, double X, double Y, const Vec3& n, double s) noexcept {
-  const double v[3] = {n.x, n.y, n.z};
-  for (int r = 0; r < 3; ++r)
-    for (int c = 0; c < 3; ++c) B[6 * (r0 + r) + c0 + c] += s * ((X - Y) * (v[r] * v[c]) + (r == c ? Y : 0.0));  // symmetric bit for bit
-}
-// 3×3 sub-block of v ↦ y n×v, added.
-inline void put_skew(Block6& B, int r0, int c0, double y, const Vec3& n) noexcept {
-  auto at = [&](int r, int c) -> double& { return B[6 * (r0 + r) + c0 + c]; };
-  at(0, 1) += -y * n.z; at(0, 2) += y * n.y;
-  at(1, 0) += y * n.z;  at(1, 2) += -y * n.x;
-  at(2, 0) += -y * n.y; at(2, 1) += y * n.x;
-}
-// The diagonal block of a pair with the compact structure, added to body i's
-// (first) or j's block (kernels/pair_matrix.hpp, simplified_matrix):
-//   D_ii = [[A, B11], [−B11, Y_C^11 P]],  D_jj = [[A, −B21], [B21, Y_C^22 P]],
-// A = X_A nn + Y_A P, Bk = Y_B^k1 [n]×.
-inline void add_compact_diag(Block6& D, const CompactPair& c, double YC11, double YC22, bool first) noexcept {
-  put_axial(D, 0, 0, c.XA, c.YA, c.n, 1.0);
-  if (first) {
-    put_skew(D, 0, 3, c.YB11, c.n);
-    put_skew(D, 3, 0, -c.YB11, c.n);
-    put_axial(D, 3, 3, 0.0, YC11, c.n, 1.0);
-  } else {
-    put_skew(D, 0, 3, -c.YB21, c.n);
-    put_skew(D, 3, 0, c.YB21, c.n);
-    put_axial(D, 3, 3, 0.0, YC22, c.n, 1.0);
-  }
-}
+// Blocks and the compact pair: the core's (include/polylub/pair_operator.hpp, (P1)).
+using polylub::Block6;
+using polylub::CompactPair;
+using polylub::add_diagonal_block;
+using polylub::coupling_block;
 
 // B += s a bᵀ (6-vectors a, b).
 inline void add_outer(Block6& B, double s, const double* a, const double* b) noexcept {
@@ -121,25 +86,7 @@ class BlockMatrix {
   CompactPair& compact_pair(std::size_t k) noexcept { return cp_[k]; }
   const CompactPair& compact_pair(std::size_t k) const noexcept { return cp_[k]; }
   // The dense block of an entry (compact matrices expand it; for tests and the general path).
-  static Block6 expand(const CompactPair& c, bool lower) noexcept {
-    Block6 B{};
-    const double v[3] = {c.n.x, c.n.y, c.n.z};
-    const double b1 = lower ? -c.YB11 : c.YB21, b2 = lower ? -c.YB21 : c.YB11, yc = lower ? c.YC21 : c.YC12;
-    for (int r = 0; r < 3; ++r)
-      for (int q = 0; q < 3; ++q) {
-        const double nn = v[r] * v[q], id = r == q ? 1.0 : 0.0;
-        B[6 * r + q] = -((c.XA - c.YA) * nn + c.YA * id);
-        B[6 * (r + 3) + q + 3] = yc * (id - nn);
-      }
-    auto skew = [&](int r0, int c0, double y) {
-      B[6 * (r0 + 0) + c0 + 1] = -y * v[2]; B[6 * (r0 + 0) + c0 + 2] = y * v[1];
-      B[6 * (r0 + 1) + c0 + 0] = y * v[2];  B[6 * (r0 + 1) + c0 + 2] = -y * v[0];
-      B[6 * (r0 + 2) + c0 + 0] = -y * v[1]; B[6 * (r0 + 2) + c0 + 1] = y * v[0];
-    };
-    skew(0, 3, b1);
-    skew(3, 0, b2);
-    return B;
-  }
+  static Block6 expand(const CompactPair& c, bool lower) noexcept { return coupling_block(c, lower); }
   std::size_t bodies() const noexcept { return diag_.size(); }
   std::size_t pairs() const noexcept { return pi_.size(); }
   bool symmetric() const noexcept { return symmetric_; }

@@ -45,8 +45,8 @@ void pair_matrix(const ContactCoefficients& c, const Vec3& n, double R[12][12]) 
   cp.n = n;
   cp.XA = c.XA; cp.YA = c.YA; cp.YB11 = c.YB11; cp.YB21 = c.YB21; cp.YC12 = c.YC12; cp.YC21 = c.YC21;
   engine::Block6 dii{}, djj{};
-  engine::add_compact_diag(dii, cp, c.YC11, c.YC22, true);
-  engine::add_compact_diag(djj, cp, c.YC11, c.YC22, false);
+  add_diagonal_block(dii, cp, c.YC11, c.YC22, true);
+  add_diagonal_block(djj, cp, c.YC11, c.YC22, false);
   const engine::Block6 up = engine::BlockMatrix::expand(cp, false), lo = engine::BlockMatrix::expand(cp, true);
   for (int r = 0; r < 6; ++r)
     for (int q = 0; q < 6; ++q) {

@@ -74,8 +74,8 @@ void engine_system(std::size_t n, std::uint64_t seed, EngineSystem& s, bool comp
     CompactPair cpk;
     cpk.n = nk;
     cpk.XA = c.XA; cpk.YA = c.YA; cpk.YB11 = c.YB11; cpk.YB21 = c.YB21; cpk.YC12 = c.YC12; cpk.YC21 = c.YC21;
-    add_compact_diag(s.A.diag(near[k].i), cpk, c.YC11, c.YC22, true);
-    add_compact_diag(s.A.diag(near[k].j), cpk, c.YC11, c.YC22, false);
+    add_diagonal_block(s.A.diag(near[k].i), cpk, c.YC11, c.YC22, true);
+    add_diagonal_block(s.A.diag(near[k].j), cpk, c.YC11, c.YC22, false);
     if (compact) {
       CompactPair& t = s.A.compact_pair(k);
       t.XA += c.XA; t.YA += c.YA; t.YB11 += c.YB11; t.YB21 += c.YB21; t.YC12 += c.YC12; t.YC21 += c.YC21;

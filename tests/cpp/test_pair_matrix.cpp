@@ -65,3 +65,53 @@ TEST(PairMatrix, SymmetricAndPositiveSemidefinite) {
     }
   }
 }
+
+// The core's pair operator (pair_operator.hpp): apply() is the product of its
+// blocks, F2 = −F1, and for the simplified scalars it is the kernel itself
+// (zero ambient flow, no strain correction).
+TEST(PairOperator, ApplyIsTheBlocksAndTheKernel) {
+  std::mt19937_64 g(13);
+  std::normal_distribution<double> N;
+  for (int k = 0; k < 100; ++k) {
+    PairInput in = draw(g, std::pow(10.0, -4 + 3.5 * (k % 10) / 10.0));
+    in.E = Sym3{};
+    in.Omega = Vec3{};
+    in.U1 = {N(g), N(g), N(g)}; in.U2 = {N(g), N(g), N(g)};
+    in.w1 = {N(g), N(g), N(g)}; in.w2 = {N(g), N(g), N(g)};
+    const PairOptions opt;
+    const PairFrameT<double> f = make_frame(in, opt);
+    const Resistance r = resistance(in.a, in.b, f.xi, opt.order, opt.pair_only, kGroupABC);
+    CompactPair c;
+    c.n = f.n;
+    c.XA = in.mu * r.XA11; c.YA = in.mu * r.YA11; c.YB11 = in.mu * r.YB11; c.YB21 = in.mu * r.YB21;
+    c.YC12 = in.mu * r.YC12; c.YC21 = in.mu * r.YC21;
+    const double YC11 = in.mu * r.YC11, YC22 = in.mu * r.YC22;
+    const PairForces a = apply(c, YC11, YC22, in.U1, in.w1, in.U2, in.w2);
+    // the blocks' product
+    Block6 D1{}, D2{};
+    add_diagonal_block(D1, c, YC11, YC22, true);
+    add_diagonal_block(D2, c, YC11, YC22, false);
+    const Block6 R12 = coupling_block(c, false), R21 = coupling_block(c, true);
+    const double V1[6] = {in.U1.x, in.U1.y, in.U1.z, in.w1.x, in.w1.y, in.w1.z};
+    const double V2[6] = {in.U2.x, in.U2.y, in.U2.z, in.w2.x, in.w2.y, in.w2.z};
+    double y1[6] = {0, 0, 0, 0, 0, 0}, y2[6] = {0, 0, 0, 0, 0, 0};
+    for (int i = 0; i < 6; ++i)
+      for (int j = 0; j < 6; ++j) {
+        y1[i] -= D1[6 * i + j] * V1[j] + R12[6 * i + j] * V2[j];
+        y2[i] -= R21[6 * i + j] * V1[j] + D2[6 * i + j] * V2[j];
+      }
+    const Vec3 got[4] = {a.F1, a.T1, a.F2, a.T2};
+    const double* want[4] = {y1, y1 + 3, y2, y2 + 3};
+    const PairOutput o = kernels::simplified(in, opt);
+    const Vec3 kern[4] = {o.F1, o.T1, o.F2, o.T2};
+    double scale = 0;
+    for (const Vec3& v : kern) scale = std::max(scale, norm(v));
+    for (int q = 0; q < 4; ++q) {
+      EXPECT_NEAR(got[q].x, want[q][0], 1e-12 * scale) << q;
+      EXPECT_NEAR(got[q].y, want[q][1], 1e-12 * scale) << q;
+      EXPECT_NEAR(got[q].z, want[q][2], 1e-12 * scale) << q;
+      EXPECT_NEAR(norm(got[q] - kern[q]), 0.0, 1e-12 * scale) << q;
+    }
+    EXPECT_EQ(a.F2.x, -a.F1.x);
+  }
+}

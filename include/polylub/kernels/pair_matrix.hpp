@@ -5,13 +5,15 @@
 //
 // R is the 12×12 pair resistance and f0 the velocity-independent part (strain
 // and rotation of the imposed flow, the strain correction, one-body terms at
-// order "full").  `simplified_matrix` writes R of the simplified form in
-// closed form from the scalars of physics.md §3 (f0 = strain correction only);
+// order "full").  `simplified_matrix` writes R of the simplified form from
+// the core's pair operator (pair_operator.hpp) and the scalars of physics.md §3
+// (f0 = strain correction only);
 // `probe_matrix` builds R and f0 of any form from 13 kernel evaluations, and is
 // what the tests compare the closed form against.
 #pragma once
 
 #include "../lubrication.hpp"
+#include "../pair_operator.hpp"
 
 namespace polylub::kernels {
 
@@ -20,48 +22,27 @@ struct PairMatrix {
   double f0[12];
 };
 
-namespace detail_matrix {
-inline void put(PairMatrix& m, int row, int col, const double b[3][3], double s) noexcept {
-  for (int i = 0; i < 3; ++i)
-    for (int j = 0; j < 3; ++j) m.R[row + i][col + j] = s * b[i][j];
-}
-// X nn + Y (I − nn)
-inline void axial(double X, double Y, Vec3 n, double out[3][3]) noexcept {
-  const double v[3] = {n.x, n.y, n.z};
-  for (int i = 0; i < 3; ++i)
-    for (int j = 0; j < 3; ++j) out[i][j] = (X - Y) * v[i] * v[j] + (i == j ? Y : 0.0);
-}
-// s [n]×, the matrix of v ↦ s n×v
-inline void skew(double s, Vec3 n, double out[3][3]) noexcept {
-  out[0][0] = 0;        out[0][1] = -s * n.z; out[0][2] = s * n.y;
-  out[1][0] = s * n.z;  out[1][1] = 0;        out[1][2] = -s * n.x;
-  out[2][0] = -s * n.y; out[2][1] = s * n.x;  out[2][2] = 0;
-}
-}  // namespace detail_matrix
 
 // Closed-form R of the simplified kernel (physics.md §3 / note Eqs. 12, 18, 22):
-//   R_F1U1 = −R_F1U2 = X_A^11 nn + Y_A^11 P,  R_F1ω1 = Y_B^11 [n]×,  R_F1ω2 = Y_B^21 [n]×,
-//   R_F2· = −R_F1·,  R_T1U1 = −R_T1U2 = −Y_B^11 [n]×,  R_T1ω1 = Y_C^11 P,  R_T1ω2 = Y_C^12 P,
-//   R_T2U1 = −R_T2U2 = −Y_B^21 [n]×,  R_T2ω1 = Y_C^21 P,  R_T2ω2 = Y_C^22 P   (all ×μ).
-// The matrix is symmetric (reciprocity).
+// the blocks of the core's pair operator (pair_operator.hpp, P1) with the
+// form's scalars ×μ.  The matrix is symmetric (reciprocity).
 inline PairMatrix simplified_matrix(const PairInput& in, const PairOptions& opt) noexcept {
-  using namespace detail_matrix;
   const PairFrameT<double> f = make_frame(in, opt);
   const Resistance r = resistance(in.a, in.b, f.xi, opt.order, opt.pair_only, kGroupABC);
   const double mu = in.mu;
+  CompactPair c;
+  c.n = f.n;
+  c.XA = mu * r.XA11; c.YA = mu * r.YA11; c.YB11 = mu * r.YB11; c.YB21 = mu * r.YB21;
+  c.YC12 = mu * r.YC12; c.YC21 = mu * r.YC21;
+  Block6 D1{}, D2{};
+  add_diagonal_block(D1, c, mu * r.YC11, mu * r.YC22, true);
+  add_diagonal_block(D2, c, mu * r.YC11, mu * r.YC22, false);
+  const Block6 blocks[2][2] = {{D1, coupling_block(c, false)}, {coupling_block(c, true), D2}};
   PairMatrix m{};
-  double A[3][3], B11[3][3], B21[3][3], C11[3][3], C12[3][3], C21[3][3], C22[3][3];
-  axial(r.XA11, r.YA11, f.n, A);
-  skew(r.YB11, f.n, B11);
-  skew(r.YB21, f.n, B21);
-  axial(0.0, r.YC11, f.n, C11);
-  axial(0.0, r.YC12, f.n, C12);
-  axial(0.0, r.YC21, f.n, C21);
-  axial(0.0, r.YC22, f.n, C22);
-  put(m, 0, 0, A, mu);    put(m, 0, 3, B11, mu);  put(m, 0, 6, A, -mu);   put(m, 0, 9, B21, mu);
-  put(m, 3, 0, B11, -mu); put(m, 3, 3, C11, mu);  put(m, 3, 6, B11, mu);  put(m, 3, 9, C12, mu);
-  put(m, 6, 0, A, -mu);   put(m, 6, 3, B11, -mu); put(m, 6, 6, A, mu);    put(m, 6, 9, B21, -mu);
-  put(m, 9, 0, B21, -mu); put(m, 9, 3, C21, mu);  put(m, 9, 6, B21, mu);  put(m, 9, 9, C22, mu);
+  for (int al = 0; al < 2; ++al)
+    for (int be = 0; be < 2; ++be)
+      for (int i = 0; i < 6; ++i)
+        for (int j = 0; j < 6; ++j) m.R[6 * al + i][6 * be + j] = blocks[al][be][6 * i + j];
   if (opt.strain_correction) {
     // F1 = X_A^11 n (n·ΔU − h n·E·n) + ...: the −h n·E·n part is velocity-free.
     const double s = -mu * r.XA11 * f.h * dot(f.n, in.E * f.n);

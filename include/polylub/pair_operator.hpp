@@ -1,0 +1,107 @@
+// polylub core: the pair resistance operator in compact form.
+//
+// The simplified form's pair resistance (physics.md §3; note Eqs. 12, 18, 22)
+// and the implicit contact springs (contact_implicit.hpp, C5) share one block
+// structure.  With A = X_A nn + Y_A P, P = I − nn, and [n]× the matrix of n×·,
+// rows (F1, T1, F2, T2), columns (U1, ω1, U2, ω2), (F1, T1, F2, T2) = −R·V:
+//
+//   R_F1U1 = −R_F1U2 = A,            R_F1ω1 = Y_B^11 [n]×,   R_F1ω2 = Y_B^21 [n]×,   R_F2· = −R_F1·,
+//   R_T1U1 = −R_T1U2 = −Y_B^11 [n]×, R_T1ω1 = Y_C^11 P,      R_T1ω2 = Y_C^12 P,
+//   R_T2U1 = −R_T2U2 = −Y_B^21 [n]×, R_T2ω1 = Y_C^21 P,      R_T2ω2 = Y_C^22 P.      (P1)
+//
+// So a pair is n and eight scalars; its 6×6 blocks (sphere 1 = rows/columns
+// 0–5, sphere 2 = 6–11) are
+//   D_11 = [[A, B11], [−B11, Y_C^11 P]],  D_22 = [[A, −B21], [B21, Y_C^22 P]],
+//   R_12 = [[−A, B21], [B11, Y_C^12 P]],  R_21 = [[−A, −B11], [−B21, Y_C^21 P]],
+// Bk = Y_B^k1 [n]×.  This header is the one place that writes them: the
+// kernels' closed-form matrix (kernels/pair_matrix.hpp), the engine's
+// assembly and storage (src/engine/resistance_matrix.hpp, lubrication.hpp,
+// contact_term.hpp) use it, and the engine's SIMD row kernels
+// (src/engine/block_kernels.hpp) are tested against it.
+#pragma once
+
+#include <array>
+
+#include "vec.hpp"
+
+namespace polylub {
+
+using Block6 = std::array<double, 36>;  // row-major 6×6
+
+// The coupling part of a pair (its off-diagonal blocks R_12, R_21 and the
+// translational block A): n and six scalars; the rotational diagonal
+// scalars Y_C^11, Y_C^22 travel beside it (they enter the bodies' blocks only).
+struct CompactPair {
+  Vec3 n;
+  double XA = 0, YA = 0, YB11 = 0, YB21 = 0, YC12 = 0, YC21 = 0;
+};
+
+namespace pair_blocks {
+// 3×3 sub-block (r0, c0) of a 6×6 block += s (X nn + Y (I − nn)).
+inline void put_axial(Block6& B, int r0, int c0, double X, double Y, const Vec3& n, double s) noexcept {
+  const double v[3] = {n.x, n.y, n.z};
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) B[6 * (r0 + r) + c0 + c] += s * ((X - Y) * (v[r] * v[c]) + (r == c ? Y : 0.0));  // symmetric bit for bit
+}
+// 3×3 sub-block of v ↦ y n×v, added.
+inline void put_skew(Block6& B, int r0, int c0, double y, const Vec3& n) noexcept {
+  auto at = [&](int r, int c) -> double& { return B[6 * (r0 + r) + c0 + c]; };
+  at(0, 1) += -y * n.z; at(0, 2) += y * n.y;
+  at(1, 0) += y * n.z;  at(1, 2) += -y * n.x;
+  at(2, 0) += -y * n.y; at(2, 1) += y * n.x;
+}
+}  // namespace pair_blocks
+
+// D_11 (first) or D_22 of (P1), added to a body's block.
+inline void add_diagonal_block(Block6& D, const CompactPair& c, double YC11, double YC22, bool first) noexcept {
+  using namespace pair_blocks;
+  put_axial(D, 0, 0, c.XA, c.YA, c.n, 1.0);
+  if (first) {
+    put_skew(D, 0, 3, c.YB11, c.n);
+    put_skew(D, 3, 0, -c.YB11, c.n);
+    put_axial(D, 3, 3, 0.0, YC11, c.n, 1.0);
+  } else {
+    put_skew(D, 0, 3, -c.YB21, c.n);
+    put_skew(D, 3, 0, c.YB21, c.n);
+    put_axial(D, 3, 3, 0.0, YC22, c.n, 1.0);
+  }
+}
+
+// R_12 (rows of sphere 1, columns of 2) or, lower, R_21 of (P1).
+inline Block6 coupling_block(const CompactPair& c, bool lower) noexcept {
+  Block6 B{};
+  const double v[3] = {c.n.x, c.n.y, c.n.z};
+  const double b1 = lower ? -c.YB11 : c.YB21, b2 = lower ? -c.YB21 : c.YB11, yc = lower ? c.YC21 : c.YC12;
+  for (int r = 0; r < 3; ++r)
+    for (int q = 0; q < 3; ++q) {
+      const double nn = v[r] * v[q], id = r == q ? 1.0 : 0.0;
+      B[6 * r + q] = -((c.XA - c.YA) * nn + c.YA * id);
+      B[6 * (r + 3) + q + 3] = yc * (id - nn);
+    }
+  auto skew = [&](int r0, int c0, double y) {
+    B[6 * (r0 + 0) + c0 + 1] = -y * v[2]; B[6 * (r0 + 0) + c0 + 2] = y * v[1];
+    B[6 * (r0 + 1) + c0 + 0] = y * v[2];  B[6 * (r0 + 1) + c0 + 2] = -y * v[0];
+    B[6 * (r0 + 2) + c0 + 0] = -y * v[1]; B[6 * (r0 + 2) + c0 + 1] = y * v[0];
+  };
+  skew(0, 3, b1);
+  skew(3, 0, b2);
+  return B;
+}
+
+// (F1, T1, F2, T2) = −R·(U1, ω1, U2, ω2) of (P1); F2 = −F1.
+struct PairForces {
+  Vec3 F1, T1, F2, T2;
+};
+inline PairForces apply(const CompactPair& c, double YC11, double YC22, const Vec3& U1, const Vec3& w1,
+                        const Vec3& U2, const Vec3& w2) noexcept {
+  const Vec3 n = c.n, dU = U2 - U1;
+  const Vec3 AdU = c.XA * dot(n, dU) * n + c.YA * tangential(n, dU);  // A (U2 − U1)
+  PairForces f;
+  f.F1 = AdU - cross(n, c.YB11 * w1 + c.YB21 * w2);
+  f.T1 = -(YC11 * tangential(n, w1) + c.YC12 * tangential(n, w2)) - c.YB11 * cross(n, dU);
+  f.T2 = -(c.YC21 * tangential(n, w1) + YC22 * tangential(n, w2)) - c.YB21 * cross(n, dU);
+  f.F2 = -f.F1;
+  return f;
+}
+
+}  // namespace polylub
