@@ -207,10 +207,9 @@ class LubricationTerm {
     if (p_.strain_correction) sq -= r.h * dot(n, flow.strain_rate() * n);
     const Vec3 dUt = tangential(n, dU);
     const Vec3 w1 = w[q.i] + flow.omega(), w2 = w[q.j] + flow.omega();
-    // S1 + S2 = μ{(X_G^11 + X_G^21)(nn − I/3) sq + (Y_G^11 + Y_G^21)(n⊗Pv + Pv⊗n)
-    //            − H̄·((Y_H^11 + Y_H^21) ω1 + (Y_H^12 + Y_H^22) ω2)}     (note Eqs. 71, 73)
-    return p_.mu * ((r.XGs * sq) * dev_dyad(n) + r.YGs * sym_dyad2(n, dUt) -
-                    h_dot(n, r.YH1s * w1 + r.YH2s * w2));
+    // S1 + S2 = μ{G^11·ΔU + G^21·ΔU − H̄·((Y_H^11 + Y_H^21) ω1 + (Y_H^12 + Y_H^22) ω2)}
+    // (note Eqs. 71, 73; the kernel's G· and H̄· of pair.hpp, with the summed scalars)
+    return p_.mu * (g_dot(r.XGs, r.YGs, n, sq, dUt) - h_dot(n, r.YH1s * w1 + r.YH2s * w2));
   }
 
   // Lubrication force and torque on every body for fluctuation velocities
