@@ -98,14 +98,11 @@ POLYLUB_INLINE void store_sym(double* p, size_t i, const Sym3T<PackD>& s) noexce
 // The SIMD path covers the forms whose scalars are closed forms (leading and
 // log order); the full-order table and the legacy form run pair by pair.
 template <Form F, Order O>
-inline constexpr bool kVectorised = O != Order::full && F != Form::lammps_poly;
+inline constexpr bool kVectorised = O != Order::full && FormTraits<F>::simd;  // forms.hpp
 
 template <Form F, class T>
 POLYLUB_INLINE PairOutputT<T> kernel(const PairInputT<T>& p, const PairOptions& opt) noexcept {
-  if constexpr (F == Form::full) return kernels::full(p, opt);
-  else if constexpr (F == Form::ball_melrose) return kernels::ball_melrose(p, opt);
-  else if constexpr (F == Form::simplified) return kernels::simplified(p, opt);
-  else return kernels::lammps_poly(p, opt);
+  return FormTraits<F>::eval(p, opt);
 }
 
 // One thread's contiguous share of the pairs.  Kept out of the OpenMP region
@@ -117,10 +114,10 @@ void range(size_t begin, size_t end, const BatchInput in, const PairOptions opti
   PairOptions opt = options;
   opt.order = O;
   opt.stresslet = Stresslet;
-  // The simplified and equal-sphere forms read E only for the strain
-  // correction and never read Ω: skip those loads (memory traffic dominates).
-  const double* E = (F == Form::full || F == Form::lammps_poly || opt.strain_correction) ? in.E : nullptr;
-  const double* Om = (F == Form::full || F == Form::lammps_poly) ? in.Omega : nullptr;
+  // Forms that read E only for the strain correction and never read Ω
+  // (forms.hpp, flow = false): skip those loads (memory traffic dominates).
+  const double* E = (FormTraits<F>::flow || opt.strain_correction) ? in.E : nullptr;
+  const double* Om = FormTraits<F>::flow ? in.Omega : nullptr;
   size_t i = begin;
   if constexpr (kVectorised<F, O>) {
     for (; i + kLanes <= end; i += kLanes) {
@@ -190,11 +187,11 @@ void run_form(const BatchInput& in, const PairOptions& opt, const BatchOutput& o
 inline void run_batch(Form form, const BatchInput& in, const PairOptions& opt, const BatchOutput& out,
                       int threads) {
   using namespace detail_batch;
-  switch (form) {
-    case Form::full: run_form<Form::full>(in, opt, out, threads); break;
-    case Form::simplified: run_form<Form::simplified>(in, opt, out, threads); break;
-    case Form::ball_melrose: run_form<Form::ball_melrose>(in, opt, out, threads); break;
-    case Form::lammps_poly: run_form<Form::lammps_poly>(in, opt, out, threads); break;
+  switch (form) {  // one case per row of forms.hpp
+#define POLYLUB_FORM_RUN(name, kernel, simd, flow) \
+  case Form::name: run_form<Form::name>(in, opt, out, threads); break;
+    POLYLUB_FORMS(POLYLUB_FORM_RUN)
+#undef POLYLUB_FORM_RUN
   }
 }
 
