@@ -124,10 +124,11 @@ def _rel(got, want, floor=1e-300):
     return float(np.linalg.norm(got - want) / max(np.linalg.norm(want), floor))
 
 
-def _reference(pairs, order, h_min, mu=1.0, strain_correction=False, E=None, Omega=None, regularization="floor"):
+def _reference(pairs, order, h_min, mu=1.0, strain_correction=False, E=None, Omega=None, regularization="floor",
+               form="simplified"):
     key = lambda k: np.array([p[k] for p in pairs])  # noqa: E731
     return polylub.pair_lubrication(key("x1"), key("x2"), key("a"), key("b"), key("U1"), key("U2"),
-                                    key("w1"), key("w2"), E=E, Omega=Omega, mu=mu, form="simplified",
+                                    key("w1"), key("w2"), E=E, Omega=Omega, mu=mu, form=form,
                                     order=order, strain_correction=strain_correction, h_min=h_min,
                                     pair_only=True, regularization=regularization)
 
@@ -176,6 +177,22 @@ def test_two_body_shift_regularization_matches_polylub():
         assert _rel(got["F"][2 * k], ref.F1[k]) < 1e-12 and _rel(got["T"][2 * k + 1], ref.T2[k]) < 1e-12, k
         assert _rel(got["S"][2 * k], _sym6(ref.S1[k])) < 1e-12, k
     assert _rel(ref.F1[0], floor.F1[0]) > 0.1  # xi = 5e-3: shifted to 0.015, floored to 0.01
+
+
+@pytest.mark.parametrize("form,order", [("full", "log"), ("full", "full"), ("lammps_poly", "log")])
+def test_two_body_other_forms_match_polylub(form, order):
+    """form FORM: the plugin runs any registered form (include/polylub/forms.hpp), pair by pair, and gives the
+    pair API's answer for it."""
+    rng = np.random.default_rng(17)
+    pairs = _random_pairs(rng, 10)
+    got = _run_pairs(pairs, f"pair_style polylub 0.9 0.001 1.0 order {order} form {form}")
+    ref = _reference(got["pairs"], order, 1e-3, mu=0.9, form=form)
+    simp = _reference(got["pairs"], order, 1e-3, mu=0.9)
+    for k in range(len(pairs)):
+        assert _rel(got["F"][2 * k], ref.F1[k]) < 1e-12, k
+        assert _rel(got["T"][2 * k], ref.T1[k]) < 1e-12 and _rel(got["T"][2 * k + 1], ref.T2[k]) < 1e-12, k
+    if (form, order) != ("full", "log"):  # without an ambient flow, full at order log is the simplified form
+        assert max(_rel(ref.T1[k], simp.T1[k]) for k in range(len(pairs))) > 1e-3
 
 
 def test_two_body_cutoff_and_strain_correction_without_flow():
@@ -611,6 +628,8 @@ def test_error_deform_without_remap_v():
     ("pair_style polylub 1.0 0.001 1.0 drag maybe", "yes or no"),
     ("pair_style polylub 1.0 0.001 1.0 stresslet yes", "keyword"),
     ("pair_style polylub 1.0 0.001 1.0 regularization clip", "regularization"),
+    ("pair_style polylub 1.0 0.001 1.0 form stokesian", "form"),
+    ("pair_style polylub 1.0 0.001 1.0 order full form lammps_poly", "lammps_poly"),
 ])
 def test_error_bad_settings(style, fragment):
     _expect_error(BASE + [style], fragment)

@@ -38,6 +38,7 @@
 #include "utils.h"
 
 #include "polylub/kernels/simplified.hpp"
+#include "polylub/lubrication.hpp"
 #include "polylub/single.hpp"
 #include "polylub/simd.hpp"
 
@@ -319,7 +320,8 @@ void PairPolylub::evaluate_share_simd(Share &sh, const Flow &flow)
   }
 }
 
-// Order "full" (tabulated O(1) constants, double only): one pair at a time.
+// Order "full" (tabulated O(1) constants, double only) and every form but the
+// simplified one (forms.hpp, through pair_lubrication): one pair at a time.
 template <bool Stresslet>
 void PairPolylub::evaluate_share_scalar(Share &sh, const Flow &flow)
 {
@@ -342,8 +344,9 @@ void PairPolylub::evaluate_share_scalar(Share &sh, const Flow &flow)
     in.w1 = {o1[0], o1[1], o1[2]};
     in.w2 = {o2[0], o2[1], o2[2]};
     in.E = {flow.E[0], flow.E[1], flow.E[2], flow.E[3], flow.E[4], flow.E[5]};
+    in.Omega = {flow.Om[0], flow.Om[1], flow.Om[2]};
     in.mu = mu_;
-    const polylub::PairOutput r = polylub::kernels::simplified(in, opt);
+    const polylub::PairOutput r = polylub::pair_lubrication(static_cast<polylub::Form>(form_), in, opt);
     const double vals[kOut] = {r.F1.x,  r.F1.y,  r.F1.z,  r.T1.x,  r.T1.y,  r.T1.z,  r.T2.x,
                                r.T2.y,  r.T2.z,  r.S1.xx, r.S1.yy, r.S1.zz, r.S1.xy, r.S1.xz,
                                r.S1.yz, r.S2.xx, r.S2.yy, r.S2.zz, r.S2.xy, r.S2.xz, r.S2.yz};
@@ -363,7 +366,7 @@ void PairPolylub::evaluate_share(Share &sh, bool stresslet, const Flow &flow)
   constexpr int W = kLanes;
   const bool sc = strain_correction_;
   const bool va = stresslet && vflag_atom;
-  if (order_ == 2) {
+  if (order_ == 2 || form_ != static_cast<int>(polylub::Form::simplified)) {  // any form, pair by pair
     if (stresslet) evaluate_share_scalar<true>(sh, flow);
     else evaluate_share_scalar<false>(sh, flow);
   } else if (va) {

@@ -22,6 +22,7 @@
 #include "utils.h"
 
 #include "polylub/kernels/simplified.hpp"
+#include "polylub/lubrication.hpp"
 #include "polylub/simd.hpp"
 
 #ifdef _OPENMP
@@ -76,6 +77,7 @@ void PairPolylub::allocate()
 /* ----------------------------------------------------------------------
    pair_style polylub mu h_min h_max [order leading|log|full] [drag yes|no]
                       [strain_correction yes|no] [regularization floor|shift]
+                      [form simplified|full|ball_melrose|lammps_poly|...]
 ------------------------------------------------------------------------- */
 
 void PairPolylub::settings(int narg, char **arg)
@@ -91,6 +93,7 @@ void PairPolylub::settings(int narg, char **arg)
   drag_ = false;
   strain_correction_ = false;
   regularization_ = 0;
+  form_ = static_cast<int>(polylub::Form::simplified);
 
   for (int iarg = 3; iarg < narg; iarg += 2) {
     const std::string key(arg[iarg]);
@@ -107,6 +110,15 @@ void PairPolylub::settings(int narg, char **arg)
       drag_ = parse_yes_no(FLERR, "drag", val, lmp);
     } else if (key == "strain_correction") {
       strain_correction_ = parse_yes_no(FLERR, "strain_correction", val, lmp);
+    } else if (key == "form") {
+      const std::string v(val);
+      form_ = -1;
+      std::string all;
+      for (int i = 0; i < polylub::kForms; i++) {
+        if (v == polylub::kFormNames[i]) form_ = i;
+        all += (i ? ", " : "") + std::string(polylub::kFormNames[i]);
+      }
+      if (form_ < 0) error->all(FLERR, "Illegal pair_style polylub form '{}': expected one of {}", v, all);
     } else if (key == "regularization") {
       const std::string v(val);
       regularization_ = -1;
@@ -116,12 +128,14 @@ void PairPolylub::settings(int narg, char **arg)
         error->all(FLERR, "Illegal pair_style polylub regularization '{}': expected floor or shift", v);
     } else {
       error->all(FLERR,
-                 "Illegal pair_style polylub keyword '{}': expected order, drag, strain_correction or "
-                 "regularization",
+                 "Illegal pair_style polylub keyword '{}': expected order, drag, strain_correction, "
+                 "regularization or form",
                  key);
     }
   }
 
+  if (form_ == static_cast<int>(polylub::Form::lammps_poly) && order_ == 2)
+    error->all(FLERR, "Illegal pair_style polylub order full: form lammps_poly has only the orders leading and log");
   if (!(mu_ > 0.0) || !std::isfinite(mu_))
     error->all(FLERR, "Illegal pair_style polylub mu = {}: the viscosity must be finite and > 0", mu_);
   if (!(h_min_ > 0.0) || !std::isfinite(h_min_))
