@@ -174,6 +174,14 @@ NB_MODULE(_core, m) {
         nb::arg("F2"), nb::arg("T1"), nb::arg("T2"), nb::arg("S1").none(), nb::arg("S2").none(),
         nb::arg("threads") = 0, nb::arg("regularization") = "floor",
         "pair_batch into preallocated outputs; S1 = S2 = None skips stresslets.");
+  m.def("form_order_error", [](const std::string& form, const std::string& order) {
+          int f = -1, o = -1;
+          for (int i = 0; i < kForms; ++i) if (form == kFormNames[i]) f = i;
+          for (int i = 0; i < kOrders; ++i) if (order == kOrderNames[i]) o = i;
+          if (f < 0 || o < 0) throw std::invalid_argument("form, order: unknown name");
+          return form_order_error(static_cast<Form>(f), static_cast<Order>(o));
+        }, nb::arg("form"), nb::arg("order"),
+        "The message naming 'order' when the form lacks that order (forms.hpp), or ''.");
   m.def("resistance_batch", &resistance_batch, nb::arg("order"), nb::arg("a"), nb::arg("b"),
         nb::arg("xi"), nb::arg("pair_only"), nb::arg("threads") = 0,
         "All 44 resistance scalars for M pairs, shape (M, 44), in resistance_keys() order.");

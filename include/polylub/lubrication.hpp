@@ -3,6 +3,8 @@
 // registry the Form enum, its names and the dispatch.
 #pragma once
 
+#include <string>
+
 #include "forms.hpp"
 #include "pair.hpp"
 #include "resistance.hpp"
@@ -10,13 +12,13 @@
 namespace polylub {
 
 enum class Form : int {
-#define POLYLUB_FORM_ENUM(name, kernel, simd, flow) name,
+#define POLYLUB_FORM_ENUM(name, kernel, simd, flow, full) name,
   POLYLUB_FORMS(POLYLUB_FORM_ENUM)
 #undef POLYLUB_FORM_ENUM
 };
 // The forms' names, index = the enum's value.
 inline constexpr const char* kFormNames[] = {
-#define POLYLUB_FORM_NAME(name, kernel, simd, flow) #name,
+#define POLYLUB_FORM_NAME(name, kernel, simd, flow, full) #name,
     POLYLUB_FORMS(POLYLUB_FORM_NAME)
 #undef POLYLUB_FORM_NAME
 };
@@ -25,11 +27,12 @@ inline constexpr int kForms = static_cast<int>(sizeof(kFormNames) / sizeof(kForm
 // The registry's row of form F: its kernel and properties.
 template <Form F>
 struct FormTraits;
-#define POLYLUB_FORM_TRAITS(name, kernel, simd_, flow_)                                            \
+#define POLYLUB_FORM_TRAITS(name, kernel, simd_, flow_, full_)                                            \
   template <>                                                                                      \
   struct FormTraits<Form::name> {                                                                  \
     static constexpr bool simd = simd_;                                                            \
     static constexpr bool flow = flow_;                                                            \
+    static constexpr bool full_order = full_;                                                      \
     template <class T>                                                                             \
     static POLYLUB_INLINE PairOutputT<T> eval(const PairInputT<T>& in, const PairOptions& opt) noexcept { \
       return kernels::kernel(in, opt);                                                             \
@@ -38,9 +41,22 @@ struct FormTraits;
 POLYLUB_FORMS(POLYLUB_FORM_TRAITS)
 #undef POLYLUB_FORM_TRAITS
 
+// Whether each form has order "full", index = the enum's value.
+inline constexpr bool kFormHasFullOrder[] = {
+#define POLYLUB_FORM_FULL(name, kernel, simd, flow, full) full,
+    POLYLUB_FORMS(POLYLUB_FORM_FULL)
+#undef POLYLUB_FORM_FULL
+};
+// The one check of a form's orders: the message naming `order`, or "" when the pair is valid.
+inline std::string form_order_error(Form form, Order order) {
+  if (order != Order::full || kFormHasFullOrder[static_cast<int>(form)]) return "";
+  return std::string("order: form '") + kFormNames[static_cast<int>(form)] +
+         "' has only the orders 'leading' and 'log'";
+}
+
 POLYLUB_INLINE PairOutput pair_lubrication(Form form, const PairInput& in, const PairOptions& opt) noexcept {
   switch (form) {
-#define POLYLUB_FORM_CALL(name, kernel, simd, flow) \
+#define POLYLUB_FORM_CALL(name, kernel, simd, flow, full) \
   case Form::name: return FormTraits<Form::name>::eval(in, opt);
     POLYLUB_FORMS(POLYLUB_FORM_CALL)
 #undef POLYLUB_FORM_CALL

@@ -134,8 +134,10 @@ void PairPolylub::settings(int narg, char **arg)
     }
   }
 
-  if (form_ == static_cast<int>(polylub::Form::lammps_poly) && order_ == 2)
-    error->all(FLERR, "Illegal pair_style polylub order full: form lammps_poly has only the orders leading and log");
+  if (const std::string e = polylub::form_order_error(static_cast<polylub::Form>(form_),
+                                                       static_cast<polylub::Order>(order_));
+      !e.empty())
+    error->all(FLERR, "Illegal pair_style polylub {}", e);
   if (!(mu_ > 0.0) || !std::isfinite(mu_))
     error->all(FLERR, "Illegal pair_style polylub mu = {}: the viscosity must be finite and > 0", mu_);
   if (!(h_min_ > 0.0) || !std::isfinite(h_min_))

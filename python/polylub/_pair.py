@@ -95,9 +95,8 @@ def pair_lubrication(x1, x2, a, b, U1, U2, w1, w2, E=None, Omega=None, mu=1.0,
     choice(regularization, "regularization", REGULARIZATIONS)
     if regularization != "floor" and h_min is None:
         raise ValueError(f"regularization: {regularization!r} needs h_min, the gap it shifts by")
-    if form == "lammps_poly" and order == "full":
-        raise ValueError("order: form='lammps_poly' reproduces lubricate/poly, which has only "
-                         "order 'leading' (flaglog 0) or 'log' (flaglog 1)")
+    if err := _core.form_order_error(form, order):  # the registry's orders (forms.hpp)
+        raise ValueError(err)
     vecs = {name: vector(val, name) for name, val in
             (("x1", x1), ("x2", x2), ("U1", U1), ("U2", U2), ("w1", w1), ("w2", w2))}
     scal = {"a": positive(per_pair_scalar(a, "a"), "a"), "b": positive(per_pair_scalar(b, "b"), "b"),

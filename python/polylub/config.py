@@ -21,6 +21,7 @@ if sys.version_info >= (3, 11):
 else:  # pragma: no cover
     import tomli as tomllib
 
+from . import _core
 from .params import PARAMS, schema
 
 __all__ = ["ConfigError", "SCHEMA", "load_config", "resolve", "parse_override", "simulation_kwargs", "dump_toml"]
@@ -135,8 +136,8 @@ def _cross_checks(cfg):
                           f"({lub['h_min']:g} >= {lub['h_max']:g})")
     if lub["order"] != "leading" and lub["h_max"] > 1.0:
         raise ConfigError(f"lubrication.h_max: must be <= 1 with order '{lub['order']}', got {lub['h_max']:g}")
-    if lub["form"] == "lammps_poly" and lub["order"] == "full":
-        raise ConfigError("lubrication.order: form 'lammps_poly' has only the orders 'leading' and 'log'")
+    if err := _core.form_order_error(lub["form"], lub["order"]):  # the registry's orders (forms.hpp)
+        raise ConfigError("lubrication." + err)
     if flow["control"] == "rate" and flow["shear_rate"] == 0:
         raise ConfigError("flow.shear_rate: must be non-zero under rate control")
     if flow["control"] == "stress" and flow["stress"] == 0:

@@ -122,8 +122,8 @@ class Simulation:
         choice(integrator, "integrator", INTEGRATORS)
         choice(lubrication_in_contact, "lubrication_in_contact", IN_CONTACT)
         choice(contact_scheme, "contact_scheme", CONTACT_SCHEMES)
-        if form == "lammps_poly" and order == "full":
-            raise ValueError("order: form 'lammps_poly' has only the orders 'leading' and 'log'")
+        if err := _core.form_order_error(form, order):  # the registry's orders (forms.hpp)
+            raise ValueError(err)
         h_min = _number(h_min, "h_min", positive=True)
         h_max = _number(h_max, "h_max", positive=True)
         if not h_min < h_max:

@@ -70,8 +70,7 @@ struct LubricationParams {
       throw std::invalid_argument("h_max: must be <= 1 with order 'log' or 'full' (ln(1/xi) changes sign at "
                                   "xi = 1 and the resistance would lose definiteness), got " +
                                   std::to_string(h_max));
-    if (form == Form::lammps_poly && order == Order::full)
-      throw std::invalid_argument("order: form 'lammps_poly' has only the orders 'leading' and 'log'");
+    if (const std::string e = form_order_error(form, order); !e.empty()) throw std::invalid_argument(e);
     if (!(mu > 0.0) || !std::isfinite(mu)) throw std::invalid_argument("mu: viscosity must be finite and > 0");
   }
 };
