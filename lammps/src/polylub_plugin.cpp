@@ -26,23 +26,19 @@ extern "C" void lammpsplugin_init(void *lmp, void *handle, void *regfunc)
   // instance (the plugin depends only on the stable Pair interface)
   const char *version = static_cast<LAMMPS *>(lmp)->version;
 
-  polylub_plugin_descriptor d{};
-  d.version = version;
-  d.style = "pair";
-  d.name = "polylub";
-  d.info = "polylub near-field lubrication between unequal spheres (simplified kernel, stresslet virial)";
-  d.author = "polylub project";
-  d.creator.v1 = &create_polylub;
-  d.handle = handle;
-  reg(&d, lmp);
-
-  polylub_plugin_descriptor t{};
-  t.version = version;
-  t.style = "pair";
-  t.name = "polylub/omp";
-  t.info = "polylub near-field lubrication, OpenMP threads (deterministic, race-free)";
-  t.author = "polylub project";
-  t.creator.v1 = &create_polylub_omp;
-  t.handle = handle;
-  reg(&t, lmp);
+  auto add = [&](const char *name, const char *info, decltype(polylub_plugin_descriptor{}.creator.v1) creator) {
+    polylub_plugin_descriptor d{};
+    d.version = version;
+    d.style = "pair";
+    d.name = name;
+    d.info = info;
+    d.author = "polylub project";
+    d.creator.v1 = creator;
+    d.handle = handle;
+    reg(&d, lmp);
+  };
+  add("polylub", "polylub near-field lubrication between unequal spheres (any form of the core, stresslet virial)",
+      &create_polylub);
+  add("polylub/omp", "polylub near-field lubrication, OpenMP threads (deterministic, race-free)",
+      &create_polylub_omp);
 }
