@@ -59,6 +59,8 @@ def test_stiffness_trajectories_smoke():
 
     rows = st.run(40, 0.5, 0.03, 1.0, 0, points=6)
     assert [r["stiffness"] for r in rows] == [c[0] for c in st.CASES]
+    steps = st.run(40, 0.5, 0.02, 1.0, 0, points=4, cases=st.STEPS)
+    assert steps[-1]["median_dev"] == 0.0 and len(steps) == len(st.STEPS)
     by = {r["stiffness"]: r for r in rows}
     assert by["kn = 1e9"]["median_dev"] == 0.0
     assert by["kn = 1e8"]["median_dev"] < 0.05
