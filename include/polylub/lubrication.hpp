@@ -27,12 +27,11 @@ inline constexpr int kForms = static_cast<int>(sizeof(kFormNames) / sizeof(kForm
 // The registry's row of form F: its kernel and properties.
 template <Form F>
 struct FormTraits;
-#define POLYLUB_FORM_TRAITS(name, kernel, simd_, flow_, full_)                                            \
+#define POLYLUB_FORM_TRAITS(name, kernel, simd_, flow_, full)                                            \
   template <>                                                                                      \
   struct FormTraits<Form::name> {                                                                  \
     static constexpr bool simd = simd_;                                                            \
     static constexpr bool flow = flow_;                                                            \
-    static constexpr bool full_order = full_;                                                      \
     template <class T>                                                                             \
     static POLYLUB_INLINE PairOutputT<T> eval(const PairInputT<T>& in, const PairOptions& opt) noexcept { \
       return kernels::kernel(in, opt);                                                             \
