@@ -6,6 +6,7 @@
 #include <nanobind/stl/string.h>
 #include <nanobind/stl/vector.h>
 
+#include <cmath>
 #include <cstring>
 #include <memory>
 #include <stdexcept>
@@ -94,7 +95,7 @@ engine::SimulationParams parse_params(const nb::dict& o) {
   return p;
 }
 
-// [{name, kind, default, choices}] of engine/options.hpp, the defaults read
+// [{name, kind, default, choices, lo, hi, lo_open, hi_open}] of engine/options.hpp, the defaults read
 // off a default-constructed SimulationParams.
 nb::list engine_option_table() {
   using K = engine::EngineOption::Kind;
@@ -113,6 +114,11 @@ nb::list engine_option_table() {
       case K::number: r["kind"] = "float"; r["default"] = v; break;
     }
     r["choices"] = ch;
+    const engine::Bound& b = o.bound;  // None where unbounded
+    r["lo"] = std::isfinite(b.lo) ? nb::cast(b.lo) : nb::none();
+    r["hi"] = std::isfinite(b.hi) ? nb::cast(b.hi) : nb::none();
+    r["lo_open"] = b.lo_open;
+    r["hi_open"] = b.hi_open;
     out.append(r);
   }
   return out;

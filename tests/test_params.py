@@ -135,3 +135,66 @@ def test_pair_api_shift_regularization(form):
         at(0.1, regularization="shift")
     with pytest.raises(ValueError, match="regularization"):
         at(0.1, h_min=h_min, regularization="clip")
+
+
+def test_engine_rows_take_the_engines_bounds():
+    for p in params.PARAMS:
+        if not p.engine or p.name == "contact.overlap":  # overlap: None, not the engine's 0, means "no target"
+            continue
+        o = params.ENGINE[p.engine]
+        assert (p.lo, p.hi, p.lo_open, p.hi_open) == (o["lo"], o["hi"], o["lo_open"], o["hi_open"]), p.name
+    o = params.row("contact.overlap")
+    assert (o.lo, o.hi, o.lo_open, o.hi_open) == (0.0, 0.5, True, True)
+
+
+def _outside(p):
+    """Values just outside row p's bounds (each side it has)."""
+    out = []
+    if p.lo is not None:
+        out.append(p.lo if p.lo_open else p.lo - 1)
+    if p.hi is not None:
+        out.append(p.hi if p.hi_open else p.hi + 1)
+    return out
+
+
+BOUNDED = [(p, v) for p in params.PARAMS if p.kind in ("int", "float") and p.kw for v in _outside(p)]
+
+
+@pytest.mark.parametrize("p,bad", BOUNDED, ids=[f"{p.name}={v:g}" for p, v in BOUNDED])
+def test_one_rule_for_toml_keyword_and_engine(p, bad):
+    """A value outside its bound: the TOML, the Simulation keyword and (for engine options) the engine itself
+    reject it with the same rule, each naming the key in its own terms."""
+    bad = int(bad) if p.kind == "int" else float(bad)
+    with pytest.raises(config.ConfigError) as toml:
+        config.resolve({p.section: {p.key: bad}})
+    rule = str(toml.value).split(": ", 1)[1]
+    assert str(toml.value).startswith(f"{p.name}: must be"), toml.value
+    s = polylub.Suspension.random(20, 0.2, seed=0)
+    with pytest.raises(ValueError) as kw:
+        Simulation(s, **{p.kw: bad})
+    assert str(kw.value) == f"{p.kw}: {rule}"
+    if p.engine and p.name != "contact.overlap":
+        with pytest.raises(ValueError) as eng:
+            _engine({p.engine: bad})
+        assert str(eng.value).split(": ", 1)[1].split(", got")[0] == rule.split(", got")[0], eng.value
+
+
+def test_relations_are_checked_once_for_toml_and_keywords():
+    s = polylub.Suspension.random(20, 0.2, seed=0)
+    cases = [dict(h_min=0.5, h_max=0.4), dict(kn=1e5, overlap=1e-3), dict(friction=0.5, kn=1e5, kt=0.0),
+             dict(control="stress"), dict(shear_rate=0.0), dict(form="lammps_poly", order="full"),
+             dict(kt=1.0), dict(rolling=0.1, kn=1e5, kr=0.0)]
+    for case in cases:
+        with pytest.raises(ValueError) as kw:
+            Simulation(s, **case)
+        raw = {}
+        for k, v in case.items():
+            row = next(p for p in params.PARAMS if p.kw == k)
+            raw.setdefault(row.section, {})[row.key] = v
+        with pytest.raises(config.ConfigError) as toml:
+            config.resolve(raw)
+        # the same sentence, section.key in place of the keyword
+        named = str(toml.value)
+        for p in sorted((p for p in params.PARAMS if p.kw), key=lambda p: -len(p.name)):
+            named = named.replace(p.name, p.kw)
+        assert named == str(kw.value), (case, str(toml.value), str(kw.value))

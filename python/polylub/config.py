@@ -12,7 +12,6 @@ key (with a did-you-mean suggestion for an unknown key) or the file.
 from __future__ import annotations
 
 import difflib
-import math
 import os
 import sys
 
@@ -21,7 +20,7 @@ if sys.version_info >= (3, 11):
 else:  # pragma: no cover
     import tomli as tomllib
 
-from . import _core
+from . import params
 from .params import PARAMS, schema
 
 __all__ = ["ConfigError", "SCHEMA", "load_config", "resolve", "parse_override", "simulation_kwargs", "dump_toml"]
@@ -36,54 +35,15 @@ class ConfigError(ValueError):
 SCHEMA = schema()
 
 
-def _suggest(word, options):
-    m = difflib.get_close_matches(word, list(options), n=1, cutoff=0.5)
-    return f" (did you mean '{m[0]}'?)" if m else ""
+_suggest = params.suggest
 
 
 def _check_value(section, key, value):
-    spec = SCHEMA[section][key]
-    name = f"{section}.{key}"
-    kind = spec["kind"]
-    if value is None and spec["optional"]:
-        return None
-    if kind == "bool":
-        if not isinstance(value, bool):
-            raise ConfigError(f"{name}: expected true or false, got {value!r}")
-        return value
-    if kind == "str":
-        if not isinstance(value, str):
-            raise ConfigError(f"{name}: expected a string, got {value!r}")
-        if spec["choices"] and value not in spec["choices"]:
-            raise ConfigError(f"{name}: unknown value {value!r}{_suggest(value, spec['choices'])}; "
-                              f"expected one of {', '.join(spec['choices'])}")
-        return value
-    if kind == "list3":
-        if not isinstance(value, (list, tuple)) or len(value) != 3:
-            raise ConfigError(f"{name}: expected a list of three numbers, got {value!r}")
-        return [_number(name, v, spec) for v in value]
-    if kind == "int":
-        if isinstance(value, bool) or not isinstance(value, int):
-            if isinstance(value, float) and value.is_integer():
-                value = int(value)
-            else:
-                raise ConfigError(f"{name}: expected an integer, got {value!r}")
-        return int(_number(name, value, spec))
-    return _number(name, value, spec)
-
-
-def _number(name, value, spec):
-    if isinstance(value, bool) or not isinstance(value, (int, float)):
-        raise ConfigError(f"{name}: expected a number, got {value!r}")
-    v = float(value)
-    if not math.isfinite(v):
-        raise ConfigError(f"{name}: must be finite, got {value!r}")
-    lo, hi = spec["lo"], spec["hi"]
-    if lo is not None and (v < lo or (spec["lo_open"] and v == lo)):
-        raise ConfigError(f"{name}: must be {'>' if spec['lo_open'] else '>='} {lo:g}, got {value!r}")
-    if hi is not None and v > hi:
-        raise ConfigError(f"{name}: must be <= {hi:g}, got {value!r}")
-    return int(value) if spec["kind"] == "int" else v
+    """One value against its registry row (params.check), as a ConfigError naming section.key."""
+    try:
+        return params.check(params.row(f"{section}.{key}"), value, f"{section}.{key}")
+    except ValueError as e:
+        raise ConfigError(str(e)) from None
 
 
 def parse_override(text):
@@ -130,34 +90,20 @@ def resolve(raw: dict, overrides=(), source="config") -> dict:
 
 
 def _cross_checks(cfg):
-    lub, flow, sysc = cfg["lubrication"], cfg["flow"], cfg["system"]
-    if not lub["h_min"] < lub["h_max"]:
-        raise ConfigError(f"lubrication.h_min: must be smaller than lubrication.h_max "
-                          f"({lub['h_min']:g} >= {lub['h_max']:g})")
-    if lub["order"] != "leading" and lub["h_max"] > 1.0:
-        raise ConfigError(f"lubrication.h_max: must be <= 1 with order '{lub['order']}', got {lub['h_max']:g}")
-    if err := _core.form_order_error(lub["form"], lub["order"]):  # the registry's orders (forms.hpp)
-        raise ConfigError("lubrication." + err)
-    if flow["control"] == "rate" and flow["shear_rate"] == 0:
-        raise ConfigError("flow.shear_rate: must be non-zero under rate control")
-    if flow["control"] == "stress" and flow["stress"] == 0:
-        raise ConfigError("flow.stress: control = 'stress' needs a non-zero target stress")
-    c = cfg["contact"]
-    if c["kn"] is not None and c["overlap"] is not None:
-        raise ConfigError("contact.overlap: give either contact.kn (a fixed stiffness) or contact.overlap "
-                          "(kn set by the overlap target), not both")
-    if c["overlap"] is not None and not c["overlap"] < 0.5:
-        raise ConfigError(f"contact.overlap: must be < 0.5 (a fraction of the smaller radius), got {c['overlap']:g}")
-    if c["kn"] is None and c["kt"] is not None:
-        raise ConfigError("contact.kt: with an overlap target kt follows kn; set contact.kt_ratio instead")
-    if c["kn"] is None and c["kr"] is not None:
-        raise ConfigError("contact.kr: with an overlap target kr follows kn (kr = kt)")
-    if c["friction"] > 0 and (c["kt"] == 0 or (c["kt"] is None and c["kt_ratio"] == 0)):
-        raise ConfigError("contact.kt: must be > 0 when contact.friction > 0")
+    """The relations between values: the registry's (params.cross_check, shared with Simulation), then the
+    packing's."""
+    try:
+        params.cross_check({p.kw: cfg[p.section][p.key] for p in PARAMS if p.kw}, name=lambda kw: _KW_NAME[kw])
+    except ValueError as e:
+        raise ConfigError(str(e)) from None
+    sysc = cfg["system"]
     if sysc["distribution"] == "file" and not sysc["file"]:
         raise ConfigError("system.file: distribution = 'file' needs a configuration file")
     if sysc["distribution"] != "file" and sysc["file"]:
         raise ConfigError("system.file: set system.distribution = 'file' to start from a file")
+
+
+_KW_NAME = {p.kw: p.name for p in PARAMS if p.kw}
 
 
 def load_config(path, overrides=()) -> dict:

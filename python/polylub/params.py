@@ -1,4 +1,4 @@
-"""The parameters of a run: one registry of name, type, default, bounds and doc.
+"""The parameters of a run: one registry of name, type, default, bounds and doc, and their checks.
 
 Every user-facing parameter has one row here, with its TOML key
 (``section.key``), its keyword of :class:`polylub.Simulation` and, where the
@@ -8,16 +8,25 @@ options are not written here: they are read from the engine itself
 that the C++ structs are their one home; so are the names of the choices of
 every enum.  The rows without an engine option (the packing, the run length,
 the outputs, the Python-side conventions such as ``kt_ratio``) hold their
-default here.  The TOML schema (config.py), the keyword defaults of
-``Simulation``, ``polylub config`` and the tables of docs/cli.md derive from
-this registry (tests/test_params.py checks the tables).
+default here.  The bounds of the engine's options are the engine's too
+(options.hpp, which checks them again in C++).  The TOML schema (config.py),
+the keyword defaults of ``Simulation``, ``polylub config`` and the tables of
+docs/cli.md derive from this registry (tests/test_params.py checks the
+tables), and so do the checks of both the TOML and ``Simulation``: ``check``
+(one value against its row) and ``cross_check`` (the relations between
+values), which name the key in the caller's terms.
 """
 
 from __future__ import annotations
 
+import difflib
+import math
+import numbers
+
 from . import _core
 
-__all__ = ["ENGINE", "PARAMS", "SECTIONS", "Param", "choices", "default", "kw_default", "markdown_table", "schema"]
+__all__ = ["ENGINE", "PARAMS", "SECTIONS", "Param", "check", "check_kw", "choices", "cross_check", "default",
+           "kw_default", "markdown_table", "row", "schema", "suggest"]
 
 #: the engine's options by name: dict(name, kind, default, choices)
 ENGINE = {o["name"]: o for o in _core.engine_options()}
@@ -29,11 +38,11 @@ class Param:
     """One parameter: TOML ``section.key``, Simulation keyword ``kw`` (None: TOML only), engine option
     ``engine`` (None: Python only), kind (int, float, bool, str, list3), default, bounds and doc."""
 
-    __slots__ = ("section", "key", "kw", "engine", "kind", "default", "doc", "lo", "hi", "lo_open", "choices",
-                 "optional", "shown")
+    __slots__ = ("section", "key", "kw", "engine", "kind", "default", "doc", "lo", "hi", "lo_open", "hi_open",
+                 "choices", "optional", "shown")
 
-    def __init__(self, name, kind, doc, default=_FROM_ENGINE, *, kw=None, engine=None, lo=None, hi=None,
-                 lo_open=False, choices=None, optional=False, shown=None):
+    def __init__(self, name, kind, doc, default=_FROM_ENGINE, *, kw=None, engine=None, lo=_FROM_ENGINE,
+                 hi=_FROM_ENGINE, lo_open=False, hi_open=False, choices=None, optional=False, shown=None):
         self.section, self.key = name.split(".")
         self.kw = kw
         self.engine = engine
@@ -44,7 +53,13 @@ class Param:
         if kind == "str" and choices is None and engine is not None:
             choices = tuple(ENGINE[engine]["choices"])
         self.choices = choices
-        self.doc, self.lo, self.hi, self.lo_open, self.optional = doc, lo, hi, lo_open, optional
+        if lo is _FROM_ENGINE and hi is _FROM_ENGINE and engine is not None:  # the engine's bounds (options.hpp)
+            o = ENGINE[engine]
+            lo, hi, lo_open, hi_open = o["lo"], o["hi"], o["lo_open"], o["hi_open"]
+        lo = None if lo is _FROM_ENGINE else lo
+        hi = None if hi is _FROM_ENGINE else hi
+        self.doc, self.lo, self.hi, self.lo_open, self.hi_open = doc, lo, hi, lo_open, hi_open
+        self.optional = optional
         self.shown = shown  # how the docs show a default of None
 
     @property
@@ -80,14 +95,14 @@ PARAMS = [
     _e("flow.control", "str", "rate (shear_rate fixed) or stress (stress fixed)"),
     _e("flow.shear_rate", "float", "imposed shear rate (rate control; the initial guess otherwise)"),
     _e("flow.stress", "float", "target shear stress sigma_xy under stress control (units of viscosity/time)"),
-    _e("flow.viscosity", "float", "solvent viscosity mu", lo=0.0, lo_open=True),
+    _e("flow.viscosity", "float", "solvent viscosity mu"),
     # [lubrication]
     _e("lubrication.enabled", "bool", "pair lubrication on (false: drag and contacts only)", engine="lubrication",
        kw="lubrication"),
     _e("lubrication.form", "str", "pair kernel form"),
     _e("lubrication.order", "str", "resistance order"),
-    _e("lubrication.h_min", "float", "gap regularisation xi_min (dimensionless gap 2h/(a+b))", lo=0.0, lo_open=True),
-    _e("lubrication.h_max", "float", "lubrication cut-off gap xi_max", lo=0.0, lo_open=True),
+    _e("lubrication.h_min", "float", "gap regularisation xi_min (dimensionless gap 2h/(a+b))"),
+    _e("lubrication.h_max", "float", "lubrication cut-off gap xi_max"),
     _e("lubrication.regularization", "str", "floor: xi -> max(xi, h_min); shift: xi -> xi + h_min (LF_DEM)"),
     _e("lubrication.in_contact", "str", "lubrication of overlapping pairs: frozen at h_min, or off",
        kw="lubrication_in_contact"),
@@ -96,49 +111,45 @@ PARAMS = [
     # [contact]
     Param("contact.overlap", "float", "target largest overlap / smaller radius; kn follows it (default "
           f"{_OVERLAP_TARGET:g} unless kn is given; docs/contact.md §6)", None, kw="overlap", engine="overlap",
-          lo=0.0, hi=0.5, lo_open=True, optional=True, shown=f"(`{_OVERLAP_TARGET:g}` unless `contact.kn` is given)"),
+          lo=0.0, hi=0.5, lo_open=True, hi_open=True, optional=True,
+          shown=f"(`{_OVERLAP_TARGET:g}` unless `contact.kn` is given)"),  # None, not 0, is "no target" here
     Param("contact.kn", "float", "fixed normal spring stiffness, units of mu a/time, instead of an overlap target "
-          "(docs/engine.md §1)", None, kw="kn", engine="kn", lo=0.0, lo_open=True, optional=True,
+          "(docs/engine.md §1)", None, kw="kn", engine="kn", optional=True,
           shown="(none: overlap target)"),
     Param("contact.kt", "float", "fixed tangential spring stiffness (default: kt_ratio kn); only with contact.kn",
-          None, kw="kt", engine="kt", lo=0.0, optional=True, shown="(`kt_ratio` kn)"),
+          None, kw="kt", engine="kt", optional=True, shown="(`kt_ratio` kn)"),
     Param("contact.kt_ratio", "float", "kt / kn when kt is not given", 0.5, kw="kt_ratio", lo=0.0),
     _e("contact.scheme", "str", "contact springs: implicit (linearised over the step, the rigid limit; "
        "docs/contact.md §5) or explicit (the reference of the tests)",
        engine="contact_scheme", kw="contact_scheme"),
-    _e("contact.tangential_dashpot", "float", "tangential dashpot gamma_t of sticking contacts", lo=0.0),
-    _e("contact.set_tol", "float", "active-set tolerance on sliding loads and directions", lo=0.0, hi=1.0,
-       lo_open=True),
+    _e("contact.tangential_dashpot", "float", "tangential dashpot gamma_t of sticking contacts"),
+    _e("contact.set_tol", "float", "active-set tolerance on sliding loads and directions"),
     _e("contact.max_passes", "int", "solves per step for the contact active set (from half of them the set is "
-       "frozen and the step halved; docs/contact.md §5)", lo=2),
-    _e("contact.overlap_memory", "float", "strain memory of the overlap average of the stiffness control", lo=0.0,
-       lo_open=True),
-    _e("contact.overlap_relax", "float", "strain over which kn relaxes to the overlap target", lo=0.0,
-       lo_open=True),
-    _e("contact.friction", "float", "Coulomb sliding friction coefficient mu_s", lo=0.0),
-    _e("contact.dashpot", "float", "normal dashpot gamma_n", lo=0.0),
-    _e("contact.rolling", "float", "rolling friction coefficient mu_r", lo=0.0),
-    Param("contact.kr", "float", "rolling spring stiffness (default: kt)", None, kw="kr", engine="kr", lo=0.0,
+       "frozen and the step halved; docs/contact.md §5)"),
+    _e("contact.overlap_memory", "float", "strain memory of the overlap average of the stiffness control"),
+    _e("contact.overlap_relax", "float", "strain over which kn relaxes to the overlap target"),
+    _e("contact.friction", "float", "Coulomb sliding friction coefficient mu_s"),
+    _e("contact.dashpot", "float", "normal dashpot gamma_n"),
+    _e("contact.rolling", "float", "rolling friction coefficient mu_r"),
+    Param("contact.kr", "float", "rolling spring stiffness (default: kt)", None, kw="kr", engine="kr",
           optional=True, shown="`kt`"),
-    _e("contact.critical_load", "float", "critical load F_CL: friction only above it (shear thickening)", lo=0.0),
+    _e("contact.critical_load", "float", "critical load F_CL: friction only above it (shear thickening)"),
     _e("contact.critical_load_shifted", "bool", "Coulomb bound mu_s (F_n - F_CL) instead of mu_s F_n"),
-    _e("contact.repulsion", "float", "electrostatic-like repulsion amplitude F_R", lo=0.0),
-    _e("contact.debye_length", "float", "repulsion decay length lambda", lo=0.0, lo_open=True),
+    _e("contact.repulsion", "float", "electrostatic-like repulsion amplitude F_R"),
+    _e("contact.debye_length", "float", "repulsion decay length lambda"),
     _e("contact.repulsion_derjaguin", "bool", "scale F_R by the reduced radius (Derjaguin)"),
     # [run]
     Param("run.strain", "float", "strain units to run", 5.0, lo=0.0, lo_open=True),
     _e("run.integrator", "str", "euler or predictor_corrector", engine="scheme", kw="integrator"),
-    _e("run.max_displacement", "float", "largest non-affine displacement per step, units of step_length a_min",
-       lo=0.0, lo_open=True),
+    _e("run.max_displacement", "float", "largest non-affine displacement per step, units of step_length a_min"),
     _e("run.step_length", "float", "displacement scale of the adaptive step and of the perturbation, units of "
-       "the smallest radius (LF_DEM's disp_max)", lo=0.0, lo_open=True),
-    _e("run.max_strain_step", "float", "largest strain per step", lo=0.0, lo_open=True),
-    _e("run.dt", "float", "fixed time step (0: adaptive)", lo=0.0),
-    _e("run.tol", "float", "relative residual of the force balance (converged: docs/engine.md §5)", lo=0.0, hi=1.0,
-       lo_open=True),
-    _e("run.max_iter", "int", "solver iterations per solve", lo=1),
-    _e("run.threads", "int", "OpenMP threads (0: all); results do not depend on it", lo=0),
-    _e("run.skin", "float", "Verlet skin, units of the smallest radius", lo=0.0, lo_open=True),
+       "the smallest radius (LF_DEM's disp_max)"),
+    _e("run.max_strain_step", "float", "largest strain per step"),
+    _e("run.dt", "float", "fixed time step (0: adaptive)"),
+    _e("run.tol", "float", "relative residual of the force balance (converged: docs/engine.md §5)"),
+    _e("run.max_iter", "int", "solver iterations per solve"),
+    _e("run.threads", "int", "OpenMP threads (0: all); results do not depend on it"),
+    _e("run.skin", "float", "Verlet skin, units of the smallest radius"),
     Param("run.skip_strain", "float", "strain discarded as transient before averaging", 1.0, lo=0.0),
     Param("run.perturbation", "float", "random initial displacement, units of step_length a_min", 0.0,
           kw="perturbation",
@@ -159,6 +170,11 @@ _BY_KW = {p.kw: p for p in PARAMS if p.kw}
 DEFAULT_OVERLAP = _OVERLAP_TARGET
 
 
+def row(name):
+    """The row of ``section.key``."""
+    return _BY_NAME[name]
+
+
 def default(name):
     """The default of ``section.key``."""
     return _BY_NAME[name].default
@@ -175,12 +191,14 @@ def choices(kw):
 
 
 def schema():
-    """section -> key -> spec dict (default, kind, doc, lo, hi, lo_open, choices, optional): config.py's SCHEMA."""
+    """section -> key -> spec dict (default, kind, doc, lo, hi, lo_open, hi_open, choices, optional): config.py's
+    SCHEMA."""
     out = {}
     for p in PARAMS:
         d = p.default
         out.setdefault(p.section, {})[p.key] = dict(default=list(d) if isinstance(d, list) else d, kind=p.kind,
                                                      doc=p.doc, lo=p.lo, hi=p.hi, lo_open=p.lo_open,
+                                                     hi_open=p.hi_open,
                                                      choices=p.choices, optional=p.optional)
     return out
 
@@ -207,3 +225,110 @@ def markdown_table(section):
 
 
 SECTIONS = tuple(dict.fromkeys(p.section for p in PARAMS))
+
+
+# ---- checks: one value against its row, and the relations between values ------------------------------
+
+def suggest(word, options):
+    """' (did you mean 'x'?)' for the closest of ``options``, or ''."""
+    m = difflib.get_close_matches(str(word), list(options), n=1, cutoff=0.5)
+    return f" (did you mean '{m[0]}'?)" if m else ""
+
+
+def rule(p, v):
+    """The side of row ``p``'s bound that ``v`` violates, in words: 'must be > 0', 'must be < 1' (the engine's
+    wording, options.hpp), or '' when ``v`` is admitted."""
+    if p.lo is not None and (v < p.lo or (p.lo_open and v == p.lo)):
+        return f"must be {'>' if p.lo_open else '>='} {p.lo:g}"
+    if p.hi is not None and (v > p.hi or (p.hi_open and v == p.hi)):
+        return f"must be {'<' if p.hi_open else '<='} {p.hi:g}"
+    return ""
+
+
+def _scalar(value):
+    item = getattr(value, "item", None)  # a NumPy scalar or 0-d array
+    if item is not None and getattr(value, "ndim", 1) == 0:
+        return item()
+    return value
+
+
+def _number(p, value, name):
+    value = _scalar(value)
+    if isinstance(value, bool) or not isinstance(value, numbers.Real):
+        raise ValueError(f"{name}: expected a number, got {value!r}")
+    v = float(value)
+    if not math.isfinite(v):
+        raise ValueError(f"{name}: must be finite, got {value!r}")
+    if broken := rule(p, v):
+        raise ValueError(f"{name}: {broken}, got {value!r}")
+    return v
+
+
+def check(p, value, name=None):
+    """``value`` checked against row ``p`` (kind, bounds, choices) and normalised (int, float, bool, str, list).
+    ValueError names ``name`` (default: the Simulation keyword, else section.key); None passes where the row
+    is optional."""
+    name = name or p.kw or p.name
+    if value is None and p.optional:
+        return None
+    value = _scalar(value)
+    if p.kind == "bool":
+        if not isinstance(value, bool):
+            raise ValueError(f"{name}: expected true or false, got {value!r}")
+        return value
+    if p.kind == "str":
+        if not isinstance(value, str):
+            raise ValueError(f"{name}: expected a string, got {value!r}")
+        if p.choices and value not in p.choices:
+            raise ValueError(f"{name}: unknown value {value!r}{suggest(value, p.choices)}; "
+                             f"expected one of {', '.join(p.choices)}")
+        return value
+    if p.kind == "list3":
+        if isinstance(value, str) or not hasattr(value, "__len__") or len(value) != 3:
+            raise ValueError(f"{name}: expected a list of three numbers, got {value!r}")
+        return [_number(p, v, name) for v in value]
+    if p.kind == "int":
+        if isinstance(value, float) and value.is_integer():
+            value = int(value)
+        if isinstance(value, bool) or not isinstance(value, numbers.Integral):
+            raise ValueError(f"{name}: expected an integer, got {value!r}")
+        _number(p, value, name)
+        return int(value)
+    return _number(p, value, name)
+
+
+def check_kw(values):
+    """{keyword: value} checked row by row (``check``), naming the keywords."""
+    return {kw: check(_BY_KW[kw], v) for kw, v in values.items()}
+
+
+def cross_check(v, name=lambda kw: kw):
+    """The relations between the values ``v`` (by Simulation keyword, each already ``check``-ed), for the TOML
+    (``name`` maps a keyword to section.key) and Simulation alike.  Raises ValueError naming the key."""
+    n = name
+    if not v["h_min"] < v["h_max"]:
+        raise ValueError(f"{n('h_min')}: must be smaller than {n('h_max')} (got {v['h_min']:g} >= {v['h_max']:g})")
+    if v["order"] != "leading" and v["h_max"] > 1.0:
+        raise ValueError(f"{n('h_max')}: must be <= 1 with order '{v['order']}' (ln(1/xi) changes sign at xi = 1), "
+                         f"got {v['h_max']:g}")
+    if err := _core.form_order_error(v["form"], v["order"]):  # the form registry's orders (forms.hpp)
+        key, rest = err.split(": ", 1)
+        raise ValueError(f"{n(key)}: {rest}")
+    if v["control"] == "rate" and v["shear_rate"] == 0:
+        raise ValueError(f"{n('shear_rate')}: must be non-zero under rate control")
+    if v["control"] == "stress" and not v["stress"]:
+        raise ValueError(f"{n('stress')}: control = 'stress' needs a non-zero target shear stress sigma_xy")
+    kn, kt, kr = v["kn"], v["kt"], v["kr"]
+    if kn is not None and v["overlap"] is not None:
+        raise ValueError(f"{n('overlap')}: give either {n('kn')} (a fixed stiffness) or {n('overlap')} (kn set by "
+                         "the overlap target), not both")
+    if kn is None and kt is not None:
+        raise ValueError(f"{n('kt')}: with an overlap target kt follows kn; set {n('kt_ratio')} instead")
+    if kn is None and kr is not None:
+        raise ValueError(f"{n('kr')}: with an overlap target kr follows kn (kr = kt)")
+    kt_zero = kt == 0 or (kt is None and v["kt_ratio"] == 0)
+    if v["friction"] > 0 and kt_zero:
+        raise ValueError(f"{n('kt')}: must be > 0 when {n('friction')} > 0 (the Coulomb law acts on a tangential "
+                         "spring)")
+    if v["rolling"] > 0 and (kr == 0 or (kr is None and kt_zero)):
+        raise ValueError(f"{n('kr')}: must be > 0 when {n('rolling')} > 0")

@@ -17,9 +17,8 @@ import math
 import numpy as np
 
 from . import _core
-from ._checks import as_float_array, choice
-from ._pair import FORMS, ORDERS
-from .params import DEFAULT_OVERLAP, choices, kw_default
+from ._checks import as_float_array
+from .params import DEFAULT_OVERLAP, PARAMS, check_kw, choices, cross_check, kw_default
 from .rheology import Rheology, Stress, StressHistory
 from .suspension import Suspension
 
@@ -30,8 +29,6 @@ ConvergenceError = _core.ConvergenceError
 REGULARIZATIONS = choices("regularization")
 CONTROLS = choices("control")
 INTEGRATORS = choices("integrator")
-IN_CONTACT = choices("lubrication_in_contact")
-CONTACT_SCHEMES = choices("contact_scheme")
 CHECKPOINT_FORMAT = 3  # bump when the checkpoint contents change
 DEFAULT_TOL = kw_default("tol")  # the engine's (src/engine/solver.hpp), converged: docs/validation.md §2.8
 
@@ -61,13 +58,9 @@ def _number(value, name, *, positive=False, nonneg=False, nonzero=False) -> floa
     return v
 
 
-def _flag(value, name) -> bool:
-    if not isinstance(value, (bool, np.bool_)):
-        raise ValueError(f"{name}: expected True or False, got {value!r}")
-    return bool(value)
-
-
 _D = kw_default  # every keyword default is the registry's (params.py)
+_KEYWORDS = {p.kw for p in PARAMS if p.kw}
+_ENGINE_OF = {p.kw: p.engine for p in PARAMS if p.kw and p.engine}
 
 
 class Simulation:
@@ -115,123 +108,46 @@ class Simulation:
                  overlap_relax=_D("overlap_relax"), set_tol=_D("set_tol"), max_passes=_D("max_passes")):
         if not isinstance(suspension, Suspension):
             raise ValueError(f"suspension: expected a polylub.Suspension, got {type(suspension).__name__}")
-        choice(form, "form", FORMS)
-        choice(order, "order", ORDERS)
-        choice(regularization, "regularization", REGULARIZATIONS)
-        choice(control, "control", CONTROLS)
-        choice(integrator, "integrator", INTEGRATORS)
-        choice(lubrication_in_contact, "lubrication_in_contact", IN_CONTACT)
-        choice(contact_scheme, "contact_scheme", CONTACT_SCHEMES)
-        if err := _core.form_order_error(form, order):  # the registry's orders (forms.hpp)
-            raise ValueError(err)
-        h_min = _number(h_min, "h_min", positive=True)
-        h_max = _number(h_max, "h_max", positive=True)
-        if not h_min < h_max:
-            raise ValueError(f"h_min: must be smaller than h_max (got h_min = {h_min:g} >= h_max = {h_max:g})")
-        if order != "leading" and h_max > 1.0:
-            raise ValueError(f"h_max: must be <= 1 with order {order!r} (ln(1/xi) changes sign at xi = 1), "
-                             f"got {h_max:g}")
-        if kn is not None and overlap is not None:
-            raise ValueError("overlap: give either kn (a fixed stiffness) or overlap (kn set by the overlap "
-                             "target), not both")
-        if overlap is None and kn is None:
-            overlap = DEFAULT_OVERLAP
-        if overlap is not None:
-            overlap = _number(overlap, "overlap")
-            if not 0 < overlap < 0.5:
-                raise ValueError(f"overlap: the overlap target must be in (0, 0.5) (a fraction of the smaller "
-                                 f"radius), got {overlap:g}")
-            if kt is not None:
-                raise ValueError("kt: with an overlap target kt follows kn; set kt_ratio instead")
-        kt_ratio = _number(kt_ratio, "kt_ratio", nonneg=True)
-        friction = _number(friction, "friction", nonneg=True)
-        viscosity = _number(viscosity, "viscosity", positive=True)
-        if control == "rate":
-            shear_rate = _number(shear_rate, "shear_rate", nonzero=True)
-            target = 0.0
-        else:
-            if stress is None:
-                raise ValueError("stress: control='stress' needs the target shear stress sigma_xy")
-            target = _number(stress, "stress", nonzero=True)
-            shear_rate = _number(shear_rate, "shear_rate")
+        # every keyword against its registry row, then their relations (params.py: the checks of the TOML too)
+        given = {k: val for k, val in locals().items() if k in _KEYWORDS}
+        for sentinel in ("stress", "dt"):  # None: not given (required under stress control / adaptive)
+            if given[sentinel] is None:
+                given.pop(sentinel)
+        v = check_kw(given)
+        v.setdefault("stress", None)
+        v.setdefault("dt", None)
+        cross_check(v)
+        if v["overlap"] is None and v["kn"] is None:
+            v["overlap"] = DEFAULT_OVERLAP
+        overlap, control, seed = v["overlap"], v["control"], v["seed"]
+        shear_rate, viscosity = v["shear_rate"], v["viscosity"]
+        target = v["stress"] if control == "stress" else 0.0
         if overlap is not None:
             kn_now = initial_kn(overlap, float(np.min(suspension.radii)), viscosity, shear_rate,
                                 target if control == "stress" else None)
         else:
-            kn_now = _number(kn, "kn", positive=True)
-        kt_now = kt_ratio * kn_now if kt is None else _number(kt, "kt", nonneg=True)
-        if friction > 0 and kt_now == 0:
-            raise ValueError("kt: must be > 0 when friction > 0 (the Coulomb law acts on a tangential spring)")
-        rolling = _number(rolling, "rolling", nonneg=True)
-        kr_now = kt_now if kr is None else _number(kr, "kr", nonneg=True)
-        if rolling > 0 and kr_now == 0:
-            raise ValueError("kr: must be > 0 when rolling > 0")
-        if overlap is not None and kr is not None:
-            raise ValueError("kr: with an overlap target kr follows kn (kr = kt)")
-        if isinstance(max_passes, bool) or not isinstance(max_passes, (int, np.integer)) or max_passes < 2:
-            raise ValueError(f"max_passes: expected an integer >= 2, got {max_passes!r}")
-        set_tol = _number(set_tol, "set_tol", positive=True)
-        if not set_tol < 1:
-            raise ValueError(f"set_tol: must be in (0, 1), got {set_tol:g}")
-        if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
-            raise ValueError(f"seed: expected a non-negative integer, got {seed!r}")
-        if isinstance(threads, bool) or not isinstance(threads, (int, np.integer)) or threads < 0:
-            raise ValueError(f"threads: expected an integer >= 0 (0: all), got {threads!r}")
-        if isinstance(max_iter, bool) or not isinstance(max_iter, (int, np.integer)) or max_iter < 1:
-            raise ValueError(f"max_iter: expected an integer >= 1, got {max_iter!r}")
-        tol = _number(tol, "tol", positive=True)
-        if not tol < 1:
-            raise ValueError(f"tol: must be in (0, 1), got {tol:g}")
-        dt_v = 0.0 if dt is None else _number(dt, "dt", positive=True)
-        perturbation = _number(perturbation, "perturbation", nonneg=True)
-        step_length = _number(step_length, "step_length", positive=True)
+            kn_now = v["kn"]
+        kt_now = v["kt_ratio"] * kn_now if v["kt"] is None else v["kt"]
+        kr_now = kt_now if v["kr"] is None else v["kr"]
+        dt_v = v["dt"] or 0.0
+        perturbation, step_length = v["perturbation"], v["step_length"]
 
         pos = np.array(suspension.positions, dtype=float)
         if perturbation > 0:
             rng = np.random.default_rng(int(seed))
-            v = rng.normal(size=pos.shape)
-            v /= np.linalg.norm(v, axis=1)[:, None]
-            pos = pos + perturbation * step_length * float(suspension.radii.min()) * v
+            dv = rng.normal(size=pos.shape)
+            dv /= np.linalg.norm(dv, axis=1)[:, None]
+            pos = pos + perturbation * step_length * float(suspension.radii.min()) * dv
 
         self._control = control
         self._stress_target = target
         self._viscosity = viscosity
         self._seed = int(seed)
-        self._params = dict(
-            shear_rate=shear_rate, friction=friction, kn=None if kn is None else kn_now,
-            kt=None if kt is None else kt_now, h_min=h_min, h_max=h_max, form=form,
-            order=order, regularization=regularization, einstein=_flag(einstein, "einstein"), control=control,
-            stress=stress, seed=int(seed), viscosity=viscosity, dashpot=_number(dashpot, "dashpot", nonneg=True),
-            rolling=rolling, kr=None if kr is None else kr_now, critical_load=_number(critical_load, "critical_load", nonneg=True),
-            repulsion=_number(repulsion, "repulsion", nonneg=True),
-            debye_length=_number(debye_length, "debye_length", positive=True),
-            lubrication=_flag(lubrication, "lubrication"), lubrication_in_contact=lubrication_in_contact,
-            strain_correction=_flag(strain_correction, "strain_correction"), integrator=integrator, dt=dt,
-            max_displacement=_number(max_displacement, "max_displacement", positive=True), step_length=step_length,
-            max_strain_step=_number(max_strain_step, "max_strain_step", positive=True), tol=tol,
-            max_iter=int(max_iter), threads=int(threads), skin=_number(skin, "skin", positive=True),
-            perturbation=perturbation, critical_load_shifted=_flag(critical_load_shifted, "critical_load_shifted"),
-            repulsion_derjaguin=_flag(repulsion_derjaguin, "repulsion_derjaguin"), overlap=overlap,
-            kt_ratio=kt_ratio, contact_scheme=contact_scheme,
-            tangential_dashpot=_number(tangential_dashpot, "tangential_dashpot", nonneg=True),
-            overlap_memory=_number(overlap_memory, "overlap_memory", positive=True),
-            overlap_relax=_number(overlap_relax, "overlap_relax", positive=True), set_tol=set_tol,
-            max_passes=int(max_passes))
+        self._params = dict(v, seed=int(seed), dt=v["dt"] or None)
         p = self._params
-        options = dict(
-            shear_rate=shear_rate, control=control, stress=target, einstein=p["einstein"], tol=tol,
-            max_iter=int(max_iter), threads=int(threads), lubrication=p["lubrication"], form=form,
-            order=order, regularization=regularization, in_contact=lubrication_in_contact, h_min=h_min, h_max=h_max,
-            strain_correction=p["strain_correction"], viscosity=viscosity, kn=kn_now, kt=kt_now,
-            dashpot=p["dashpot"], friction=friction, rolling=rolling, kr=kr_now, critical_load=p["critical_load"],
-            critical_load_shifted=_flag(critical_load_shifted, "critical_load_shifted"),
-            repulsion=p["repulsion"], debye_length=p["debye_length"],
-            repulsion_derjaguin=_flag(repulsion_derjaguin, "repulsion_derjaguin"),
-            scheme=integrator, dt=dt_v, max_displacement=p["max_displacement"], step_length=step_length,
-            max_strain_step=p["max_strain_step"], skin=p["skin"], overlap=0.0 if overlap is None else overlap,
-            contact_scheme=contact_scheme, tangential_dashpot=p["tangential_dashpot"],
-            overlap_memory=p["overlap_memory"], overlap_relax=p["overlap_relax"], set_tol=set_tol,
-            max_passes=int(max_passes))
+        options = {e: p[kw] for kw, e in _ENGINE_OF.items()}  # the registry's engine option of each keyword
+        options.update(stress=target, kn=kn_now, kt=kt_now, kr=kr_now, dt=dt_v,
+                       overlap=0.0 if overlap is None else overlap)
         strain = _number(strain, "strain")
         try:
             self._engine = _core.Engine(np.ascontiguousarray(pos), np.ascontiguousarray(suspension.radii),

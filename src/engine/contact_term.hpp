@@ -48,10 +48,6 @@ struct ContactSolveParams {
   // solves ended with a frozen set.
   int frozen_from() const noexcept { return max_passes / 2; }
 
-  void validate() const {
-    if (!(set_tol > 0.0 && set_tol < 1.0)) throw std::invalid_argument("set_tol: must be in (0, 1)");
-    if (max_passes < 2) throw std::invalid_argument("max_passes: must be >= 2");
-  }
 };
 
 inline std::uint64_t pair_key(std::uint32_t i, std::uint32_t j) noexcept {
@@ -100,7 +96,6 @@ class ContactTerm {
   explicit ContactTerm(contact::ContactParams p = {}, ContactSolveParams s = {ContactScheme::explicit_springs})
       : p_(p), s_(s) {
     p_.validate();
-    s_.validate();
   }
   const contact::ContactParams& params() const noexcept { return p_; }
   contact::ContactParams& params() noexcept { return p_; }

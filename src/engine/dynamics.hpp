@@ -49,11 +49,10 @@ struct DynamicsParams {
   int threads = 0;          // ≤ 0: all (results do not depend on it)
 
   void validate() const {
-    if (!std::isfinite(shear_rate)) throw std::invalid_argument("shear_rate: must be finite");
     if (control == Control::rate && shear_rate == 0.0)
       throw std::invalid_argument("shear_rate: must be non-zero under rate control");
-    if (control == Control::stress && (!std::isfinite(stress) || stress == 0.0))
-      throw std::invalid_argument("stress: the target shear stress must be finite and non-zero under stress control");
+    if (control == Control::stress && stress == 0.0)
+      throw std::invalid_argument("stress: the target shear stress must be non-zero under stress control");
   }
 };
 

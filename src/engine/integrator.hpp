@@ -37,15 +37,6 @@ struct IntegratorParams {
   double step_length = 1e-3;      // ℓ: the displacement scale of the adaptive step, units of a_min
   double max_strain_step = 1e-2;  // largest |γ̇| dt per step
 
-  void validate() const {
-    if (!(dt >= 0.0) || !std::isfinite(dt)) throw std::invalid_argument("dt: must be finite and >= 0 (0: adaptive)");
-    if (!(max_displacement > 0.0) || !std::isfinite(max_displacement))
-      throw std::invalid_argument("max_displacement: must be finite and > 0");
-    if (!(max_strain_step > 0.0) || !std::isfinite(max_strain_step))
-      throw std::invalid_argument("max_strain_step: must be finite and > 0");
-    if (!(step_length > 0.0) || !std::isfinite(step_length))
-      throw std::invalid_argument("step_length: must be finite and > 0");
-  }
 };
 
 // Largest |U'_i|.

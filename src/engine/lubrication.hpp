@@ -61,8 +61,6 @@ struct LubricationParams {
 
   // Throws std::invalid_argument whose message starts with the field name.
   void validate() const {
-    if (!(h_min > 0.0) || !std::isfinite(h_min))
-      throw std::invalid_argument("h_min: must be finite and > 0, got " + std::to_string(h_min));
     if (!(h_max > h_min) || !std::isfinite(h_max))
       throw std::invalid_argument("h_max: must be finite and > h_min = " + std::to_string(h_min) + ", got " +
                                   std::to_string(h_max));
@@ -71,7 +69,6 @@ struct LubricationParams {
                                   "xi = 1 and the resistance would lose definiteness), got " +
                                   std::to_string(h_max));
     if (const std::string e = form_order_error(form, order); !e.empty()) throw std::invalid_argument(e);
-    if (!(mu > 0.0) || !std::isfinite(mu)) throw std::invalid_argument("mu: viscosity must be finite and > 0");
   }
 };
 

@@ -1,89 +1,125 @@
 // polylub engine: the options of a run by name, over SimulationParams.
 //
-// One row per option: its name, its kind, the names of its choices (an
-// enum's values, in the order of the enum) and the field it sets.  The
-// defaults are those of a default-constructed SimulationParams: the structs
-// are the one home of the engine's defaults, and the bindings export this
-// table (engine_bindings.cpp, `engine_options`) so that Python's parameter
-// registry (python/polylub/params.py) takes them from here.  Enums travel by
-// name.
+// One row per option: its name, its kind, its bounds, the names of its
+// choices (an enum's values, in the order of the enum) and the field it
+// sets.  The defaults are those of a default-constructed SimulationParams:
+// the structs are the one home of the engine's defaults, this table the one
+// home of the options' bounds (`check_options`, called by Simulation; the
+// structs' own checks are the relations between options), and the bindings
+// export both (engine_bindings.cpp, `engine_options`) so that Python's
+// parameter registry (python/polylub/params.py) takes them from here.  Enums
+// travel by name.
 #pragma once
 
+#include <cmath>
 #include <cstddef>
 #include <iterator>
+#include <limits>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
-#include "engine/simulation.hpp"
+#include "engine/simulation_params.hpp"
 
 namespace polylub::engine {
+
+// The admissible values of a number: lo < v (lo_open) or lo <= v, and the
+// same at hi; every number must be finite.
+struct Bound {
+  double lo = -std::numeric_limits<double>::infinity(), hi = std::numeric_limits<double>::infinity();
+  bool lo_open = false, hi_open = false;
+  bool admits(double v) const noexcept {
+    return std::isfinite(v) && (lo_open ? v > lo : v >= lo) && (hi_open ? v < hi : v <= hi);
+  }
+  // The side that v violates: "must be > 0", "must be < 1", "must be finite".
+  std::string rule(double v) const {
+    std::ostringstream m;
+    if (!std::isfinite(v))
+      m << "must be finite";
+    else if (lo_open ? !(v > lo) : !(v >= lo))
+      m << "must be " << (lo_open ? "> " : ">= ") << lo;
+    else
+      m << "must be " << (hi_open ? "< " : "<= ") << hi;
+    return m.str();
+  }
+};
+namespace bound {
+inline constexpr double kInf = std::numeric_limits<double>::infinity();
+inline constexpr Bound any{};
+inline constexpr Bound positive{0.0, kInf, true, false};
+inline constexpr Bound nonneg{0.0, kInf, false, false};
+inline constexpr Bound at_least(double v) { return {v, kInf, false, false}; }
+inline constexpr Bound unit_open{0.0, 1.0, true, true};
+inline constexpr Bound overlap{0.0, 0.5, false, true};  // a fraction of the smaller radius; 0: kn fixed
+}  // namespace bound
 
 struct EngineOption {
   enum class Kind { number, integer, flag, choice };
   const char* name;
   Kind kind;
+  Bound bound;                       // numbers and integers
   std::vector<const char*> choices;  // Kind::choice: the enum's names, index = value
   double (*get)(const SimulationParams&);
   void (*set)(SimulationParams&, double);  // choices: the index; flags: 0 or 1
 };
 
 namespace detail {
-#define POLYLUB_OPT(NAME, KIND, FIELD, ...)                                                              \
+#define POLYLUB_OPT(NAME, KIND, FIELD, BOUND)                                                            \
   EngineOption {                                                                                         \
-    NAME, EngineOption::Kind::KIND, {__VA_ARGS__},                                                       \
+    NAME, EngineOption::Kind::KIND, BOUND, {},                                                           \
         [](const SimulationParams& p) { return static_cast<double>(p.FIELD); },                          \
         [](SimulationParams& p, double v) { p.FIELD = static_cast<decltype(p.FIELD)>(v); }               \
   }
 #define POLYLUB_ENUM(NAME, FIELD, TYPE, ...)                                                             \
   EngineOption {                                                                                         \
-    NAME, EngineOption::Kind::choice, {__VA_ARGS__},                                                     \
+    NAME, EngineOption::Kind::choice, Bound{}, {__VA_ARGS__},                                            \
         [](const SimulationParams& p) { return static_cast<double>(static_cast<int>(p.FIELD)); },        \
         [](SimulationParams& p, double v) { p.FIELD = static_cast<TYPE>(static_cast<int>(v)); }          \
   }
 inline std::vector<EngineOption> make_options() {
   return {
-      POLYLUB_OPT("shear_rate", number, dynamics.shear_rate),
+      POLYLUB_OPT("shear_rate", number, dynamics.shear_rate, bound::any),
       POLYLUB_ENUM("control", dynamics.control, Control, "rate", "stress"),
-      POLYLUB_OPT("stress", number, dynamics.stress),
-      POLYLUB_OPT("einstein", flag, dynamics.einstein),
-      POLYLUB_OPT("tol", number, dynamics.solver.tol),
-      POLYLUB_OPT("max_iter", integer, dynamics.solver.max_iter),
-      POLYLUB_OPT("threads", integer, dynamics.threads),
-      POLYLUB_OPT("lubrication", flag, lubrication.enabled),
+      POLYLUB_OPT("stress", number, dynamics.stress, bound::any),
+      POLYLUB_OPT("einstein", flag, dynamics.einstein, bound::any),
+      POLYLUB_OPT("tol", number, dynamics.solver.tol, bound::unit_open),
+      POLYLUB_OPT("max_iter", integer, dynamics.solver.max_iter, bound::at_least(1)),
+      POLYLUB_OPT("threads", integer, dynamics.threads, bound::nonneg),
+      POLYLUB_OPT("lubrication", flag, lubrication.enabled, bound::any),
       POLYLUB_ENUM("form", lubrication.form, Form, std::begin(kFormNames), std::end(kFormNames)),
       POLYLUB_ENUM("order", lubrication.order, Order, std::begin(kOrderNames), std::end(kOrderNames)),
       POLYLUB_ENUM("regularization", lubrication.regularization, Regularization, std::begin(kRegularizationNames),
                    std::end(kRegularizationNames)),
       POLYLUB_ENUM("in_contact", lubrication.in_contact, ContactLubrication, "frozen", "off"),
-      POLYLUB_OPT("h_min", number, lubrication.h_min),
-      POLYLUB_OPT("h_max", number, lubrication.h_max),
-      POLYLUB_OPT("strain_correction", flag, lubrication.strain_correction),
-      POLYLUB_OPT("viscosity", number, lubrication.mu),
-      POLYLUB_OPT("kn", number, contact.kn),
-      POLYLUB_OPT("kt", number, contact.kt),
-      POLYLUB_OPT("dashpot", number, contact.gamma_n),
-      POLYLUB_OPT("tangential_dashpot", number, contact.gamma_t),
-      POLYLUB_OPT("friction", number, contact.mu_s),
-      POLYLUB_OPT("rolling", number, contact.mu_r),
-      POLYLUB_OPT("kr", number, contact.kr),
-      POLYLUB_OPT("critical_load", number, contact.F_CL),
-      POLYLUB_OPT("critical_load_shifted", flag, contact.critical_load_shifted),
-      POLYLUB_OPT("repulsion", number, contact.F_R),
-      POLYLUB_OPT("debye_length", number, contact.lambda_R),
-      POLYLUB_OPT("repulsion_derjaguin", flag, contact.repulsion_derjaguin),
+      POLYLUB_OPT("h_min", number, lubrication.h_min, bound::positive),
+      POLYLUB_OPT("h_max", number, lubrication.h_max, bound::positive),
+      POLYLUB_OPT("strain_correction", flag, lubrication.strain_correction, bound::any),
+      POLYLUB_OPT("viscosity", number, lubrication.mu, bound::positive),
+      POLYLUB_OPT("kn", number, contact.kn, bound::positive),
+      POLYLUB_OPT("kt", number, contact.kt, bound::nonneg),
+      POLYLUB_OPT("dashpot", number, contact.gamma_n, bound::nonneg),
+      POLYLUB_OPT("tangential_dashpot", number, contact.gamma_t, bound::nonneg),
+      POLYLUB_OPT("friction", number, contact.mu_s, bound::nonneg),
+      POLYLUB_OPT("rolling", number, contact.mu_r, bound::nonneg),
+      POLYLUB_OPT("kr", number, contact.kr, bound::nonneg),
+      POLYLUB_OPT("critical_load", number, contact.F_CL, bound::nonneg),
+      POLYLUB_OPT("critical_load_shifted", flag, contact.critical_load_shifted, bound::any),
+      POLYLUB_OPT("repulsion", number, contact.F_R, bound::nonneg),
+      POLYLUB_OPT("debye_length", number, contact.lambda_R, bound::positive),
+      POLYLUB_OPT("repulsion_derjaguin", flag, contact.repulsion_derjaguin, bound::any),
       POLYLUB_ENUM("contact_scheme", contact_solve.scheme, ContactScheme, "implicit", "explicit"),
-      POLYLUB_OPT("set_tol", number, contact_solve.set_tol),
-      POLYLUB_OPT("max_passes", integer, contact_solve.max_passes),
-      POLYLUB_OPT("overlap", number, stiffness.overlap),
-      POLYLUB_OPT("overlap_memory", number, stiffness.memory),
-      POLYLUB_OPT("overlap_relax", number, stiffness.relax),
+      POLYLUB_OPT("set_tol", number, contact_solve.set_tol, bound::unit_open),
+      POLYLUB_OPT("max_passes", integer, contact_solve.max_passes, bound::at_least(2)),
+      POLYLUB_OPT("overlap", number, stiffness.overlap, bound::overlap),
+      POLYLUB_OPT("overlap_memory", number, stiffness.memory, bound::positive),
+      POLYLUB_OPT("overlap_relax", number, stiffness.relax, bound::positive),
       POLYLUB_ENUM("scheme", integrator.scheme, Scheme, "euler", "predictor_corrector"),
-      POLYLUB_OPT("dt", number, integrator.dt),
-      POLYLUB_OPT("max_displacement", number, integrator.max_displacement),
-      POLYLUB_OPT("max_strain_step", number, integrator.max_strain_step),
-      POLYLUB_OPT("step_length", number, integrator.step_length),
-      POLYLUB_OPT("skin", number, skin),
+      POLYLUB_OPT("dt", number, integrator.dt, bound::nonneg),
+      POLYLUB_OPT("max_displacement", number, integrator.max_displacement, bound::positive),
+      POLYLUB_OPT("max_strain_step", number, integrator.max_strain_step, bound::positive),
+      POLYLUB_OPT("step_length", number, integrator.step_length, bound::positive),
+      POLYLUB_OPT("skin", number, skin, bound::positive),
   };
 }
 #undef POLYLUB_OPT
@@ -108,6 +144,20 @@ inline int choice_index(const EngineOption& o, const std::string& value) {
   std::string all;
   for (const char* c : o.choices) all += (all.empty() ? "" : ", ") + std::string(c);
   throw std::invalid_argument(std::string(o.name) + ": unknown value '" + value + "'; expected one of " + all);
+}
+
+// Every number and integer option within its bound (std::invalid_argument
+// "name: must be > 0, got -1").  The relations between options (h_min <
+// h_max, a non-zero rate under rate control, ...) are checked by the structs.
+inline void check_options(const SimulationParams& p) {
+  for (const EngineOption& o : engine_options()) {
+    if (o.kind != EngineOption::Kind::number && o.kind != EngineOption::Kind::integer) continue;
+    const double v = o.get(p);
+    if (o.bound.admits(v)) continue;
+    std::ostringstream m;
+    m << o.name << ": " << o.bound.rule(v) << ", got " << v;
+    throw std::invalid_argument(m.str());
+  }
 }
 
 }  // namespace polylub::engine

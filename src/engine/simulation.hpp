@@ -27,22 +27,13 @@
 #include "engine/dynamics.hpp"
 #include "engine/integrator.hpp"
 #include "engine/neighbors.hpp"
+#include "engine/options.hpp"
 #include "engine/state.hpp"
 #include "engine/stiffness.hpp"
 #include "engine/stress.hpp"
 #include "polylub/single.hpp"
 
 namespace polylub::engine {
-
-struct SimulationParams {
-  DynamicsParams dynamics;
-  LubricationParams lubrication;
-  contact::ContactParams contact;
-  ContactSolveParams contact_solve{ContactScheme::implicit};
-  StiffnessParams stiffness;
-  IntegratorParams integrator;
-  double skin = 0.2;  // Verlet skin in units of the smallest radius
-};
 
 // One committed configuration.
 struct StepRecord {
@@ -59,12 +50,11 @@ struct StepRecord {
 class Simulation {
  public:
   Simulation(State s, const SimulationParams& p)
-      : p_(p),
+      : p_(checked(p)),
         s_(std::move(s)),
         nl_(neighbor_params(p, s_)),
         fb_(p.dynamics, p.lubrication, p.contact, p.contact_solve),
         stiff_(p.stiffness, p.contact.kn, p.contact.kt, p.contact.kr) {
-    p_.integrator.validate();
     if (p_.lubrication.form == Form::ball_melrose)
       for (double r : s_.a)
         if (r != s_.a[0]) throw std::invalid_argument("form: 'ball_melrose' is the equal-sphere form; the radii differ");
@@ -291,11 +281,15 @@ class Simulation {
   }
 
  private:
+  // The options within their bounds (options.hpp, the bounds' one home).
+  static const SimulationParams& checked(const SimulationParams& p) {
+    check_options(p);
+    return p;
+  }
   static NeighborParams neighbor_params(const SimulationParams& p, const State& s) {
     if (s.a.empty()) throw std::invalid_argument("radii: need at least one sphere");
     p.lubrication.validate();
     const double amin = *std::min_element(s.a.begin(), s.a.end());
-    if (!(p.skin > 0.0) || !std::isfinite(p.skin)) throw std::invalid_argument("skin: must be finite and > 0");
     NeighborParams n;
     n.h_max = p.lubrication.h_max;
     n.skin = p.skin * amin;

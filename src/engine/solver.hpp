@@ -57,10 +57,7 @@ struct SolveReport {
 
 class Solver {
  public:
-  explicit Solver(SolverParams p = {}) : p_(p) {
-    if (!(p.tol > 0.0) || !(p.tol < 1.0)) throw std::invalid_argument("tol: must be in (0, 1)");
-    if (p.max_iter < 1) throw std::invalid_argument("max_iter: must be >= 1");
-  }
+  explicit Solver(SolverParams p = {}) : p_(p) {}  // bounds: options.hpp (check_options)
   const SolverParams& params() const noexcept { return p_; }
 
   // Factors the diagonal blocks, colours the pair graph and copies A into the

@@ -28,10 +28,6 @@ struct StiffnessParams {
   double kn_min = 1e2, kn_max = 1e12;
 
   void validate() const {
-    if (!(overlap == 0.0 || (overlap > 0.0 && overlap < 0.5)))
-      throw std::invalid_argument("overlap: the overlap target must be in (0, 0.5) (a fraction of the smaller radius)");
-    if (!(memory > 0.0) || !std::isfinite(memory)) throw std::invalid_argument("overlap_memory: must be finite and > 0");
-    if (!(relax > 0.0) || !std::isfinite(relax)) throw std::invalid_argument("overlap_relax: must be finite and > 0");
     if (!(kn_min > 0.0 && kn_max >= kn_min) || !std::isfinite(kn_max))
       throw std::invalid_argument("kn_max: need 0 < kn_min <= kn_max < inf");
   }

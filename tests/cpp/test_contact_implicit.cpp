@@ -233,12 +233,12 @@ TEST(StiffnessControl, RelaxesKnToTheOverlapTargetWithoutOvershoot) {
   engine::StiffnessControl capped(p, 1e5, 5e4, 0.0);
   for (int k = 0; k < 4000; ++k) capped.observe(1e-3, F / capped.state().kn);
   EXPECT_EQ(capped.state().kn, 2e6);
-  // bad targets name the key
+  // bad targets name the key (the bounds of options.hpp)
   for (double bad : {-1e-3, 0.5, 0.7}) {
-    engine::StiffnessParams q;
-    q.overlap = bad;
+    engine::SimulationParams q;
+    q.stiffness.overlap = bad;
     try {
-      q.validate();
+      engine::check_options(q);
       FAIL() << bad;
     } catch (const std::invalid_argument& e) {
       EXPECT_EQ(std::string(e.what()).rfind("overlap", 0), 0u) << e.what();

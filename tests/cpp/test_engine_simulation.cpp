@@ -88,3 +88,34 @@ TEST(EngineSimulation, BadParametersThrowNamingThem) {
     EXPECT_EQ(std::string(e.what()).rfind("kn", 0), 0u) << e.what();
   }
 }
+
+TEST(EngineOptions, DefaultsLieWithinTheirBoundsAndBadValuesNameTheOption) {
+  const SimulationParams d;
+  EXPECT_NO_THROW(check_options(d));
+  // one bad value per bounded option: just outside its bound, and NaN
+  for (const EngineOption& o : engine_options()) {
+    if (o.kind != EngineOption::Kind::number && o.kind != EngineOption::Kind::integer) continue;
+    std::vector<double> bad{std::nan("")};
+    if (std::isfinite(o.bound.lo)) bad.push_back(o.bound.lo_open ? o.bound.lo : o.bound.lo - 1.0);
+    if (std::isfinite(o.bound.hi)) bad.push_back(o.bound.hi_open ? o.bound.hi : o.bound.hi + 1.0);
+    for (double v : bad) {
+      if (o.kind == EngineOption::Kind::integer && std::isnan(v)) continue;  // an int holds no NaN
+      SimulationParams p;
+      o.set(p, v);
+      try {
+        check_options(p);
+        FAIL() << o.name << " = " << v;
+      } catch (const std::invalid_argument& e) {
+        EXPECT_EQ(std::string(e.what()).rfind(std::string(o.name) + ": must be", 0), 0u) << e.what();
+      }
+    }
+  }
+  SimulationParams p;
+  p.dynamics.solver.tol = 1.0;
+  try {
+    check_options(p);
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(), "tol: must be < 1, got 1");
+  }
+}
