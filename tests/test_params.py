@@ -198,3 +198,23 @@ def test_relations_are_checked_once_for_toml_and_keywords():
         for p in sorted((p for p in params.PARAMS if p.kw), key=lambda p: -len(p.name)):
             named = named.replace(p.name, p.kw)
         assert named == str(kw.value), (case, str(toml.value), str(kw.value))
+
+
+def test_api_defaults_are_the_registrys():
+    """The packing generators, Simulation.run and Simulation.rheology default to the [system] and [run] rows."""
+    sig = inspect.signature(polylub.Suspension.random).parameters
+    assert sig["size_ratio"].default == params.default("system.size_ratio")
+    assert sig["large_fraction"].default == params.default("system.large_fraction")
+    assert sig["seed"].default == params.default("system.seed")
+    assert list(sig["aspect"].default) == params.default("system.aspect")
+    sig = inspect.signature(polylub.Suspension.lognormal).parameters
+    assert sig["sigma"].default == params.default("system.polydispersity")
+    assert inspect.signature(Simulation.run).parameters["strain"].default == params.default("run.strain")
+    assert inspect.signature(Simulation.rheology).parameters["skip_strain"].default == params.default("run.skip_strain")
+
+
+def test_every_number_has_a_unit():
+    for p in params.PARAMS:
+        if p.kind in ("float", "list3"):
+            assert p.unit, f"{p.name}: no unit in params.UNITS"
+    assert set(params.UNITS) <= {p.name for p in params.PARAMS}

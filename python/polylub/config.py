@@ -151,6 +151,7 @@ def dump_toml(cfg: dict, comments=True) -> str:
         for key, spec in keys.items():
             v = cfg[section][key]
             line = f"{key} = {_toml_value(v)}" if v is not None else f"# {key} = (default)"
-            out.append(f"{line:<40} # {spec['doc']}" if comments else line)
+            unit = f" [{spec['unit']}]" if spec["unit"] not in ("", "-") else ""
+            out.append(f"{line:<40} # {spec['doc']}{unit}" if comments else line)
         out.append("")
     return "\n".join(out)

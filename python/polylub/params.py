@@ -39,7 +39,7 @@ class Param:
     ``engine`` (None: Python only), kind (int, float, bool, str, list3), default, bounds and doc."""
 
     __slots__ = ("section", "key", "kw", "engine", "kind", "default", "doc", "lo", "hi", "lo_open", "hi_open",
-                 "choices", "optional", "shown")
+                 "choices", "optional", "shown", "unit")
 
     def __init__(self, name, kind, doc, default=_FROM_ENGINE, *, kw=None, engine=None, lo=_FROM_ENGINE,
                  hi=_FROM_ENGINE, lo_open=False, hi_open=False, choices=None, optional=False, shown=None):
@@ -61,6 +61,7 @@ class Param:
         self.doc, self.lo, self.hi, self.lo_open, self.hi_open = doc, lo, hi, lo_open, hi_open
         self.optional = optional
         self.shown = shown  # how the docs show a default of None
+        self.unit = ""  # set from UNITS below
 
     @property
     def name(self):
@@ -87,7 +88,7 @@ PARAMS = [
     Param("system.large_fraction", "float", "bidisperse: volume fraction of the large spheres among all", 0.5,
           lo=0.0, hi=1.0),
     Param("system.polydispersity", "float", "lognormal: standard deviation of ln(a) (number-mean radius 1)", 0.2,
-          lo=0.0, lo_open=True),
+          lo=0.0),
     Param("system.seed", "int", "seed of the packing generator (and of the perturbation)", 0, kw="seed", lo=0),
     Param("system.aspect", "list3", "box edge ratios Lx:Ly:Lz", [1.0, 1.0, 1.0], lo=0.0, lo_open=True),
     Param("system.file", "str", "distribution = 'file': start from this configuration (.gsd, .data, .xyz)", ""),
@@ -163,6 +164,28 @@ PARAMS = [
     Param("output.plots", "bool", "draw rheology.png at the end", True),
 ]
 
+# The unit of every number (docs/engine.md §1: lengths in units of the radii a, the solvent viscosity mu, times
+# in the units of 1/shear_rate; forces mu a^2/time, stiffnesses mu a/time).  Rows not listed are dimensionless
+# or not numbers; tests/test_params.py checks that every float row is listed or marked "-".
+UNITS = {
+    "system.phi": "-", "system.size_ratio": "-", "system.large_fraction": "-", "system.polydispersity": "-",
+    "system.aspect": "-",
+    "flow.shear_rate": "1/time", "flow.stress": "mu/time", "flow.viscosity": "mu",
+    "lubrication.h_min": "gap 2h/(a+b)", "lubrication.h_max": "gap 2h/(a+b)",
+    "contact.overlap": "a_min", "contact.kn": "mu a/time", "contact.kt": "mu a/time", "contact.kt_ratio": "-",
+    "contact.tangential_dashpot": "mu a", "contact.set_tol": "-", "contact.overlap_memory": "strain",
+    "contact.overlap_relax": "strain", "contact.friction": "-", "contact.dashpot": "mu a", "contact.rolling": "-",
+    "contact.kr": "mu a/time", "contact.critical_load": "mu a^2/time", "contact.repulsion": "mu a^2/time",
+    "contact.debye_length": "a",
+    "run.strain": "strain", "run.max_displacement": "step_length a_min", "run.step_length": "a_min",
+    "run.max_strain_step": "strain", "run.dt": "time", "run.tol": "-", "run.skin": "a_min",
+    "run.skip_strain": "strain", "run.perturbation": "step_length a_min",
+    "output.checkpoint_every": "strain", "output.trajectory_every": "strain", "output.progress_every": "strain",
+    "output.log_every": "s (wall clock)",
+}
+for _p in PARAMS:
+    _p.unit = UNITS.get(_p.name, "")
+
 _BY_NAME = {p.name: p for p in PARAMS}
 _BY_KW = {p.kw: p for p in PARAMS if p.kw}
 
@@ -191,14 +214,14 @@ def choices(kw):
 
 
 def schema():
-    """section -> key -> spec dict (default, kind, doc, lo, hi, lo_open, hi_open, choices, optional): config.py's
-    SCHEMA."""
+    """section -> key -> spec dict (default, kind, doc, lo, hi, lo_open, hi_open, unit, choices, optional):
+    config.py's SCHEMA."""
     out = {}
     for p in PARAMS:
         d = p.default
         out.setdefault(p.section, {})[p.key] = dict(default=list(d) if isinstance(d, list) else d, kind=p.kind,
                                                      doc=p.doc, lo=p.lo, hi=p.hi, lo_open=p.lo_open,
-                                                     hi_open=p.hi_open,
+                                                     hi_open=p.hi_open, unit=p.unit,
                                                      choices=p.choices, optional=p.optional)
     return out
 
@@ -213,14 +236,15 @@ def _md_value(v):
 
 def markdown_table(section):
     """The docs/cli.md table of ``[section]`` (tools/params_doc.py writes it; tests/test_params.py checks it)."""
-    rows = ["| key | `Simulation` keyword | default | meaning |", "|---|---|---|---|"]
+    rows = ["| key | `Simulation` keyword | default | unit | meaning |", "|---|---|---|---|---|"]
     for p in PARAMS:
         if p.section != section:
             continue
         shown = p.shown if p.default is None else f"`{_md_value(p.default)}`"
         doc = p.doc + (f" ({', '.join(p.choices)})" if p.choices else "")
         kw = f"`{p.kw}`" if p.kw else "–"
-        rows.append(f"| `{p.name}` | {kw} | {shown} | {doc} |")
+        unit = p.unit if p.unit and p.unit != "-" else "–"
+        rows.append(f"| `{p.name}` | {kw} | {shown} | {unit} | {doc} |")
     return rows
 
 

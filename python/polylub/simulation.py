@@ -19,6 +19,7 @@ import numpy as np
 from . import _core
 from ._checks import as_float_array
 from .params import DEFAULT_OVERLAP, PARAMS, check_kw, choices, cross_check, kw_default
+from .params import default as _P
 from .rheology import Rheology, Stress, StressHistory
 from .suspension import Suspension
 
@@ -206,7 +207,7 @@ class Simulation:
         return self._engine.state()
 
     # -- running ------------------------------------------------------------
-    def run(self, strain=5.0, callback=None, every=0.1, max_steps=None) -> "Simulation":
+    def run(self, strain=_P("run.strain"), callback=None, every=0.1, max_steps=None) -> "Simulation":
         """Advance by ``strain`` strain units.  Under rate control the run stops
         exactly there.  ``callback(sim)`` is called every ``every`` strain units
         and at the end; returning False stops the run."""
@@ -315,7 +316,7 @@ class Simulation:
         return StressHistory.from_engine(self._engine.history(), len(self._engine.state()["radii"]),
                                          self._viscosity)
 
-    def rheology(self, skip_strain=1.0) -> Rheology:
+    def rheology(self, skip_strain=_P("run.skip_strain")) -> Rheology:
         """Steady averages after the first ``skip_strain`` strain units of the
         history, with block-averaged standard errors."""
         return Rheology.from_history(self.stress_history(), _number(skip_strain, "skip_strain", nonneg=True),

@@ -12,6 +12,9 @@ import numpy as np
 
 from . import _core
 from ._checks import as_float_array
+from .params import default as _default
+
+_D = _default  # the packing's defaults are the registry's [system] rows (params.py)
 
 __all__ = ["Suspension"]
 
@@ -78,7 +81,8 @@ class Suspension:
 
     # -- generators ---------------------------------------------------------
     @classmethod
-    def random(cls, n, phi, size_ratio=1.4, large_fraction=0.5, seed=0, aspect=(1.0, 1.0, 1.0)) -> "Suspension":
+    def random(cls, n, phi, size_ratio=_D("system.size_ratio"), large_fraction=_D("system.large_fraction"),
+               seed=_D("system.seed"), aspect=tuple(_D("system.aspect"))) -> "Suspension":
         """Random non-overlapping bidisperse packing at volume fraction ``phi``.
 
         Radii 1 and ``size_ratio``; ``large_fraction`` is the volume fraction of
@@ -97,7 +101,8 @@ class Suspension:
         return _pack(radii, phi, _aspect(aspect), seed)
 
     @classmethod
-    def lognormal(cls, n, phi, sigma=0.3, seed=0, truncate=3.0, aspect=(1.0, 1.0, 1.0)) -> "Suspension":
+    def lognormal(cls, n, phi, sigma=_D("system.polydispersity"), seed=_D("system.seed"), truncate=3.0,
+                  aspect=tuple(_D("system.aspect"))) -> "Suspension":
         """Random packing of lognormal radii (ln a ~ N(0, sigma^2) cut at
         +-truncate*sigma, rescaled to mean 1)."""
         n = _count(n)
@@ -111,7 +116,7 @@ class Suspension:
         return _pack(radii, phi, _aspect(aspect), seed)
 
     @classmethod
-    def from_radii(cls, radii, phi, seed=0, aspect=(1.0, 1.0, 1.0)) -> "Suspension":
+    def from_radii(cls, radii, phi, seed=_D("system.seed"), aspect=tuple(_D("system.aspect"))) -> "Suspension":
         """Random packing of the given radii at volume fraction ``phi``."""
         rad = as_float_array(radii, "radii")
         if rad.ndim != 1 or rad.size == 0:
