@@ -277,7 +277,7 @@ class Engine {
     std::vector<double> i, j, h, Fn, fric, slid;
     std::vector<Vec3> n, F1, T1, T2;
     const auto& ct = sim_->balance().contacts();
-    const engine::SimpleShear flow{ev.rate};
+    const engine::LinearFlow flow = sim_->state().box.flow(ev.rate);
     for (size_t k = 0; k < ct.records().size(); ++k) {
       const auto& r = ct.records()[k];
       if (!r.in_contact) continue;

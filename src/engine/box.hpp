@@ -30,6 +30,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "engine/flow.hpp"
 #include "polylub/vec.hpp"
 
 namespace polylub::engine {
@@ -65,6 +66,8 @@ class LeesEdwardsBox {
     shift_ = s;
   }
   double strain() const noexcept { return strain_; }
+  // The flow whose images these are: simple shear v∞ = γ̇ y e_x at rate γ̇ (flow.hpp).
+  static LinearFlow flow(double rate) noexcept { return {Sym3{0.0, 0.0, 0.0, 0.5, 0.0, 0.0}, Vec3{0.0, 0.0, -0.5}, rate}; }
   double shift() const noexcept { return shift_; }
 
   // Lattice vector T(nx, ny, nz) at the current strain.

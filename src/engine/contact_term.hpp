@@ -108,9 +108,11 @@ class ContactTerm {
   // Geometry, histories and forces of the pairs of `near` at the current
   // positions.  base: the histories at the configuration the step started
   // from; kin: the kinematics to carry them over dt (null: keep them, the
-  // configuration is the one they were set at).
+  // configuration is the one they were set at).  flow: the imposed flow's
+  // shape (flow.hpp, from the box), kept for the configuration.
   void prepare(const std::vector<NearPair>& near, const double* a, const HistoryList& base,
-               const KinematicsList* kin, double dt, int threads) {
+               const KinematicsList* kin, double dt, const LinearFlow& flow, int threads) {
+    unit_ = flow.at(1.0);
     const std::size_t m = near.size();
     rec_.resize(m);
     hist_.resize(m);
@@ -156,7 +158,7 @@ class ContactTerm {
   // Kinematics of pair k for the fluctuation velocities (U', ω') at rate γ̇ (lab frame).
   contact::ContactKinematics pair_kinematics(std::size_t k, const std::vector<NearPair>& near,
                                              const std::vector<Vec3>& U, const std::vector<Vec3>& w,
-                                             const SimpleShear& flow) const noexcept {
+                                             const LinearFlow& flow) const noexcept {
     const NearPair& q = near[k];
     return contact::contact_kinematics(rec_[k].g, U[q.i], w[q.i] + flow.omega(),
                                        U[q.j] + flow.relative_velocity(q.d), w[q.j] + flow.omega());
@@ -167,7 +169,7 @@ class ContactTerm {
   KinematicsList kinematics(const std::vector<NearPair>& near, const std::vector<Vec3>& U,
                             const std::vector<Vec3>& w, double rate) const {
     KinematicsList out(near.size());
-    const SimpleShear flow{rate};
+    const LinearFlow flow = unit_.at(rate);
     for (std::size_t k = 0; k < near.size(); ++k) {
       out[k].key = pair_key(rec_[k].i, rec_[k].j);
       out[k].kin = pair_kinematics(k, near, U, w, flow);
@@ -219,7 +221,7 @@ class ContactTerm {
       if (!A.symmetric()) add_block(A.lower(k), BlockMatrix::expand(compact_of(r.n, c), true));
     }
     // the forces of the pair moving affinely at unit rate: U1 = 0, U2 = d_y e_x, ω = Ω∞
-    const SimpleShear unit{1.0};
+    const LinearFlow unit = unit_;
     const contact::ContactKinematics ka =
         contact::contact_kinematics(r.g, Vec3{}, unit.omega(), unit.relative_velocity(r.R * r.n), unit.omega());
     contact::implicit_linear_force(p_, r.g, state(k), dt_, ka, aff_[k].F1, aff_[k].T1, aff_[k].T2);
@@ -322,7 +324,7 @@ class ContactTerm {
                             double rate, SetMode mode, std::size_t& worst) {
     const bool freeze = mode == SetMode::freeze;
     if (!implicit()) return 0;
-    const SimpleShear flow{rate};
+    const LinearFlow flow = unit_.at(rate);
     const std::size_t m = rec_.size();
     next_.resize(m);
     double scale_sum = 0.0;
@@ -379,7 +381,7 @@ class ContactTerm {
   // Contact forces of pair k at the fluctuation velocities (U', ω') and rate γ̇:
   // source (if `springs`) plus the resistance part; force on i, torques on i, j.
   void pair_force(std::size_t k, const std::vector<NearPair>& near, const std::vector<Vec3>& U,
-                  const std::vector<Vec3>& w, const SimpleShear& flow, bool springs, Vec3& F1, Vec3& T1,
+                  const std::vector<Vec3>& w, const LinearFlow& flow, bool springs, Vec3& F1, Vec3& T1,
                   Vec3& T2) const {
     const ContactRecord& r = rec_[k];
     F1 = T1 = T2 = Vec3{};
@@ -392,7 +394,7 @@ class ContactTerm {
   // forces (springs=false keeps the velocity-dependent part only).
   Sym3 contact_virial(const std::vector<NearPair>& near, const std::vector<Vec3>& U, const std::vector<Vec3>& w,
                       double rate, bool springs, int threads) const {
-    const SimpleShear flow{rate};
+    const LinearFlow flow = unit_.at(rate);
     return det_sum<Sym3>(rec_.size(), threads,
                          [&](std::size_t k) -> Sym3 { return pair_contact_virial(k, near, U, w, flow, springs); });
   }
@@ -401,7 +403,7 @@ class ContactTerm {
     return det_sum<Sym3>(rec_.size(), threads, [&](std::size_t k) -> Sym3 { return pair_repulsion_virial(k, near); });
   }
   Sym3 pair_contact_virial(std::size_t k, const std::vector<NearPair>& near, const std::vector<Vec3>& U,
-                           const std::vector<Vec3>& w, const SimpleShear& flow, bool springs = true) const {
+                           const std::vector<Vec3>& w, const LinearFlow& flow, bool springs = true) const {
     if (!rec_[k].in_contact) return Sym3{};
     Vec3 F1, T1, T2;
     pair_force(k, near, U, w, flow, springs, F1, T1, T2);
@@ -415,7 +417,7 @@ class ContactTerm {
   // Contact and repulsion force and torque on every body at the solved velocities.
   void forces(const std::vector<NearPair>& near, const std::vector<Vec3>& U, const std::vector<Vec3>& w, double rate,
               std::vector<Vec3>& F, std::vector<Vec3>& T, bool contact_part, bool repulsion_part) const {
-    const SimpleShear flow{rate};
+    const LinearFlow flow = unit_.at(rate);
     F.assign(U.size(), Vec3{});
     T.assign(U.size(), Vec3{});
     for (std::size_t k = 0; k < rec_.size(); ++k) {
@@ -470,6 +472,7 @@ class ContactTerm {
   const std::vector<ContactRecord>& records() const noexcept { return rec_; }
 
  private:
+  LinearFlow unit_{};
   struct Affine {
     Vec3 F1, T1, T2;
   };

@@ -110,8 +110,9 @@ class ForceBalance {
     nl.update(box, x.data(), a.data(), n);
     nl.interacting(box, x.data(), a.data(), n, ev.near);
     const std::vector<NearPair>& near = ev.near;
-    lub_.prepare(near, a.data(), threads_);
-    contact_.prepare(near, a.data(), base, kin, dt, threads_);
+    unit_ = box.flow(1.0);
+    lub_.prepare(near, a.data(), unit_, threads_);
+    contact_.prepare(near, a.data(), base, kin, dt, unit_, threads_);
     contact_.set_step(dt_next);
     morton_keys(box, x, keys_);
 
@@ -156,7 +157,7 @@ class ForceBalance {
         throw ConvergenceError(m.str(), step, ev.residual, r.i, r.j);
       }
     }
-    const SimpleShear flow{ev.rate};
+    const LinearFlow flow = unit_.at(ev.rate);
     ev.stress.solvent = solvent_stress(mu, flow.strain_rate());
     ev.stress.einstein = p_.einstein ? einstein_stress(mu, sum_a3, V, flow.strain_rate()) : Sym3{};
     ev.stress.lubrication = (1.0 / V) * lub_.stresslet_sum(near, a.data(), ev.U, ev.w, ev.rate, threads_);
@@ -258,14 +259,14 @@ class ForceBalance {
     std::vector<Vec3> U1, w1, U0, w0;
     unpack(guess1_, U1, w1);
     unpack(guess0_, U0, w0);
-    const SimpleShear unit{1.0};
-    const double s1 = (lub_.stresslet_sum(near, a.data(), U1, w1, 1.0, threads_).xy +
-                       contact_.contact_virial(near, U1, w1, 1.0, false, threads_).xy) / V +
-                      solvent_stress(mu, unit.strain_rate()).xy +
-                      (p_.einstein ? einstein_stress(mu, sum_a3, V, unit.strain_rate()).xy : 0.0);
-    const double s0 = (lub_.stresslet_sum(near, a.data(), U0, w0, 0.0, threads_).xy +
-                       contact_.contact_virial(near, U0, w0, 0.0, true, threads_).xy +
-                       contact_.repulsion_virial(near, threads_).xy) / V;
+    const LinearFlow& unit = unit_;  // σ : E of each part (simple shear: σ_xy)
+    const double s1 = (unit.conjugate(lub_.stresslet_sum(near, a.data(), U1, w1, 1.0, threads_)) +
+                       unit.conjugate(contact_.contact_virial(near, U1, w1, 1.0, false, threads_))) / V +
+                      unit.conjugate(solvent_stress(mu, unit.strain_rate())) +
+                      (p_.einstein ? unit.conjugate(einstein_stress(mu, sum_a3, V, unit.strain_rate())) : 0.0);
+    const double s0 = (unit.conjugate(lub_.stresslet_sum(near, a.data(), U0, w0, 0.0, threads_)) +
+                       unit.conjugate(contact_.contact_virial(near, U0, w0, 0.0, true, threads_)) +
+                       unit.conjugate(contact_.repulsion_virial(near, threads_))) / V;
     if (!(s1 > 0.0)) fail(step, "stress control: the stress per unit shear rate is not positive", 0.0, 0, near);
     ev.rate = (p_.stress - s0) / s1;
     ev.U.resize(n);
@@ -376,6 +377,7 @@ class ForceBalance {
   std::vector<double> b1_base_;
   std::vector<double> b0_, b1_, rhs_, guess_, guess0_, guess1_;
   std::vector<double> prev_[3];
+  LinearFlow unit_{};  // the imposed flow's shape, from the box (flow.hpp)
   std::vector<std::uint64_t> keys_;
 };
 

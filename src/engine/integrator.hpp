@@ -57,19 +57,17 @@ inline double choose_dt(const IntegratorParams& p, double vmax, double rate, dou
   return dt;
 }
 
-// y = x + dt·(v∞(x) + U') at rate γ̇ (positions left unwrapped).
-inline void euler_move(const std::vector<Vec3>& x, const std::vector<Vec3>& U, double rate, double dt,
+// y = x + dt·(v∞(x) + U') in the imposed flow (positions left unwrapped).
+inline void euler_move(const std::vector<Vec3>& x, const std::vector<Vec3>& U, const LinearFlow& flow, double dt,
                        std::vector<Vec3>& y) {
-  const SimpleShear flow{rate};
   y.resize(x.size());
   for (std::size_t i = 0; i < x.size(); ++i) y[i] = x[i] + dt * (flow.velocity(x[i]) + U[i]);
 }
 
-// y = x + ½dt·(v(x) + v(xs)), v(x) = v∞(x; γ̇) + U', v(xs) = v∞(xs; γ̇s) + U's.
-inline void heun_move(const std::vector<Vec3>& x, const std::vector<Vec3>& U, double rate,
-                      const std::vector<Vec3>& xs, const std::vector<Vec3>& Us, double rate_s, double dt,
+// y = x + ½dt·(v(x) + v(xs)), v(x) = v∞(x) + U' in flow f, v(xs) = v∞(xs) + U's in flow fs.
+inline void heun_move(const std::vector<Vec3>& x, const std::vector<Vec3>& U, const LinearFlow& f,
+                      const std::vector<Vec3>& xs, const std::vector<Vec3>& Us, const LinearFlow& fs, double dt,
                       std::vector<Vec3>& y) {
-  const SimpleShear f{rate}, fs{rate_s};
   y.resize(x.size());
   for (std::size_t i = 0; i < x.size(); ++i)
     y[i] = x[i] + (0.5 * dt) * (f.velocity(x[i]) + U[i] + fs.velocity(xs[i]) + Us[i]);

@@ -96,8 +96,10 @@ class LubricationTerm {
   const LubricationParams& params() const noexcept { return p_; }
   bool closed_form() const noexcept { return p_.form == Form::simplified; }
 
-  // Evaluates every pair of `near` (the interacting pairs, in list order).
-  void prepare(const std::vector<NearPair>& near, const double* a, int threads) {
+  // Evaluates every pair of `near` (the interacting pairs, in list order) in
+  // the imposed flow of shape `flow` (flow.hpp, from the box).
+  void prepare(const std::vector<NearPair>& near, const double* a, const LinearFlow& flow, int threads) {
+    unit_ = flow.at(1.0);
     const std::size_t m = near.size();
     rec_.resize(m);
     if (!closed_form()) gen_.resize(m);
@@ -180,7 +182,7 @@ class LubricationTerm {
     const Rec& r = rec_[k];
     if (r.xi < 0.0) return Sym3{};
     const NearPair& q = near[k];
-    const SimpleShear flow{rate};
+    const LinearFlow flow = unit_.at(rate);
     if (!closed_form()) {
       PairInput in;
       in.x1 = Vec3{};
@@ -283,7 +285,7 @@ class LubricationTerm {
     r.YH1s = s.YH11 + s.YH21; r.YH2s = s.YH12 + s.YH22;
     // s = f0 − R·(0, Ω1, u2, Ω1), u2 = d_y e_x, Ω1 = −e_z/2 (unit rate): the
     // core's pair operator (pair_operator.hpp, P1) and the strain correction.
-    const SimpleShear unit{1.0};
+    const LinearFlow unit = unit_;
     const Vec3 n = r.n, u2 = unit.relative_velocity(r.d), Om = unit.omega();
     const PairForces f = apply(compact(r), r.YC11, r.YC22, Vec3{}, Om, u2, Om);
     Vec3 F1 = f.F1;
@@ -316,7 +318,7 @@ class LubricationTerm {
 
   // Probed pair matrix of any form; returns whether it is symmetric.
   bool probe(Rec& r, General& g, double ai, double aj) const noexcept {
-    const SimpleShear unit{1.0};
+    const LinearFlow unit = unit_;
     PairInput in;
     in.x1 = Vec3{};
     in.x2 = r.d;
@@ -347,6 +349,7 @@ class LubricationTerm {
   }
 
   LubricationParams p_;
+  LinearFlow unit_{};
   std::vector<Rec> rec_;
   std::vector<General> gen_;
   bool symmetric_ = true;

@@ -113,7 +113,7 @@ class Simulation {
     apply_stiffness();
     const HistoryList base = committed_;
     if (ip.scheme == Scheme::euler) {
-      euler_move(s_.x, ev_.U, r0, dt, xn_);
+      euler_move(s_.x, ev_.U, s_.box.flow(r0), dt, xn_);
       const KinematicsList kin = ev_.kin;
       const std::vector<Vec3> wn = ev_.w;
       LeesEdwardsBox box = s_.box;
@@ -123,7 +123,7 @@ class Simulation {
     } else {
       const std::vector<Vec3> Un = ev_.U, wn = ev_.w;
       const KinematicsList kn = ev_.kin;
-      euler_move(s_.x, Un, r0, dt, xs_);
+      euler_move(s_.x, Un, s_.box.flow(r0), dt, xs_);
       LeesEdwardsBox box = s_.box;
       box.set_strain(g0 + r0 * dt);
       fb_.evaluate(box, xs_, s_.a, nl_, base, &kn, dt, s_.step + 1, ev_, implicit ? dt : 0.0);
@@ -131,7 +131,7 @@ class Simulation {
       int iters = ev_.iterations;
       double res = ev_.residual;
       const KinematicsList kavg = ContactTerm::average(kn, ev_.kin);
-      heun_move(s_.x, Un, r0, xs_, ev_.U, rs, dt, xn_);
+      heun_move(s_.x, Un, s_.box.flow(r0), xs_, ev_.U, s_.box.flow(rs), dt, xn_);
       const std::vector<Vec3> ws = ev_.w;
       box.set_strain(g0 + 0.5 * (r0 + rs) * dt);
       evaluate_at(box, xn_, base, &kavg, dt, s_.step + 1);
@@ -175,7 +175,7 @@ class Simulation {
     current();
     const std::size_t n = s_.size();
     ParticleStress ps{std::vector<Sym3>(n), std::vector<Sym3>(n), std::vector<Sym3>(n), std::vector<Sym3>(n)};
-    const SimpleShear flow{ev_.rate};
+    const LinearFlow flow = s_.box.flow(ev_.rate);
     const double mu = p_.lubrication.mu;
     if (p_.dynamics.einstein)
       for (std::size_t i = 0; i < n; ++i)
@@ -380,7 +380,7 @@ class Simulation {
   // Commits positions y (unwrapped) at the box's strain after a step dt.
   void commit(const LeesEdwardsBox& box, std::vector<Vec3>& y, double r0, double r1, const std::vector<Vec3>& w0,
               const std::vector<Vec3>& w1, double dt) {
-    const SimpleShear f0{r0}, f1{r1};
+    const LinearFlow f0 = s_.box.flow(r0), f1 = s_.box.flow(r1);
     for (std::size_t i = 0; i < s_.size(); ++i)
       s_.angle[i] += (0.5 * dt) * (w0[i] + f0.omega() + w1[i] + f1.omega());
     s_.box = box;

@@ -26,16 +26,6 @@
 
 namespace polylub::engine {
 
-// Simple shear v∞ = γ̇ y e_x (x flow, y gradient, z vorticity).
-struct SimpleShear {
-  double rate = 1.0;  // γ̇
-  Vec3 velocity(const Vec3& x) const noexcept { return {rate * x.y, 0.0, 0.0}; }
-  Vec3 omega() const noexcept { return {0.0, 0.0, -0.5 * rate}; }
-  // E∞ (symmetric, traceless): E_xy = E_yx = γ̇/2.
-  Sym3 strain_rate() const noexcept { return {0.0, 0.0, 0.0, 0.5 * rate, 0.0, 0.0}; }
-  // Velocity of the point x2 = x1 + d relative to x1 in the imposed flow.
-  Vec3 relative_velocity(const Vec3& d) const noexcept { return {rate * d.y, 0.0, 0.0}; }
-};
 
 struct State {
   LeesEdwardsBox box{1.0, 1.0, 1.0};
@@ -54,8 +44,8 @@ struct State {
     for (double r : a) v += r * r * r;
     return (4.0 * kPi / 3.0) * v / box.volume();
   }
-  Vec3 lab_velocity(std::size_t i) const noexcept { return U[i] + SimpleShear{shear_rate}.velocity(x[i]); }
-  Vec3 lab_omega(std::size_t i) const noexcept { return w[i] + SimpleShear{shear_rate}.omega(); }
+  Vec3 lab_velocity(std::size_t i) const noexcept { return U[i] + box.flow(shear_rate).velocity(x[i]); }
+  Vec3 lab_omega(std::size_t i) const noexcept { return w[i] + box.flow(shear_rate).omega(); }
 };
 
 // Builds a state from positions (wrapped into the box here) and radii.

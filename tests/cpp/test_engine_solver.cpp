@@ -38,12 +38,12 @@ void engine_system(std::size_t n, std::uint64_t seed, EngineSystem& s, bool comp
   nl.build(box, pk.positions, pk.radii);
   const std::vector<NearPair> near = nl.interacting(box, pk.positions, pk.radii);
   LubricationTerm lub{LubricationParams{}};
-  lub.prepare(near, pk.radii.data(), 1);
+  lub.prepare(near, pk.radii.data(), LeesEdwardsBox::flow(1.0), 1);
   contact::ContactParams cp;
   cp.kn = 1e4;
   cp.gamma_n = 5.0;
   ContactTerm ct(cp);
-  ct.prepare(near, pk.radii.data(), HistoryList{}, nullptr, 0.0, 1);
+  ct.prepare(near, pk.radii.data(), HistoryList{}, nullptr, 0.0, LeesEdwardsBox::flow(1.0), 1);
   s.A.reset(n, near.size(), true, compact);
   for (std::size_t k = 0; k < near.size(); ++k) {
     s.A.set_pair(k, near[k].i, near[k].j);

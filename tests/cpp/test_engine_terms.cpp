@@ -29,7 +29,7 @@ std::vector<NearPair> one_pair(const Vec3& d, double ai, double aj) {
 // Lubrication force/torque from the kernel with lab-frame velocities (x1 = 0, x2 = d).
 void kernel_forces(Form form, const LubricationParams& p, const Vec3& d, double ai, double aj, const Vec3& U1,
                    const Vec3& w1, const Vec3& U2, const Vec3& w2, double rate, Vec3 out[4]) {
-  const SimpleShear f{rate};
+  const LinearFlow f = LeesEdwardsBox::flow(rate);
   PairInput in;
   in.x1 = Vec3{};
   in.x2 = d;
@@ -89,11 +89,11 @@ TEST(EngineLubrication, AssembledForcesEqualKernel) {
         LubricationTerm lub(p);
         const std::vector<NearPair> near = one_pair(d, ai, aj);
         const double a[2] = {ai, aj};
-        lub.prepare(near, a, 1);
+        lub.prepare(near, a, LeesEdwardsBox::flow(1.0), 1);
         const std::vector<Vec3> U = {rnd(g), rnd(g)}, w = {rnd(g), rnd(g)};
         std::vector<Vec3> F, T;
         lub.forces(near, U, w, rate, F, T);
-        const SimpleShear f{rate};
+        const LinearFlow f = LeesEdwardsBox::flow(rate);
         Vec3 ref[4];
         kernel_forces(form, p, d, ai, aj, U[0], w[0] + f.omega(), U[1] + f.relative_velocity(d), w[1] + f.omega(),
                       rate, ref);
@@ -123,7 +123,7 @@ TEST(EngineLubrication, ShiftEvaluatesTheScalarsAtTheShiftedGap) {
   for (Form form : {Form::simplified, Form::full}) {
     p.form = form;
     LubricationTerm lub(p);
-    lub.prepare(near, a, 1);
+    lub.prepare(near, a, LeesEdwardsBox::flow(1.0), 1);
     std::vector<Vec3> F, T;
     lub.forces(near, U, w, 0.0, F, T);  // quiescent fluid: only the relative motion matters
     Vec3 ref[4];
@@ -149,7 +149,7 @@ TEST(EngineContact, RigidMotionHasNoSlipNoApproach) {
   const Vec3 d = (ai + aj - 0.01) * n;  // overlapping
   const std::vector<NearPair> near = one_pair(d, ai, aj);
   const double a[2] = {ai, aj};
-  ct.prepare(near, a, HistoryList{}, nullptr, 0.0, 1);
+  ct.prepare(near, a, HistoryList{}, nullptr, 0.0, LeesEdwardsBox::flow(1.0), 1);
   // rigid motion in a quiescent fluid: U = V + W×x, ω = W, x1 = 0, x2 = d
   const Vec3 V = rnd(g), W = rnd(g);
   const std::vector<Vec3> U = {V, V + cross(W, d)}, w = {W, W};
@@ -287,12 +287,12 @@ TEST(EngineSolver, CompactAndDenseStorageAgree) {
     }
   ASSERT_GT(near.size(), n);
   LubricationTerm lub(lp);
-  lub.prepare(near, a.data(), 1);
+  lub.prepare(near, a.data(), LeesEdwardsBox::flow(1.0), 1);
   contact::ContactParams cp;
   cp.kn = 1e3;
   cp.gamma_n = 7.0;
   ContactTerm ct(cp);
-  ct.prepare(near, a.data(), HistoryList{}, nullptr, 0.0, 1);
+  ct.prepare(near, a.data(), HistoryList{}, nullptr, 0.0, LeesEdwardsBox::flow(1.0), 1);
   std::vector<double> sol[2];
   for (int compact = 0; compact < 2; ++compact) {
     BlockMatrix A;

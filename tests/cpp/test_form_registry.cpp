@@ -104,7 +104,7 @@ TEST(FormRegistry, TheEngineProbesIt) {
     lp.form = forms[f];
     engine::LubricationTerm lub(lp);
     EXPECT_EQ(lub.closed_form(), f == 0);  // the new form is probed
-    lub.prepare(near, a, 1);
+    lub.prepare(near, a, engine::LeesEdwardsBox::flow(1.0), 1);
     lub.forces(near, U, w, rate, F[f], T[f]);
   }
   for (int k = 0; k < 2; ++k) {
