@@ -188,7 +188,7 @@ inline void run_batch(Form form, const BatchInput& in, const PairOptions& opt, c
                       int threads) {
   using namespace detail_batch;
   switch (form) {  // one case per row of forms.hpp
-#define POLYLUB_FORM_RUN(name, kernel, simd, flow, full) \
+#define POLYLUB_FORM_RUN(name, kernel, simd, flow, full, scalars) \
   case Form::name: run_form<Form::name>(in, opt, out, threads); break;
     POLYLUB_FORMS(POLYLUB_FORM_RUN)
 #undef POLYLUB_FORM_RUN

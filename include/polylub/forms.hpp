@@ -1,7 +1,7 @@
 // polylub: the registry of the lubrication forms.
 //
 // A form is one kernel header in kernels/ and one row here:
-//   X(name, kernel, simd, flow, full)
+//   X(name, kernel, simd, flow, full, scalars)
 //     name    its enum value and its name (the engine's option, the pair API,
 //             Python's FORMS and the TOML choices take it from here);
 //     kernel  the function kernels::<kernel>(PairInputT<T>, PairOptions);
@@ -9,9 +9,14 @@
 //             (leading, log; order "full" reads a table and runs pair by pair);
 //     flow    whether it reads the ambient E and Ω beyond the strain correction
 //             (the batched loop skips those loads otherwise);
-//     full    whether it has order "full" (the others: "leading" and "log").
+//     full    whether it has order "full" (the others: "leading" and "log");
+//     scalars whether the form has the structure (P1) of pair_operator.hpp:
+//             then kernels::<kernel>_scalars(a, b, ξ, PairOptions) returns
+//             its scalars (a ResistanceT, the fields simplified.hpp's
+//             `structured` reads) and the engine assembles it in compact
+//             form; otherwise the engine probes the kernel.
 // Everything else (the Form enum, the names, pair_lubrication, the batched
-// dispatch of src/batch.hpp, the engine, which probes any form) follows.
+// dispatch of src/batch.hpp, the engine's assembly) follows.
 #pragma once
 
 #include "kernels/ball_melrose.hpp"
@@ -25,9 +30,13 @@
 #define POLYLUB_EXTRA_FORMS(X)
 #endif
 
-#define POLYLUB_FORMS(X)                           \
-  X(full, full, true, true, true)                  \
-  X(simplified, simplified, true, false, true)     \
-  X(ball_melrose, ball_melrose, true, false, true) \
-  X(lammps_poly, lammps_poly, false, true, false)  \
+#define POLYLUB_FORMS(X)                                 \
+  X(full, full, true, true, true, false)                 \
+  X(simplified, simplified, true, false, true, true)     \
+  X(ball_melrose, ball_melrose, true, false, true, true) \
+  X(lammps_poly, lammps_poly, false, true, false, false) \
   POLYLUB_EXTRA_FORMS(X)
+
+// POLYLUB_IF_<flag>(text): the text where a row's flag is true.
+#define POLYLUB_IF_true(...) __VA_ARGS__
+#define POLYLUB_IF_false(...)

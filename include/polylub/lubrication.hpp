@@ -12,13 +12,13 @@
 namespace polylub {
 
 enum class Form : int {
-#define POLYLUB_FORM_ENUM(name, kernel, simd, flow, full) name,
+#define POLYLUB_FORM_ENUM(name, kernel, simd, flow, full, scalars) name,
   POLYLUB_FORMS(POLYLUB_FORM_ENUM)
 #undef POLYLUB_FORM_ENUM
 };
 // The forms' names, index = the enum's value.
 inline constexpr const char* kFormNames[] = {
-#define POLYLUB_FORM_NAME(name, kernel, simd, flow, full) #name,
+#define POLYLUB_FORM_NAME(name, kernel, simd, flow, full, scalars) #name,
     POLYLUB_FORMS(POLYLUB_FORM_NAME)
 #undef POLYLUB_FORM_NAME
 };
@@ -27,7 +27,7 @@ inline constexpr int kForms = static_cast<int>(sizeof(kFormNames) / sizeof(kForm
 // The registry's row of form F: its kernel and properties.
 template <Form F>
 struct FormTraits;
-#define POLYLUB_FORM_TRAITS(name, kernel, simd_, flow_, full)                                            \
+#define POLYLUB_FORM_TRAITS(name, kernel, simd_, flow_, full, scalars)                                            \
   template <>                                                                                      \
   struct FormTraits<Form::name> {                                                                  \
     static constexpr bool simd = simd_;                                                            \
@@ -42,10 +42,28 @@ POLYLUB_FORMS(POLYLUB_FORM_TRAITS)
 
 // Whether each form has order "full", index = the enum's value.
 inline constexpr bool kFormHasFullOrder[] = {
-#define POLYLUB_FORM_FULL(name, kernel, simd, flow, full) full,
+#define POLYLUB_FORM_FULL(name, kernel, simd, flow, full, scalars) full,
     POLYLUB_FORMS(POLYLUB_FORM_FULL)
 #undef POLYLUB_FORM_FULL
 };
+// Whether each form has the structure (P1) and exports its scalars, index = the enum's value.
+inline constexpr bool kFormHasScalars[] = {
+#define POLYLUB_FORM_SCALARS(name, kernel, simd, flow, full, scalars) scalars,
+    POLYLUB_FORMS(POLYLUB_FORM_SCALARS)
+#undef POLYLUB_FORM_SCALARS
+};
+// The scalars of a form with the structure (P1) (kernels::<kernel>_scalars) in
+// `out`; false for the others (their pair matrix is the kernel's, probed).
+inline bool form_scalars(Form form, double a, double b, double xi, const PairOptions& opt, Resistance& out) noexcept {
+  switch (form) {
+#define POLYLUB_FORM_SCALARS(name, kernel, simd, flow, full, scalars) \
+  POLYLUB_IF_##scalars(case Form::name: out = kernels::kernel##_scalars(a, b, xi, opt); return true;)
+    POLYLUB_FORMS(POLYLUB_FORM_SCALARS)
+#undef POLYLUB_FORM_SCALARS
+    default: return false;
+  }
+}
+
 // The one check of a form's orders: the message naming `order`, or "" when the pair is valid.
 inline std::string form_order_error(Form form, Order order) {
   if (order != Order::full || kFormHasFullOrder[static_cast<int>(form)]) return "";
@@ -55,7 +73,7 @@ inline std::string form_order_error(Form form, Order order) {
 
 POLYLUB_INLINE PairOutput pair_lubrication(Form form, const PairInput& in, const PairOptions& opt) noexcept {
   switch (form) {
-#define POLYLUB_FORM_CALL(name, kernel, simd, flow, full) \
+#define POLYLUB_FORM_CALL(name, kernel, simd, flow, full, scalars) \
   case Form::name: return FormTraits<Form::name>::eval(in, opt);
     POLYLUB_FORMS(POLYLUB_FORM_CALL)
 #undef POLYLUB_FORM_CALL

@@ -94,7 +94,9 @@ class LubricationTerm {
  public:
   explicit LubricationTerm(LubricationParams p = {}) : p_(p) { p_.validate(); }
   const LubricationParams& params() const noexcept { return p_; }
-  bool closed_form() const noexcept { return p_.form == Form::simplified; }
+  // The form exports the scalars of the structure (P1) (forms.hpp): compact
+  // assembly; otherwise its kernel is probed.
+  bool closed_form() const noexcept { return kFormHasScalars[static_cast<int>(p_.form)]; }
 
   // Evaluates every pair of `near` (the interacting pairs, in list order) in
   // the imposed flow of shape `flow` (flow.hpp, from the box).
@@ -277,7 +279,8 @@ class LubricationTerm {
   }
 
   void closed(Rec& r, double ai, double aj) const noexcept {
-    const Resistance s = resistance(ai, aj, r.xi, p_.order, true, kGroupABC | kGroupGH);
+    Resistance s{};
+    form_scalars(p_.form, ai, aj, r.xi, options(true, ai, aj), s);  // the form's scalars of (P1)
     const double mu = p_.mu;
     r.XA = mu * s.XA11; r.YA = mu * s.YA11; r.YB11 = mu * s.YB11; r.YB21 = mu * s.YB21;
     r.YC11 = mu * s.YC11; r.YC12 = mu * s.YC12; r.YC21 = mu * s.YC21; r.YC22 = mu * s.YC22;

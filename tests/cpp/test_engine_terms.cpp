@@ -75,14 +75,14 @@ TEST(EngineLubrication, EffectiveGap) {
 // kernel with lab velocities, for the closed form and for probed forms.
 TEST(EngineLubrication, AssembledForcesEqualKernel) {
   std::mt19937_64 g(3);
-  for (Form form : {Form::simplified, Form::full}) {
+  for (Form form : {Form::simplified, Form::full, Form::ball_melrose}) {  // ball_melrose: compact, equal spheres
     for (Order order : {Order::leading, Order::log, Order::full}) {
       for (double xi : {-0.01, 3e-4, 0.02, 0.3}) {
         LubricationParams p;
         p.form = form;
         p.order = order;
         p.mu = 1.3;
-        const double ai = 1.0, aj = 1.7, rate = 0.8;
+        const double ai = 1.0, aj = form == Form::ball_melrose ? 1.0 : 1.7, rate = 0.8;
         Vec3 n = rnd(g);
         n = (1.0 / norm(n)) * n;
         const Vec3 d = ((ai + aj) * (1.0 + 0.5 * xi)) * n;

@@ -16,7 +16,7 @@ POLYLUB_INLINE PairOutputT<T> doubled(const PairInputT<T>& in, const PairOptions
   return o;
 }
 }  // namespace polylub::kernels
-#define POLYLUB_EXTRA_FORMS(X) X(doubled, doubled, true, false, true)
+#define POLYLUB_EXTRA_FORMS(X) X(doubled, doubled, true, false, true, false)
 
 #include <gtest/gtest.h>
 

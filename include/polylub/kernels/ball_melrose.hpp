@@ -8,36 +8,36 @@
 // (at leading and log order G^21 = G^11, Y_H^11 = Y_H^22 = a²Y_A/5 and
 // Y_H^12 = Y_H^21 = 4a²Y_A/5).  The caller guarantees a = b.  At order "full"
 // the same expressions are evaluated with the full-order scalars.
+//
+// This is the structure (P1) of the simplified form (simplified.hpp,
+// `structured`) with the scalars
+//   Y_B^11 = Y_B^21 = −a Y_A,
+//   Y_C^11 = Y_C^22 = a² Y_A + (3/2) Y_C^12,   Y_C^12 = Y_C^21 = a² Y_A − (3/2) Y_C^12,
+// (the right-hand sides with the two-sphere Y_A, Y_C^12 of radius a), so the
+// engine assembles it in compact form, as it does the simplified form.
 #pragma once
 
 #include "../pair.hpp"
+#include "simplified.hpp"
 
 namespace polylub::kernels {
+
+// The scalars of (P1) for the Ball–Melrose form (above); a = b.
+template <class T>
+POLYLUB_INLINE ResistanceT<T> ball_melrose_scalars(const T& a, const T& b, const T& xi, const PairOptions& opt) noexcept {
+  (void)b;
+  ResistanceT<T> r = resistance(a, a, xi, opt.order, opt.pair_only, opt.stresslet ? kGroupABC | kGroupGH : kGroupABC);
+  const T YA = r.YA11, YC = r.YC12;
+  r.YB11 = r.YB21 = -(a * YA);
+  r.YC11 = r.YC22 = (a * a * YA) + 1.5 * YC;
+  r.YC12 = r.YC21 = (a * a * YA) - 1.5 * YC;
+  return r;
+}
 
 template <class T>
 POLYLUB_INLINE PairOutputT<T> ball_melrose(const PairInputT<T>& in, const PairOptions& opt) noexcept {
   const PairFrameT<T> f = make_frame(in, opt);
-  const ResistanceT<T> r = resistance(in.a, in.a, f.xi, opt.order, opt.pair_only,
-                                              opt.stresslet ? kGroupABC | kGroupGH : kGroupABC);
-  const T a = in.a, XA = r.XA11, YA = r.YA11, YC12 = r.YC12, mu = in.mu;
-  const Vec3T<T> n = f.n;
-  const Vec3T<T> dU = in.U2 - in.U1;
-  const T sq = squeeze_velocity(in, f, dU, opt.strain_correction);
-  const Vec3T<T> dUt = tangential(n, dU);
-  const Vec3T<T> wsum = in.w1 + in.w2, wdiff = in.w1 - in.w2;
-
-  PairOutputT<T> out;
-  out.F1 = mu * ((XA * sq) * n + YA * dUt - (a * YA) * cross(wsum, n));
-  out.F2 = -out.F1;
-  const Vec3T<T> common = -(a * YA) * cross(dU, n) - (a * a * YA) * tangential(n, wsum);
-  const Vec3T<T> spin = (1.5 * YC12) * tangential(n, wdiff);
-  out.T1 = mu * (common - spin);
-  out.T2 = mu * (common + spin);
-  if (opt.stresslet) {
-    out.S1 = mu * (g_dot(r.XG11, r.YG11, n, sq, dUt) - h_dot(n, r.YH11 * in.w1 + r.YH12 * in.w2));
-    out.S2 = mu * (g_dot(r.XG21, r.YG21, n, sq, dUt) - h_dot(n, r.YH21 * in.w1 + r.YH22 * in.w2));
-  }
-  return out;
+  return structured(in, f, ball_melrose_scalars(in.a, in.a, f.xi, opt), opt);
 }
 
 }  // namespace polylub::kernels

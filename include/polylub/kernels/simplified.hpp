@@ -14,11 +14,20 @@
 
 namespace polylub::kernels {
 
+// The scalars of the simplified form: the two-sphere resistance functions
+// (physics.md §3), as a ResistanceT whose fields X_A^11, Y_A^11, Y_B^11,
+// Y_B^21, Y_C^{11,12,21,22}, X_G^{11,21}, Y_G^{11,21} and Y_H^{11,12,21,22}
+// the structured evaluator below reads.
 template <class T>
-POLYLUB_INLINE PairOutputT<T> simplified(const PairInputT<T>& in, const PairOptions& opt) noexcept {
-  const PairFrameT<T> f = make_frame(in, opt);
-  const ResistanceT<T> r = resistance(in.a, in.b, f.xi, opt.order, opt.pair_only,
-                                              opt.stresslet ? kGroupABC | kGroupGH : kGroupABC);
+POLYLUB_INLINE ResistanceT<T> simplified_scalars(const T& a, const T& b, const T& xi, const PairOptions& opt) noexcept {
+  return resistance(a, b, xi, opt.order, opt.pair_only, opt.stresslet ? kGroupABC | kGroupGH : kGroupABC);
+}
+
+// The pair operator of the structure (P1) (pair_operator.hpp) for the scalars
+// r of any form that has it: Eqs. 12, 18, 22, 71 and 73 above.
+template <class T>
+POLYLUB_INLINE PairOutputT<T> structured(const PairInputT<T>& in, const PairFrameT<T>& f, const ResistanceT<T>& r,
+                                         const PairOptions& opt) noexcept {
   const Vec3T<T> n = f.n;
   const Vec3T<T> dU = in.U2 - in.U1;
   const T sq = squeeze_velocity(in, f, dU, opt.strain_correction);
@@ -36,6 +45,12 @@ POLYLUB_INLINE PairOutputT<T> simplified(const PairInputT<T>& in, const PairOpti
     out.S2 = mu * (g_dot(r.XG21, r.YG21, n, sq, dUt) - h_dot(n, r.YH21 * in.w1 + r.YH22 * in.w2));
   }
   return out;
+}
+
+template <class T>
+POLYLUB_INLINE PairOutputT<T> simplified(const PairInputT<T>& in, const PairOptions& opt) noexcept {
+  const PairFrameT<T> f = make_frame(in, opt);
+  return structured(in, f, simplified_scalars(in.a, in.b, f.xi, opt), opt);
 }
 
 }  // namespace polylub::kernels
