@@ -65,3 +65,30 @@ def test_stiffness_trajectories_smoke():
     assert by["kn = 1e9"]["median_dev"] == 0.0
     assert by["kn = 1e8"]["median_dev"] < 0.05
     assert all(r["mean_eta_r"] > 1.0 for r in rows)
+
+
+def test_rigid_branches_collector(tmp_path, monkeypatch):
+    """validation/rigid_branches.py: seed means and standard errors, bounds left out of the fits, and the fit
+    recovers phi_J from runs that follow eta_r = C (1 - phi/phi_J)^-2 exactly."""
+    import rigid_branches as rb
+    monkeypatch.setattr(rb, "BRANCHES", {1.0: (0.48, 0.50, 0.52, 0.54, 0.56)})
+    monkeypatch.setattr(rb, "BOUNDS", {(1.0, 0.56)})
+    monkeypatch.setattr(rb, "FIT_FROM", {1.0: 0.48})
+    phi_j, c = 0.578, 1.3
+    for phi in (0.48, 0.50, 0.52, 0.54, 0.56):
+        eta = c * (1 - phi / phi_j) ** -2
+        for seed, f in ((0, 0.97), (1, 1.03)):  # two seeds 3 % either side: mean eta, standard error 3 % eta
+            run = dict(eta=f * eta, eta_err=0.01 * eta, N1=-1.0 * f, N2=-2.0, Pi=3.0, sliding=0.1, ov_max=1e-4,
+                       kn_end=1e7, steps_per_strain=5000.0, wall=30.0)
+            (tmp_path / rb.name(1.0, phi, seed)).write_text(json.dumps(run))
+    rows = rb.table(str(tmp_path))
+    assert [r["phi"] for r in rows] == [0.48, 0.50, 0.52, 0.54, 0.56]
+    for r in rows:
+        eta = c * (1 - r["phi"] / phi_j) ** -2
+        assert r["eta_r"] == pytest.approx(eta, rel=1e-12)
+        assert r["eta_r_err"] == pytest.approx(0.03 * eta, rel=1e-9)  # std (ddof 1) 0.06/sqrt(2), over sqrt(2)
+        assert r["seeds"] == 2
+    assert [r["bound"] for r in rows] == [False] * 4 + [True]
+    fit = rb.fits(rows)["1"]
+    assert fit["phi_J"] == pytest.approx(phi_j, abs=2e-4)
+    assert fit["phi_range"] == [0.48, 0.54]  # the bound is not fitted

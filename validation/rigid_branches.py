@@ -1,0 +1,183 @@
+"""The flow curves in the rigid limit (issue 11, item 4): frictional branches at mu_s = 1, 0.5 and 0.1 and the
+frictionless branch, at the default contacts (implicit springs, kn set by the overlap target of params.py), with
+their jamming fits.
+
+    .venv/bin/python validation/rigid_branches.py run [--jobs 2]    # the points not yet in validation/runs/rigid
+    .venv/bin/python validation/rigid_branches.py collect           # flow_curves_rigid.csv/.json and the tables
+
+Every point: N = 500, 1:1.4 bidisperse at equal volumes, seeds 0 and 1, rate control, 3 strain units, the averages
+over strain 1-3 (Simulation.rheology), one thread.  A point's value is the mean of its seeds, its error the
+standard error of the seeds (single runs scatter by more than their block errors, docs/validation.md §2.8) or,
+with one seed, that run's block error.  Points at or above the branch's fitted phi_J, or whose stiffness is not
+shown to be converged there (docs/validation.md §2.8), are flagged as bounds in the CSV and left out of the fits.
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import io
+import json
+import os
+import sys
+import time
+from concurrent.futures import ProcessPoolExecutor
+
+import numpy as np
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+RUNS = os.path.join(HERE, "runs", "rigid")
+CSV = os.path.join(HERE, "flow_curves_rigid.csv")
+FITS = os.path.join(HERE, "flow_curves_rigid.json")
+N, STRAIN, SKIP, SEEDS = 500, 3.0, 1.0, (0, 1)
+
+# friction -> volume fractions
+BRANCHES = {
+    1.0: (0.40, 0.45, 0.48, 0.50, 0.52, 0.54, 0.56),
+    0.5: (0.45, 0.50, 0.54, 0.56),
+    0.1: (0.50, 0.54, 0.56, 0.58),
+    0.0: (0.58, 0.60, 0.62, 0.63),
+}
+# points that are bounds, not converged values (docs/validation.md §2.8: eta_r still moves with the stiffness there)
+BOUNDS = {(1.0, 0.56), (0.0, 0.62), (0.0, 0.63)}
+# the points each fit uses: the densest ones below jamming that are not bounds
+FIT_FROM = {1.0: 0.48, 0.5: 0.45, 0.1: 0.50, 0.0: 0.58}
+
+
+def name(mu, phi, seed):
+    return f"mu{mu:g}_phi{phi:.2f}_s{seed}.json"
+
+
+def run_point(args):
+    """One run (the Simulation API; the same calls as the campaign that produced the committed table)."""
+    mu, phi, seed = args
+    import polylub
+    s = polylub.Suspension.random(N, phi, size_ratio=1.4, large_fraction=0.5, seed=seed)
+    sim = polylub.Simulation(s, friction=mu, threads=1)
+    t = time.time()
+    sim.run(STRAIN)
+    wall = time.time() - t
+    h = sim._engine.history()
+    st = np.asarray(h["strain"])
+    m = st > SKIP
+    r = sim.rheology(skip_strain=SKIP)
+    frictional = np.asarray(h["frictional"])[m]
+    res = dict(mu=mu, phi=phi, seed=seed, N=N, strain=STRAIN, wall=wall, steps=int(st.size),
+               steps_per_strain=st.size / STRAIN, it_per_step=float(np.mean(h["iterations"])),
+               passes=float(np.mean(h["passes"])), eta=r.eta_r, eta_err=r.eta_r_err, N1=r.N1, N2=r.N2,
+               Pi=r.pressure, sliding=float(np.sum(np.asarray(h["sliding"])[m]) / max(1, np.sum(frictional))),
+               ov_max=float(np.max(np.asarray(h["overlap_max"])[m])),
+               ov_med=float(np.median(np.asarray(h["overlap_max"])[m])), kn_end=float(np.asarray(h["kn"])[-1]))
+    os.makedirs(RUNS, exist_ok=True)
+    tmp = os.path.join(RUNS, name(mu, phi, seed) + ".tmp")
+    with open(tmp, "w", encoding="utf-8") as f:
+        json.dump(res, f)
+    os.replace(tmp, os.path.join(RUNS, name(mu, phi, seed)))
+    return name(mu, phi, seed), wall
+
+
+def todo():
+    return [(mu, phi, s) for mu, phis in BRANCHES.items() for phi in phis for s in SEEDS
+            if not os.path.exists(os.path.join(RUNS, name(mu, phi, s)))]
+
+
+def cmd_run(jobs):
+    points = todo()
+    print(f"{len(points)} runs to do")
+    with ProcessPoolExecutor(max_workers=jobs) as ex:
+        for nm, wall in ex.map(run_point, points):
+            print(f"{nm}: {wall:.0f} s", flush=True)
+
+
+def table(runs=RUNS):
+    """One row per (mu, phi): the mean over the seeds found."""
+    rows = []
+    for mu, phis in BRANCHES.items():
+        for phi in phis:
+            got = []
+            for s in range(8):  # seeds 0 and 1, and any more that were run
+                p = os.path.join(runs, name(mu, phi, s))
+                if os.path.exists(p):
+                    with open(p, encoding="utf-8") as f:
+                        got.append(json.load(f))
+            if not got:
+                continue
+            def mean(k):
+                return float(np.mean([g[k] for g in got]))
+
+            def err(k, block=None):
+                v = np.array([g[k] for g in got])
+                if len(got) > 1:
+                    return float(np.std(v, ddof=1) / np.sqrt(len(got)))
+                return float(got[0][block]) if block else float("nan")
+            rows.append(dict(friction=mu, phi=phi, eta_r=mean("eta"), eta_r_err=err("eta", "eta_err"),
+                             N1=mean("N1"), N1_err=err("N1"), N2=mean("N2"), N2_err=err("N2"),
+                             pressure=mean("Pi"), pressure_err=err("Pi"), sliding_fraction=mean("sliding"),
+                             overlap_max=max(g["ov_max"] for g in got), kn_end=mean("kn_end"),
+                             seeds=len(got), steps_per_strain=mean("steps_per_strain"),
+                             s_per_strain=mean("wall") / STRAIN, bound=(mu, phi) in BOUNDS))
+    return rows
+
+
+def fits(rows):
+    from polylub.flowcurve import fit_divergence
+    out = {}
+    for mu in BRANCHES:
+        pts = [r for r in rows if r["friction"] == mu and not r["bound"] and r["phi"] >= FIT_FROM[mu]]
+        f = fit_divergence([r["phi"] for r in pts], [r["eta_r"] for r in pts], [r["eta_r_err"] for r in pts],
+                           beta=2.0)
+        if f is not None:
+            out[f"{mu:g}"] = f
+    return out
+
+
+COLUMNS = ("friction", "phi", "eta_r", "eta_r_err", "N1", "N1_err", "N2", "N2_err", "pressure", "pressure_err",
+           "sliding_fraction", "overlap_max", "kn_end", "seeds", "steps_per_strain", "s_per_strain", "bound")
+
+
+def cmd_collect(runs):
+    rows = table(runs)
+    buf = io.StringIO()
+    w = csv.writer(buf, lineterminator="\n")
+    w.writerow(COLUMNS)
+    for r in rows:
+        w.writerow([f"{r[c]:.6g}" if isinstance(r[c], float) else r[c] for c in COLUMNS])
+    with open(CSV, "w", encoding="utf-8") as f:
+        f.write(buf.getvalue())
+    fit = fits(rows)
+    with open(FITS, "w", encoding="utf-8") as f:
+        json.dump(fit, f, indent=2)
+        f.write("\n")
+    print("| μ_s | φ | η_r | N1 | N2 | Π | sliding fraction | largest overlap / a | kn at the end | seeds |")
+    print("|---|---|---|---|---|---|---|---|---|---|")
+    for r in rows:
+        mark = " (bound)" if r["bound"] else ""
+        print(f"| {r['friction']:g} | {r['phi']:.2f} | {r['eta_r']:.3g} ± {r['eta_r_err']:.2g}{mark} | "
+              f"{r['N1']:.3g} ± {r['N1_err']:.2g} | {r['N2']:.3g} ± {r['N2_err']:.2g} | "
+              f"{r['pressure']:.3g} ± {r['pressure_err']:.2g} | {r['sliding_fraction']:.3f} | "
+              f"{r['overlap_max']:.1e} | {r['kn_end']:.1e} | {r['seeds']} |")
+    for mu, f in fit.items():
+        print(f"fit mu_s = {mu}: phi_J = {f['phi_J']:.4f} +- {f['phi_J_err']:.4f}, C = {f['C']:.3g}, "
+              f"chi2/dof = {f['chi2'] / f['dof']:.2g}, phi {f['phi_range'][0]:.2f}-{f['phi_range'][1]:.2f}")
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("what", choices=("run", "collect"))
+    ap.add_argument("--jobs", type=int, default=1)
+    ap.add_argument("--runs", default=None, help="directory of the per-run JSON files (default validation/runs/rigid)")
+    a = ap.parse_args(argv)
+    if a.jobs < 1:
+        print("rigid_branches.py: error: --jobs: must be >= 1", file=sys.stderr)
+        return 2
+    global RUNS
+    RUNS = a.runs or RUNS
+    if a.what == "run":
+        cmd_run(a.jobs)
+    else:
+        cmd_collect(RUNS)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
