@@ -64,7 +64,7 @@ def _parser():
     i = sub.add_parser("info", help="summarise a trajectory or configuration file")
     i.add_argument("file")
     common(i)
-    c = sub.add_parser("convert", help="convert configurations between GSD, LAMMPS data and extended XYZ")
+    c = sub.add_parser("convert", help="convert configurations between GSD, LAMMPS data, extended XYZ and LF_DEM text (.dat)")
     c.add_argument("src")
     c.add_argument("dst")
     c.add_argument("--frame", type=int, default=-1, help="frame of a trajectory (default: the last)")

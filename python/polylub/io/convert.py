@@ -2,7 +2,8 @@
 
 Extensions: ``.gsd`` (HOOMD GSD trajectory), ``.data`` / ``.lmp`` /
 ``.lammps`` (LAMMPS data file, one frame), ``.xyz`` / ``.extxyz`` (extended
-XYZ, one or more frames).  Every read error — unknown extension, missing,
+XYZ, one or more frames), ``.dat`` (LF_DEM text configuration, one frame, in
+LF_DEM's axes on disk: lfdem.py).  Every read error — unknown extension, missing,
 corrupt or malformed file — is a ValueError whose message starts with the
 file name.
 """
@@ -18,17 +19,20 @@ import numpy as np
 from ._frame import Frame
 from .gsd_io import gsd_series, iter_gsd, read_gsd, write_gsd
 from .lammps_data import read_lammps_data, write_lammps_data
+from .lfdem import read_lfdem, write_lfdem
 from .xyz import iter_xyz, read_xyz, write_xyz
 
 #: Extension (lower case) → format name.
 FORMATS = {".gsd": "gsd", ".data": "lammps", ".lmp": "lammps", ".lammps": "lammps",
-           ".xyz": "xyz", ".extxyz": "xyz"}
+           ".xyz": "xyz", ".extxyz": "xyz", ".dat": "lfdem"}
+_ONE_FRAME = {"lammps": ("a LAMMPS data file", read_lammps_data, write_lammps_data),
+              "lfdem": ("an LF_DEM text configuration", read_lfdem, write_lfdem)}
 
 _UNEXPECTED = (IndexError, KeyError, TypeError, OverflowError, struct.error, UnicodeError, EOFError)
 
 
 def detect_format(path) -> str:
-    """``"gsd"``, ``"lammps"`` or ``"xyz"`` from the extension of ``path``."""
+    """``"gsd"``, ``"lammps"``, ``"xyz"`` or ``"lfdem"`` from the extension of ``path``."""
     ext = os.path.splitext(os.fspath(path))[1].lower()
     if ext not in FORMATS:
         known = ", ".join(sorted(FORMATS))
@@ -44,21 +48,22 @@ def _guarded(path, fn, *args):
 
 
 def load(path, index: int = -1) -> Frame:
-    """Read frame ``index`` of ``path`` (a LAMMPS data file has only frame 0 / -1)."""
+    """Read frame ``index`` of ``path`` (a LAMMPS data file or an LF_DEM configuration has only frame 0 / -1)."""
     fmt = detect_format(path)
     if fmt == "gsd":
         return _guarded(path, read_gsd, path, index)
     if fmt == "xyz":
         return _guarded(path, read_xyz, path, index)
+    what, read, _ = _ONE_FRAME[fmt]
     if index not in (0, -1):
-        raise ValueError(f"{os.fspath(path)}: a LAMMPS data file holds one frame; index {index} out of range")
-    return _guarded(path, read_lammps_data, path)
+        raise ValueError(f"{os.fspath(path)}: {what} holds one frame; index {index} out of range")
+    return _guarded(path, read, path)
 
 
 def iter_frames(path) -> Iterator[Frame]:
     """All frames of ``path``, in order."""
     fmt = detect_format(path)
-    if fmt == "lammps":
+    if fmt in _ONE_FRAME:
         yield load(path)
         return
     it = iter_gsd(path) if fmt == "gsd" else iter_xyz(path)
@@ -92,9 +97,10 @@ def save(path, frames: Union[Frame, Iterable[Frame]]) -> None:
     elif fmt == "xyz":
         write_xyz(path, frames)
     else:
+        what, _, write = _ONE_FRAME[fmt]
         if len(frames) != 1:
-            raise ValueError(f"{os.fspath(path)}: a LAMMPS data file holds exactly one frame, got {len(frames)}")
-        write_lammps_data(path, frames[0])
+            raise ValueError(f"{os.fspath(path)}: {what} holds exactly one frame, got {len(frames)}")
+        write(path, frames[0])
 
 
 def convert(src, dst, index: Union[int, None] = -1) -> int:
