@@ -109,6 +109,22 @@ POLYLUB_INLINE PairOutputT<T> kernel(const PairInputT<T>& p, const PairOptions& 
 // so that the compiler sees plain local pointers (no shared-variable reloads).
 // Order and stresslet are template parameters so that each instantiation is
 // one branch-free body.
+// The in-contact rule of pair.hpp (carries_lubrication): the pairs with
+// ξ ≤ 0 carry nothing when it is "off".
+template <bool Stresslet>
+void zero_in_contact(size_t begin, size_t end, const BatchInput& in, const PairOptions& opt, const BatchOutput& out) {
+  for (size_t i = begin; i < end; ++i) {
+    const Vec3 d = load3(in.x2, i) - load3(in.x1, i);
+    const double xi = 2.0 * (norm(d) - in.a[i] - in.b[i]) / (in.a[i] + in.b[i]);
+    if (carries_lubrication(xi, opt.in_contact)) continue;
+    for (double* o : {out.F1, out.F2, out.T1, out.T2})
+      for (int c = 0; c < 3; ++c) o[3 * i + c] = 0.0;
+    if constexpr (Stresslet)
+      for (double* o : {out.S1, out.S2})
+        for (int c = 0; c < 9; ++c) o[9 * i + c] = 0.0;
+  }
+}
+
 template <Form F, Order O, bool Stresslet>
 void range(size_t begin, size_t end, const BatchInput in, const PairOptions options, const BatchOutput out) {
   PairOptions opt = options;
@@ -149,6 +165,7 @@ void range(size_t begin, size_t end, const BatchInput in, const PairOptions opti
     store3(out.T1, i, r.T1); store3(out.T2, i, r.T2);
     if constexpr (Stresslet) { store_sym(out.S1, i, r.S1); store_sym(out.S2, i, r.S2); }
   }
+  if (opt.in_contact != ContactLubrication::frozen) zero_in_contact<Stresslet>(begin, end, in, opt, out);
 }
 
 template <Form F, Order O, bool Stresslet>

@@ -54,6 +54,16 @@ Regularization regularization_of(const std::string& name) {
   throw std::invalid_argument("regularization: unknown value '" + name + "'; expected one of " + all);
 }
 
+// pair.hpp's ContactLubrication by name (kContactLubricationNames).
+ContactLubrication in_contact_of(const std::string& name) {
+  std::string all;
+  for (int i = 0; i < static_cast<int>(std::size(kContactLubricationNames)); ++i) {
+    if (name == kContactLubricationNames[i]) return static_cast<ContactLubrication>(i);
+    all += (i ? ", " : "") + std::string(kContactLubricationNames[i]);
+  }
+  throw std::invalid_argument("in_contact: unknown value '" + name + "'; expected one of " + all);
+}
+
 struct BatchArgs {
   BatchInput in;
   PairOptions opt;
@@ -63,7 +73,7 @@ BatchArgs check_batch(int order, In<double>& x1, In<double>& x2, In<double>& a, 
                       In<double>& U1, In<double>& U2, In<double>& w1, In<double>& w2,
                       std::optional<In<double>>& E, std::optional<In<double>>& Omega, In<double>& mu,
                       bool strain_correction, double h_min, bool pair_only, bool stresslet,
-                      const std::string& regularization) {
+                      const std::string& regularization, const std::string& in_contact) {
   const size_t M = rows(x1, 3, "x1");
   for (auto* p : {&x2, &U1, &U2, &w1, &w2})
     if (rows(*p, 3, "vector") != M) throw std::invalid_argument("vector inputs differ in length");
@@ -79,6 +89,7 @@ BatchArgs check_batch(int order, In<double>& x1, In<double>& x2, In<double>& a, 
   r.opt.strain_correction = strain_correction;
   r.opt.h_min = h_min;
   r.opt.regularization = regularization_of(regularization);
+  r.opt.in_contact = in_contact_of(in_contact);
   r.opt.pair_only = pair_only;
   r.opt.stresslet = stresslet;
   return r;
@@ -94,9 +105,9 @@ nb::tuple pair_batch(int form, int order, In<double> x1, In<double> x2, In<doubl
                      In<double> U1, In<double> U2, In<double> w1, In<double> w2,
                      std::optional<In<double>> E, std::optional<In<double>> Omega, In<double> mu,
                      bool strain_correction, double h_min, bool pair_only, bool stresslet,
-                     int threads, const std::string& regularization) {
+                     int threads, const std::string& regularization, const std::string& in_contact) {
   const BatchArgs args = check_batch(order, x1, x2, a, b, U1, U2, w1, w2, E, Omega, mu,
-                                     strain_correction, h_min, pair_only, stresslet, regularization);
+                                     strain_correction, h_min, pair_only, stresslet, regularization, in_contact);
   const size_t M = args.in.M;
   Out F1 = new_array({M, 3}), F2 = new_array({M, 3}), T1 = new_array({M, 3}), T2 = new_array({M, 3});
   if (!stresslet) {
@@ -114,10 +125,10 @@ void pair_batch_into(int form, int order, In<double> x1, In<double> x2, In<doubl
                      std::optional<In<double>> E, std::optional<In<double>> Omega, In<double> mu,
                      bool strain_correction, double h_min, bool pair_only, OutArr F1, OutArr F2,
                      OutArr T1, OutArr T2, std::optional<OutArr> S1, std::optional<OutArr> S2,
-                     int threads, const std::string& regularization) {
+                     int threads, const std::string& regularization, const std::string& in_contact) {
   const bool stresslet = S1.has_value() && S2.has_value();
   const BatchArgs args = check_batch(order, x1, x2, a, b, U1, U2, w1, w2, E, Omega, mu,
-                                     strain_correction, h_min, pair_only, stresslet, regularization);
+                                     strain_correction, h_min, pair_only, stresslet, regularization, in_contact);
   const size_t M = args.in.M;
   for (OutArr* o : {&F1, &F2, &T1, &T2})
     if (o->size() != 3 * M) throw std::invalid_argument("F1, F2, T1, T2: expected size 3M");
@@ -165,14 +176,14 @@ NB_MODULE(_core, m) {
         nb::arg("a"), nb::arg("b"), nb::arg("U1"), nb::arg("U2"), nb::arg("w1"), nb::arg("w2"),
         nb::arg("E").none(), nb::arg("Omega").none(), nb::arg("mu"), nb::arg("strain_correction"),
         nb::arg("h_min"), nb::arg("pair_only"), nb::arg("stresslet"), nb::arg("threads") = 0,
-        nb::arg("regularization") = "floor",
+        nb::arg("regularization") = "floor", nb::arg("in_contact") = "frozen",
         "Batched pair kernel over M pairs; returns (F1, F2, T1, T2, S1, S2).");
   m.def("pair_batch_into", &pair_batch_into, nb::arg("form"), nb::arg("order"), nb::arg("x1"),
         nb::arg("x2"), nb::arg("a"), nb::arg("b"), nb::arg("U1"), nb::arg("U2"), nb::arg("w1"),
         nb::arg("w2"), nb::arg("E").none(), nb::arg("Omega").none(), nb::arg("mu"),
         nb::arg("strain_correction"), nb::arg("h_min"), nb::arg("pair_only"), nb::arg("F1"),
         nb::arg("F2"), nb::arg("T1"), nb::arg("T2"), nb::arg("S1").none(), nb::arg("S2").none(),
-        nb::arg("threads") = 0, nb::arg("regularization") = "floor",
+        nb::arg("threads") = 0, nb::arg("regularization") = "floor", nb::arg("in_contact") = "frozen",
         "pair_batch into preallocated outputs; S1 = S2 = None skips stresslets.");
   m.def("form_order_error", [](const std::string& form, const std::string& order) {
           int f = -1, o = -1;

@@ -125,12 +125,12 @@ def _rel(got, want, floor=1e-300):
 
 
 def _reference(pairs, order, h_min, mu=1.0, strain_correction=False, E=None, Omega=None, regularization="floor",
-               form="simplified"):
+               form="simplified", in_contact="frozen"):
     key = lambda k: np.array([p[k] for p in pairs])  # noqa: E731
     return polylub.pair_lubrication(key("x1"), key("x2"), key("a"), key("b"), key("U1"), key("U2"),
                                     key("w1"), key("w2"), E=E, Omega=Omega, mu=mu, form=form,
                                     order=order, strain_correction=strain_correction, h_min=h_min,
-                                    pair_only=True, regularization=regularization)
+                                    pair_only=True, regularization=regularization, in_contact=in_contact)
 
 
 @pytest.mark.parametrize("order", ["leading", "log", "full"])
@@ -177,6 +177,24 @@ def test_two_body_shift_regularization_matches_polylub():
         assert _rel(got["F"][2 * k], ref.F1[k]) < 1e-12 and _rel(got["T"][2 * k + 1], ref.T2[k]) < 1e-12, k
         assert _rel(got["S"][2 * k], _sym6(ref.S1[k])) < 1e-12, k
     assert _rel(ref.F1[0], floor.F1[0]) > 0.1  # xi = 5e-3: shifted to 0.015, floored to 0.01
+
+
+def test_two_body_in_contact_off_matches_polylub():
+    """in_contact off: touching and overlapping pairs carry no lubrication, as in the pair API and the engine
+    (include/polylub/pair.hpp, carries_lubrication); the others are unchanged."""
+    rng = np.random.default_rng(12)
+    pairs = _random_pairs(rng, 10)
+    for p, xi in zip(pairs[:3], (-0.01, -1e-4, 2e-3)):
+        nv = (p["x2"] - p["x1"]) / np.linalg.norm(p["x2"] - p["x1"])
+        p["x2"] = p["x1"] + (p["a"] + p["b"]) * (1 + 0.5 * xi) * nv
+    got = _run_pairs(pairs, "pair_style polylub 1.0 0.001 1.0 in_contact off")
+    ref = _reference(got["pairs"], "log", 1e-3, in_contact="off")
+    frozen = _reference(got["pairs"], "log", 1e-3)
+    for k in range(len(pairs)):
+        assert np.allclose(got["F"][2 * k], ref.F1[k], rtol=1e-12, atol=1e-300), k
+        assert np.allclose(got["T"][2 * k + 1], ref.T2[k], rtol=1e-12, atol=1e-300), k
+    assert not np.any(ref.F1[:2]) and not np.any(ref.S1[:2])  # overlapping: nothing
+    assert np.linalg.norm(frozen.F1[0]) > 0 and _rel(ref.F1[2], frozen.F1[2]) == 0.0  # open: the same
 
 
 @pytest.mark.parametrize("form,order", [("full", "log"), ("full", "full"), ("lammps_poly", "log")])

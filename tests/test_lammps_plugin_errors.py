@@ -51,6 +51,7 @@ def test_error_deform_without_remap_v():
     ("pair_style polylub 1.0 0.001 1.0 drag maybe", "yes or no"),
     ("pair_style polylub 1.0 0.001 1.0 stresslet yes", "keyword"),
     ("pair_style polylub 1.0 0.001 1.0 regularization clip", "regularization"),
+    ("pair_style polylub 1.0 0.001 1.0 in_contact maybe", "in_contact"),
     ("pair_style polylub 1.0 0.001 1.0 form stokesian", "form"),
     ("pair_style polylub 1.0 0.001 1.0 order full form lammps_poly", "lammps_poly"),
 ])

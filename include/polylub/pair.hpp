@@ -32,6 +32,12 @@ using PairOutput = PairOutputT<double>;
 enum class Regularization : int { floor = 0, shift = 1 };
 inline constexpr const char* kRegularizationNames[] = {"floor", "shift"};  // index = the enum's value
 
+// Lubrication of a pair in contact (true gap ξ ≤ 0): "frozen" at the
+// regularised gap of contact (regularized_gap below: the scalars at h_min,
+// floor or shift alike), or "off" (none, as LF_DEM in contact).
+enum class ContactLubrication : int { frozen = 0, off = 1 };
+inline constexpr const char* kContactLubricationNames[] = {"frozen", "off"};  // index = the enum's value
+
 struct PairOptions {
   Order order = Order::log;
   bool strain_correction = false;  // physics.md §3 caveat: ΔU·n → (ΔU − hE·n)·n
@@ -39,7 +45,14 @@ struct PairOptions {
   Regularization regularization = Regularization::floor;
   bool pair_only = false;          // drop the one-body part of "full" constants
   bool stresslet = true;           // compute S1, S2 (kernels may skip them)
+  ContactLubrication in_contact = ContactLubrication::frozen;  // pairs with ξ ≤ 0
 };
+
+// Whether a pair at the true gap ξ = 2h/(a+b) carries lubrication under the
+// in-contact rule (the range rule is interaction_distance below).
+inline constexpr bool carries_lubrication(double xi, ContactLubrication c) noexcept {
+  return xi > 0.0 || c == ContactLubrication::frozen;
+}
 
 // Geometry of a pair: unit normal from 1 to 2, centre distance, gap.
 template <class T>

@@ -187,7 +187,12 @@ void PairPolylub::collect_share_t(Share &sh, long ii_begin, long ii_end)
       const int j = jlist[jj];
       const double dx = xb[3 * j] - xi, dy = xb[3 * j + 1] - yi, dz = xb[3 * j + 2] - zi;
       const double rj = radius[j], rs = ri + rj;
-      if (!(dx * dx + dy * dy + dz * dz < cf2 * rs * rs)) continue;
+      const double r2 = dx * dx + dy * dy + dz * dz;
+      if (!(r2 < cf2 * rs * rs)) continue;
+      // the in-contact rule (pair.hpp): ξ ≤ 0 is r ≤ a + b
+      if (in_contact_ && !polylub::carries_lubrication(r2 > rs * rs ? 1.0 : 0.0,
+                                                       static_cast<polylub::ContactLubrication>(in_contact_)))
+        continue;
       // sw = −1 when j is sphere 1, else 0 (branch-free: the orientation is a
       // coin toss for the branch predictor)
       const int sw = Canonical ? -(int) (have_tags ? tag[j] < tag[i] : j < i) : 0;
@@ -237,6 +242,7 @@ polylub::PairOptions PairPolylub::pair_options(bool strain_correction, bool stre
   opt.strain_correction = strain_correction;
   opt.h_min = h_min_;
   opt.regularization = static_cast<polylub::Regularization>(regularization_);
+  opt.in_contact = static_cast<polylub::ContactLubrication>(in_contact_);
   opt.pair_only = true;
   opt.stresslet = stresslet;
   return opt;

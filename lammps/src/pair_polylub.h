@@ -55,6 +55,7 @@ class PairPolylub : public Pair {
   // settings
   double mu_ = 1.0, h_min_ = 1e-3, h_max_ = 1.0;
   int order_ = 1;  // polylub::Order: 0 leading, 1 log, 2 full
+  int in_contact_ = 0;      // polylub::ContactLubrication: 0 frozen, 1 off (pair.hpp, carries_lubrication)
   int regularization_ = 0;  // polylub::Regularization: 0 floor, 1 shift (pair.hpp, regularized_gap)
   int form_ = 1;            // polylub::Form (forms.hpp); 1 = simplified, the SIMD path
   bool drag_ = false, strain_correction_ = false;

@@ -77,7 +77,7 @@ void PairPolylub::allocate()
 /* ----------------------------------------------------------------------
    pair_style polylub mu h_min h_max [order leading|log|full] [drag yes|no]
                       [strain_correction yes|no] [regularization floor|shift]
-                      [form simplified|full|ball_melrose|lammps_poly|...]
+                      [in_contact frozen|off] [form simplified|full|ball_melrose|lammps_poly|...]
 ------------------------------------------------------------------------- */
 
 void PairPolylub::settings(int narg, char **arg)
@@ -85,7 +85,8 @@ void PairPolylub::settings(int narg, char **arg)
   if (narg < 3)
     error->all(FLERR,
                "Illegal pair_style polylub command: expected mu h_min h_max [order log|full] "
-               "[drag yes|no] [strain_correction yes|no] [regularization floor|shift]");
+               "[drag yes|no] [strain_correction yes|no] [regularization floor|shift] [in_contact frozen|off] "
+               "[form NAME]");
   mu_ = utils::numeric(FLERR, arg[0], false, lmp);
   h_min_ = utils::numeric(FLERR, arg[1], false, lmp);
   h_max_ = utils::numeric(FLERR, arg[2], false, lmp);
@@ -93,6 +94,7 @@ void PairPolylub::settings(int narg, char **arg)
   drag_ = false;
   strain_correction_ = false;
   regularization_ = 0;
+  in_contact_ = 0;
   form_ = static_cast<int>(polylub::Form::simplified);
 
   for (int iarg = 3; iarg < narg; iarg += 2) {
@@ -126,10 +128,17 @@ void PairPolylub::settings(int narg, char **arg)
         if (v == polylub::kRegularizationNames[i]) regularization_ = i;
       if (regularization_ < 0)
         error->all(FLERR, "Illegal pair_style polylub regularization '{}': expected floor or shift", v);
+    } else if (key == "in_contact") {
+      const std::string v(val);
+      in_contact_ = -1;
+      for (int i = 0; i < static_cast<int>(std::size(polylub::kContactLubricationNames)); i++)
+        if (v == polylub::kContactLubricationNames[i]) in_contact_ = i;
+      if (in_contact_ < 0)
+        error->all(FLERR, "Illegal pair_style polylub in_contact '{}': expected frozen or off", v);
     } else {
       error->all(FLERR,
                  "Illegal pair_style polylub keyword '{}': expected order, drag, strain_correction, "
-                 "regularization or form",
+                 "regularization, in_contact or form",
                  key);
     }
   }

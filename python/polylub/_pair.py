@@ -17,6 +17,7 @@ from .params import choices
 FORMS = choices("form")  # the core's names, in the order of its enums (src/engine/options.hpp)
 ORDERS = choices("order")
 REGULARIZATIONS = choices("regularization")
+IN_CONTACT = choices("lubrication_in_contact")
 _FORM_CODE = {name: i for i, name in enumerate(FORMS)}
 _ORDER_CODE = {name: i for i, name in enumerate(ORDERS)}
 
@@ -75,7 +76,8 @@ def _batch(arrays: dict, M: int, tail: tuple) -> dict:
 
 def pair_lubrication(x1, x2, a, b, U1, U2, w1, w2, E=None, Omega=None, mu=1.0,
                      form: str = "simplified", order: str = "log", strain_correction: bool = False,
-                     h_min=None, pair_only: bool = False, regularization: str = "floor") -> PairResult:
+                     h_min=None, pair_only: bool = False, regularization: str = "floor",
+                     in_contact: str = "frozen") -> PairResult:
     """Lubrication forces, torques and stresslets on two spheres.
 
     Inputs are single pairs or arrays broadcast over M pairs: positions and
@@ -89,10 +91,17 @@ def pair_lubrication(x1, x2, a, b, U1, U2, w1, w2, E=None, Omega=None, mu=1.0,
     ``regularization`` "floor" evaluates the scalars at max(xi, h_min),
     "shift" at max(xi, 0) + h_min (LF_DEM's), the geometry staying the true
     one (include/polylub/pair.hpp, regularized_gap; the engine's rule too).
+    ``in_contact`` (with ``h_min``): "frozen" gives touching and overlapping
+    pairs the lubrication of the regularised gap at contact, "off" gives them
+    none (LF_DEM's treatment; pair.hpp, carries_lubrication; the engine's
+    ``lubrication_in_contact`` and the plugin's ``in_contact``).
     """
     choice(form, "form", FORMS)
     choice(order, "order", ORDERS)
     choice(regularization, "regularization", REGULARIZATIONS)
+    choice(in_contact, "in_contact", IN_CONTACT)
+    if in_contact != "frozen" and h_min is None:
+        raise ValueError(f"in_contact: {in_contact!r} acts on touching pairs, which need h_min")
     if regularization != "floor" and h_min is None:
         raise ValueError(f"regularization: {regularization!r} needs h_min, the gap it shifts by")
     if err := _core.form_order_error(form, order):  # the registry's orders (forms.hpp)
@@ -137,7 +146,8 @@ def pair_lubrication(x1, x2, a, b, U1, U2, w1, w2, E=None, Omega=None, mu=1.0,
     F1, F2, T1, T2, S1, S2 = _core.pair_batch(
         _FORM_CODE[form], _ORDER_CODE[order], V["x1"], V["x2"], S["a"], S["b"], V["U1"], V["U2"],
         V["w1"], V["w2"], Eb, Ob, S["mu"], bool(strain_correction),
-        0.0 if h_min is None else h_min, bool(pair_only), True, regularization=regularization)
+        0.0 if h_min is None else h_min, bool(pair_only), True, regularization=regularization,
+        in_contact=in_contact)
     if single:
         return PairResult(F1[0], F2[0], T1[0], T2[0], S1[0], S2[0])
     return PairResult(F1, F2, T1, T2, S1, S2)

@@ -46,7 +46,6 @@
 namespace polylub::engine {
 
 using polylub::Regularization;  // pair.hpp: floor or shift (regularized_gap)
-enum class ContactLubrication : int { frozen = 0, off = 1 };
 
 struct LubricationParams {
   bool enabled = true;
@@ -75,8 +74,7 @@ struct LubricationParams {
 // The ξ at which the scalars are evaluated, or −1 when the pair carries no
 // lubrication (cut off, switched off, or off in contact).
 inline double effective_gap(double xi, const LubricationParams& p) noexcept {
-  if (!p.enabled || !(xi < p.h_max)) return -1.0;
-  if (xi <= 0.0) return p.in_contact == ContactLubrication::off ? -1.0 : p.h_min;
+  if (!p.enabled || !(xi < p.h_max) || !carries_lubrication(xi, p.in_contact)) return -1.0;  // pair.hpp
   PairOptions o;
   o.h_min = p.h_min;
   o.regularization = p.regularization;
