@@ -180,11 +180,7 @@ class Engine {
       ev = &sim_->current();
     }
     nb::dict d;
-    d["solvent"] = from_sym(ev->stress.solvent);
-    d["einstein"] = from_sym(ev->stress.einstein);
-    d["lubrication"] = from_sym(ev->stress.lubrication);
-    d["contact"] = from_sym(ev->stress.contact);
-    d["repulsion"] = from_sym(ev->stress.repulsion);
+    for (const engine::StressPartName& p : engine::kStressParts) d[p.name] = from_sym(ev->stress.*p.part);
     d["shear_rate"] = ev->rate;
     d["residual"] = ev->residual;
     d["iterations"] = ev->iterations;

@@ -23,7 +23,8 @@ struct RecordField {
 
 struct StressPartField {
   const char* name;
-  const Sym3& (*get)(const StepRecord&);
+  Sym3 StressParts::*part;
+  const Sym3& get(const StepRecord& r) const noexcept { return r.stress.*part; }
 };
 
 #define POLYLUB_FIELD(NAME, INT, CLOCK, EXPR) \
@@ -54,15 +55,13 @@ inline const std::vector<RecordField>& record_fields() {
 }
 #undef POLYLUB_FIELD
 
-// The stress contributions, dimensional (StressParts, stress.hpp).
+// The stress contributions, dimensional: stress.hpp's kStressParts.
 inline const std::vector<StressPartField>& stress_parts() {
-  static const std::vector<StressPartField> t = {
-      {"solvent", [](const StepRecord& r) -> const Sym3& { return r.stress.solvent; }},
-      {"einstein", [](const StepRecord& r) -> const Sym3& { return r.stress.einstein; }},
-      {"lubrication", [](const StepRecord& r) -> const Sym3& { return r.stress.lubrication; }},
-      {"contact", [](const StepRecord& r) -> const Sym3& { return r.stress.contact; }},
-      {"repulsion", [](const StepRecord& r) -> const Sym3& { return r.stress.repulsion; }},
-  };
+  static const std::vector<StressPartField> t = [] {
+    std::vector<StressPartField> v;
+    for (const StressPartName& p : kStressParts) v.push_back({p.name, p.part});
+    return v;
+  }();
   return t;
 }
 

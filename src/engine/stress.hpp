@@ -35,6 +35,18 @@ struct StressParts {
   }
 };
 
+// The parts by name, in the order of the outputs: the one list that the
+// records (records.hpp), the bindings and Python's rheology.PARTS follow.
+struct StressPartName {
+  const char* name;
+  Sym3 StressParts::*part;
+};
+inline constexpr StressPartName kStressParts[] = {
+    {"solvent", &StressParts::solvent},         {"einstein", &StressParts::einstein},
+    {"lubrication", &StressParts::lubrication}, {"contact", &StressParts::contact},
+    {"repulsion", &StressParts::repulsion},
+};
+
 inline Sym3 solvent_stress(double mu, const Sym3& E) noexcept { return (2.0 * mu) * E; }
 // (1/V) Σ_i S_i, S_i the Einstein stresslet of single.hpp (S2), linear in a_i³.
 inline Sym3 einstein_stress(double mu, double sum_a3, double volume, const Sym3& E) noexcept {
