@@ -4,6 +4,8 @@ their jamming fits.
 
     .venv/bin/python validation/rigid_branches.py run [--jobs 2]    # the points not yet in validation/runs/rigid
     .venv/bin/python validation/rigid_branches.py collect           # flow_curves_rigid.csv/.json and the tables
+    .venv/bin/python validation/rigid_branches.py check MU PHI SEED [--kn 1e8] [--max-displacement 0.5] [--tol 1e-7]
+                                                                     # one point with one numerical parameter changed
 
 Every point: N = 500, 1:1.4 bidisperse at equal volumes, seeds 0 and 1, rate control, 3 strain units, the averages
 over strain 1-3 (Simulation.rheology), one thread.  A point's value is the mean of its seeds, its error the
@@ -44,16 +46,19 @@ BOUNDS = {(1.0, 0.56), (0.0, 0.62), (0.0, 0.63)}
 FIT_FROM = {1.0: 0.48, 0.5: 0.45, 0.1: 0.50, 0.0: 0.58}
 
 
-def name(mu, phi, seed):
-    return f"mu{mu:g}_phi{phi:.2f}_s{seed}.json"
+def name(mu, phi, seed, extra=None):
+    tag = "".join(f"{k}{v:g}_" for k, v in sorted((extra or {}).items()))
+    return f"{tag}mu{mu:g}_phi{phi:.2f}_s{seed}.json"
 
 
 def run_point(args):
-    """One run (the Simulation API; the same calls as the campaign that produced the committed table)."""
-    mu, phi, seed = args
+    """One run (the Simulation API; the same calls as the campaign that produced the committed table).
+    extra: Simulation keywords that change one numerical parameter (kn, max_displacement, tol)."""
+    mu, phi, seed = args[:3]
+    extra = args[3] if len(args) > 3 else {}
     import polylub
     s = polylub.Suspension.random(N, phi, size_ratio=1.4, large_fraction=0.5, seed=seed)
-    sim = polylub.Simulation(s, friction=mu, threads=1)
+    sim = polylub.Simulation(s, friction=mu, threads=1, **extra)
     t = time.time()
     sim.run(STRAIN)
     wall = time.time() - t
@@ -69,11 +74,12 @@ def run_point(args):
                ov_max=float(np.max(np.asarray(h["overlap_max"])[m])),
                ov_med=float(np.median(np.asarray(h["overlap_max"])[m])), kn_end=float(np.asarray(h["kn"])[-1]))
     os.makedirs(RUNS, exist_ok=True)
-    tmp = os.path.join(RUNS, name(mu, phi, seed) + ".tmp")
+    res.update(extra)
+    tmp = os.path.join(RUNS, name(mu, phi, seed, extra) + ".tmp")
     with open(tmp, "w", encoding="utf-8") as f:
         json.dump(res, f)
-    os.replace(tmp, os.path.join(RUNS, name(mu, phi, seed)))
-    return name(mu, phi, seed), wall
+    os.replace(tmp, os.path.join(RUNS, name(mu, phi, seed, extra)))
+    return name(mu, phi, seed, extra), wall
 
 
 def todo():
@@ -156,14 +162,55 @@ def cmd_collect(runs):
               f"{r['N1']:.3g} ± {r['N1_err']:.2g} | {r['N2']:.3g} ± {r['N2_err']:.2g} | "
               f"{r['pressure']:.3g} ± {r['pressure_err']:.2g} | {r['sliding_fraction']:.3f} | "
               f"{r['overlap_max']:.1e} | {r['kn_end']:.1e} | {r['seeds']} |")
+    checks(runs)
     for mu, f in fit.items():
         print(f"fit mu_s = {mu}: phi_J = {f['phi_J']:.4f} +- {f['phi_J_err']:.4f}, C = {f['C']:.3g}, "
               f"chi2/dof = {f['chi2'] / f['dof']:.2g}, phi {f['phi_range'][0]:.2f}-{f['phi_range'][1]:.2f}")
 
 
+def checks(runs):
+    """The runs with one numerical parameter changed (``check``) against the default runs of the same seeds."""
+    import re
+    groups = {}
+    for fn in sorted(os.listdir(runs)):
+        m = re.fullmatch(r"(.+?)_(mu[\d.]+_phi[\d.]+)_s(\d+)\.json", fn)
+        if not m or fn.startswith("mu"):
+            continue
+        groups.setdefault((m[1], m[2]), []).append((fn, int(m[3])))
+    if not groups:
+        return
+    print()
+    print("| change | point | seeds | η_r changed | η_r default | N2 changed | N2 default | steps per strain |")
+    print("|---|---|---|---|---|---|---|---|")
+    for (tag, point), files in sorted(groups.items()):
+        ch, de = [], []
+        for fn, seed in files:
+            ref = os.path.join(runs, f"{point}_s{seed}.json")
+            if not os.path.exists(ref):
+                continue
+            with open(os.path.join(runs, fn), encoding="utf-8") as f:
+                ch.append(json.load(f))
+            with open(ref, encoding="utf-8") as f:
+                de.append(json.load(f))
+        if not ch:
+            continue
+
+        def ms(rs, k):
+            v = np.array([r[k] for r in rs])
+            e = np.std(v, ddof=1) / np.sqrt(v.size) if v.size > 1 else float(rs[0][k + "_err"] if k == "eta" else 0)
+            return f"{v.mean():.4g} ± {e:.2g}"
+        steps = np.mean([r["steps_per_strain"] for r in ch]) / np.mean([r["steps_per_strain"] for r in de])
+        print(f"| {tag} | {point} | {len(ch)} | {ms(ch, 'eta')} | {ms(de, 'eta')} | {ms(ch, 'N2')} | {ms(de, 'N2')} "
+              f"| {steps:.2f}× |")
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    ap.add_argument("what", choices=("run", "collect"))
+    ap.add_argument("what", choices=("run", "collect", "check"))
+    ap.add_argument("point", nargs="*", type=float, help="check: MU PHI SEED")
+    ap.add_argument("--kn", type=float, default=None)
+    ap.add_argument("--max-displacement", type=float, default=None)
+    ap.add_argument("--tol", type=float, default=None)
     ap.add_argument("--jobs", type=int, default=1)
     ap.add_argument("--runs", default=None, help="directory of the per-run JSON files (default validation/runs/rigid)")
     a = ap.parse_args(argv)
@@ -174,6 +221,14 @@ def main(argv=None):
     RUNS = a.runs or RUNS
     if a.what == "run":
         cmd_run(a.jobs)
+    elif a.what == "check":
+        if len(a.point) != 3:
+            print("rigid_branches.py: error: check: expected MU PHI SEED", file=sys.stderr)
+            return 2
+        extra = {k: v for k, v in (("kn", a.kn), ("max_displacement", a.max_displacement), ("tol", a.tol))
+                 if v is not None}
+        nm, wall = run_point((a.point[0], a.point[1], int(a.point[2]), extra))
+        print(f"{nm}: {wall:.0f} s")
     else:
         cmd_collect(RUNS)
     return 0
