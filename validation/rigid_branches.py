@@ -31,6 +31,7 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 RUNS = os.path.join(HERE, "runs", "rigid")
 CSV = os.path.join(HERE, "flow_curves_rigid.csv")
 FITS = os.path.join(HERE, "flow_curves_rigid.json")
+PLOT = os.path.join(HERE, "..", "docs", "img", "validation_rigid_flow_curves.png")
 N, STRAIN, SKIP, SEEDS = 500, 3.0, 1.0, (0, 1)
 
 # friction -> volume fractions
@@ -156,16 +157,55 @@ def cmd_collect(runs):
         f.write("\n")
     print("| μ_s | φ | η_r | N1 | N2 | Π | sliding fraction | largest overlap / a | kn at the end | seeds |")
     print("|---|---|---|---|---|---|---|---|---|---|")
+    def pm(v, e):
+        return f"{v:.3g} ± {e:.2g}" if np.isfinite(e) else f"{v:.3g}"
     for r in rows:
         mark = " (bound)" if r["bound"] else ""
-        print(f"| {r['friction']:g} | {r['phi']:.2f} | {r['eta_r']:.3g} ± {r['eta_r_err']:.2g}{mark} | "
-              f"{r['N1']:.3g} ± {r['N1_err']:.2g} | {r['N2']:.3g} ± {r['N2_err']:.2g} | "
-              f"{r['pressure']:.3g} ± {r['pressure_err']:.2g} | {r['sliding_fraction']:.3f} | "
-              f"{r['overlap_max']:.1e} | {r['kn_end']:.1e} | {r['seeds']} |")
+        print(f"| {r['friction']:g} | {r['phi']:.2f} | {pm(r['eta_r'], r['eta_r_err'])}{mark} | "
+              f"{pm(r['N1'], r['N1_err'])} | {pm(r['N2'], r['N2_err'])} | {pm(r['pressure'], r['pressure_err'])} | "
+              f"{r['sliding_fraction']:.3f} | {r['overlap_max']:.1e} | {r['kn_end']:.1e} | {r['seeds']} |")
     checks(runs)
+    plot(rows, fit, PLOT)
     for mu, f in fit.items():
         print(f"fit mu_s = {mu}: phi_J = {f['phi_J']:.4f} +- {f['phi_J_err']:.4f}, C = {f['C']:.3g}, "
               f"chi2/dof = {f['chi2'] / f['dof']:.2g}, phi {f['phi_range'][0]:.2f}-{f['phi_range'][1]:.2f}")
+
+
+def plot(rows, fit, path):
+    """η_r(φ) of each branch with its fit (left) and η_r^(-1/2), straight to zero at φ_J for β = 2 (right)."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    fig, ax = plt.subplots(1, 2, figsize=(10, 4))
+    colours = {1.0: "C3", 0.5: "C1", 0.1: "C2", 0.0: "C0"}
+    for mu, c in colours.items():
+        pts = [r for r in rows if r["friction"] == mu]
+        if not pts:
+            continue
+        for bound in (False, True):
+            sel = [r for r in pts if r["bound"] == bound]
+            if not sel:
+                continue
+            x = np.array([r["phi"] for r in sel])
+            y = np.array([r["eta_r"] for r in sel])
+            e = np.array([r["eta_r_err"] for r in sel])
+            kw = dict(color=c, fmt="o" if not bound else "s", mfc=c if not bound else "none", capsize=2)
+            lab = (f"μ_s = {mu:g}" if mu else "frictionless") + (" (bounds)" if bound else "")
+            ax[0].errorbar(x, y, yerr=e, label=lab, **kw)
+            ax[1].errorbar(x, y ** -0.5, yerr=0.5 * e * y ** -1.5, **kw)
+        f = fit.get(f"{mu:g}")
+        if f:
+            xs = np.linspace(0.38, f["phi_J"] - 1e-3, 200)
+            ax[0].plot(xs, f["C"] * (1 - xs / f["phi_J"]) ** -2, color=c, lw=1)
+            ax[1].plot(xs, (f["C"] * (1 - xs / f["phi_J"]) ** -2) ** -0.5, color=c, lw=1)
+            ax[1].axvline(f["phi_J"], color=c, ls=":", lw=1)
+    ax[0].set_yscale("log")
+    ax[0].set_xlabel("φ"); ax[0].set_ylabel("η_r"); ax[0].legend(fontsize=8)
+    ax[1].set_xlabel("φ"); ax[1].set_ylabel("η_r^(-1/2)"); ax[1].set_ylim(bottom=0)
+    fig.suptitle("rigid limit (overlap target 2e-4), N = 500; lines: η_r = C(1 − φ/φ_J)^−2")
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
 
 
 def checks(runs):
@@ -197,8 +237,9 @@ def checks(runs):
 
         def ms(rs, k):
             v = np.array([r[k] for r in rs])
-            e = np.std(v, ddof=1) / np.sqrt(v.size) if v.size > 1 else float(rs[0][k + "_err"] if k == "eta" else 0)
-            return f"{v.mean():.4g} ± {e:.2g}"
+            if v.size > 1:
+                return f"{v.mean():.4g} ± {np.std(v, ddof=1) / np.sqrt(v.size):.2g}"
+            return f"{v.mean():.4g} ± {rs[0]['eta_err']:.2g}" if k == "eta" else f"{v.mean():.4g}"
         steps = np.mean([r["steps_per_strain"] for r in ch]) / np.mean([r["steps_per_strain"] for r in de])
         print(f"| {tag} | {point} | {len(ch)} | {ms(ch, 'eta')} | {ms(de, 'eta')} | {ms(ch, 'N2')} | {ms(de, 'N2')} "
               f"| {steps:.2f}× |")
