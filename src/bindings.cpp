@@ -44,24 +44,15 @@ size_t rows(const In<double>& arr, size_t width, const char* name) {
 
 using OutArr = nb::ndarray<double, nb::c_contig, nb::device::cpu>;
 
-// pair.hpp's Regularization by name (kRegularizationNames).
-Regularization regularization_of(const std::string& name) {
+// An enum of pair.hpp by name (its names table, index = value); invalid_argument naming `key`.
+template <class Enum, std::size_t N>
+Enum enum_of(const char* const (&names)[N], const std::string& name, const char* key) {
   std::string all;
-  for (int i = 0; i < static_cast<int>(std::size(kRegularizationNames)); ++i) {
-    if (name == kRegularizationNames[i]) return static_cast<Regularization>(i);
-    all += (i ? ", " : "") + std::string(kRegularizationNames[i]);
+  for (std::size_t i = 0; i < N; ++i) {
+    if (name == names[i]) return static_cast<Enum>(i);
+    all += (i ? ", " : "") + std::string(names[i]);
   }
-  throw std::invalid_argument("regularization: unknown value '" + name + "'; expected one of " + all);
-}
-
-// pair.hpp's ContactLubrication by name (kContactLubricationNames).
-ContactLubrication in_contact_of(const std::string& name) {
-  std::string all;
-  for (int i = 0; i < static_cast<int>(std::size(kContactLubricationNames)); ++i) {
-    if (name == kContactLubricationNames[i]) return static_cast<ContactLubrication>(i);
-    all += (i ? ", " : "") + std::string(kContactLubricationNames[i]);
-  }
-  throw std::invalid_argument("in_contact: unknown value '" + name + "'; expected one of " + all);
+  throw std::invalid_argument(std::string(key) + ": unknown value '" + name + "'; expected one of " + all);
 }
 
 struct BatchArgs {
@@ -88,8 +79,8 @@ BatchArgs check_batch(int order, In<double>& x1, In<double>& x2, In<double>& a, 
   r.opt.order = static_cast<Order>(order);
   r.opt.strain_correction = strain_correction;
   r.opt.h_min = h_min;
-  r.opt.regularization = regularization_of(regularization);
-  r.opt.in_contact = in_contact_of(in_contact);
+  r.opt.regularization = enum_of<Regularization>(kRegularizationNames, regularization, "regularization");
+  r.opt.in_contact = enum_of<ContactLubrication>(kContactLubricationNames, in_contact, "in_contact");
   r.opt.pair_only = pair_only;
   r.opt.stresslet = stresslet;
   return r;
