@@ -75,3 +75,13 @@ def test_engine_side_checks(susp):
         sim.rheology(skip_strain=1.0)  # nothing after the skip
     with pytest.raises(ValueError, match="callback"):
         sim.run(0.01, callback=3)
+
+
+def test_auto_threads_follow_the_problem_size():
+    """threads = 0: one thread per 2,000 spheres, up to all cores (src/engine/parallel.hpp, resolve_threads);
+    a given count is kept."""
+    small = polylub.Suspension.random(200, 0.3, seed=0)
+    assert polylub.Simulation(small).threads == 1
+    assert polylub.Simulation(small, threads=3).threads == 3
+    big = polylub.Simulation(polylub.Suspension.random(4000, 0.3, seed=0))
+    assert 1 <= big.threads <= 2

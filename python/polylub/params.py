@@ -149,7 +149,8 @@ PARAMS = [
     _e("run.dt", "float", "fixed time step (0: adaptive)"),
     _e("run.tol", "float", "relative residual of the force balance (converged: docs/engine.md §5)"),
     _e("run.max_iter", "int", "solver iterations per solve"),
-    _e("run.threads", "int", "OpenMP threads (0: all); results do not depend on it"),
+    _e("run.threads", "int", "OpenMP threads (0: by size, one per 2,000 spheres up to all cores); results do not "
+       "depend on it"),
     _e("run.skin", "float", "Verlet skin, units of the smallest radius"),
     Param("run.skip_strain", "float", "strain discarded as transient before averaging", 1.0, lo=0.0),
     Param("run.perturbation", "float", "random initial displacement, units of step_length a_min", 0.0,

@@ -85,7 +85,8 @@ class Simulation:
     None: adaptive) with ``max_displacement`` (largest non-affine
     displacement per step, in units of ``step_length`` * a_min) and
     ``max_strain_step``; ``tol`` and ``max_iter`` of the solver;
-    ``threads`` (0: all; results do not depend on it); ``skin`` of the
+    ``threads`` (0: by problem size, one per 2,000 spheres up to all cores;
+    results do not depend on it); ``skin`` of the
     Verlet list (units of a_min); ``perturbation``: displaces every sphere
     by a random vector of length ``perturbation * step_length * a_min`` drawn
     from ``seed`` (replicas of one configuration; 0, the default, leaves
@@ -197,7 +198,7 @@ class Simulation:
     @threads.setter
     def threads(self, value: int):
         if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < 0:
-            raise ValueError(f"threads: expected an integer >= 0 (0: all), got {value!r}")
+            raise ValueError(f"threads: expected an integer >= 0 (0: by size), got {value!r}")
         self._engine.threads = int(value)
 
     def state(self) -> dict:

@@ -46,7 +46,7 @@ struct DynamicsParams {
   double stress = 0.0;      // target σ_xy, dimensional (stress control)
   bool einstein = true;     // include the one-body stresslet (20/3)πμa³E∞
   SolverParams solver;
-  int threads = 0;          // ≤ 0: all (results do not depend on it)
+  int threads = 0;          // ≤ 0: by problem size (parallel.hpp, resolve_threads; results do not depend on it)
 
   void validate() const {
     if (control == Control::rate && shear_rate == 0.0)
@@ -93,7 +93,12 @@ class ForceBalance {
   ContactTerm& contacts() noexcept { return contact_; }
   const DragTerm& drag() const noexcept { return drag_; }
   int threads() const noexcept { return threads_; }
-  void set_threads(int t) { p_.threads = t; threads_ = resolve_threads(t); }
+  void set_threads(int t) { p_.threads = t; threads_ = resolve_threads(t, bodies_); }
+  // The problem size, for "auto" threads (evaluate sets it too).
+  void set_bodies(std::size_t n) {
+    bodies_ = n;
+    threads_ = resolve_threads(p_.threads, n);
+  }
 
   // Solves the configuration (box at its strain, positions x in any
   // representation, radii a) with the contact histories `base` carried by
@@ -107,6 +112,7 @@ class ForceBalance {
                 NeighborList& nl, const HistoryList& base, const KinematicsList* kin, double dt, std::int64_t step,
                 Evaluation& ev, double dt_next = 0.0, bool same_config = false) {
     const std::size_t n = x.size();
+    if (n != bodies_) set_bodies(n);  // "auto" threads follow the problem size
     nl.update(box, x.data(), a.data(), n);
     nl.interacting(box, x.data(), a.data(), n, ev.near);
     const std::vector<NearPair>& near = ev.near;
@@ -379,6 +385,7 @@ class ForceBalance {
   std::vector<double> prev_[3];
   LinearFlow unit_{};  // the imposed flow's shape, from the box (flow.hpp)
   std::vector<std::uint64_t> keys_;
+  std::size_t bodies_ = 0;  // of the last evaluation (resolve_threads)
 };
 
 }  // namespace polylub::engine

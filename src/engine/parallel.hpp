@@ -17,12 +17,24 @@
 
 namespace polylub::engine {
 
-// Number of threads for `threads` (≤ 0: all available).
-inline int resolve_threads(int threads) noexcept {
+// Bodies per thread below which a thread does not pay: on the 2-core
+// development VM two threads give 0.97× one at N = 1,000 and 1.04× at 4,000
+// (1.24× at 16,000, 1.39× at 32,000; docs/benchmarks.md).
+inline constexpr std::size_t kBodiesPerThread = 2000;
+
+// Number of threads for `threads`: itself when > 0; otherwise (0: "auto")
+// all available, but no more than one per kBodiesPerThread bodies of the
+// problem (bodies = 0: unknown, all available).
+inline int resolve_threads(int threads, std::size_t bodies = 0) noexcept {
 #ifdef _OPENMP
-  return threads > 0 ? threads : omp_get_max_threads();
+  if (threads > 0) return threads;
+  const int all = omp_get_max_threads();
+  if (bodies == 0) return all;
+  const std::size_t want = std::max<std::size_t>(1, bodies / kBodiesPerThread);
+  return static_cast<int>(std::min<std::size_t>(static_cast<std::size_t>(all), want));
 #else
   (void)threads;
+  (void)bodies;
   return 1;
 #endif
 }

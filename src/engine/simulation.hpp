@@ -66,6 +66,7 @@ class Simulation {
                                   " is below 2 * 2 a_max (1 + h_max/2) = " + std::to_string(2.0 * c_max) +
                                   " (a sphere would interact with two images of another)");
     s_.shear_rate = p.dynamics.control == Control::rate ? p.dynamics.shear_rate : 0.0;
+    fb_.set_bodies(s_.size());
   }
 
   const State& state() const noexcept { return s_; }
