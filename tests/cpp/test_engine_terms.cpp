@@ -28,8 +28,9 @@ std::vector<NearPair> one_pair(const Vec3& d, double ai, double aj) {
 
 // Lubrication force/torque from the kernel with lab-frame velocities (x1 = 0, x2 = d).
 void kernel_forces(Form form, const LubricationParams& p, const Vec3& d, double ai, double aj, const Vec3& U1,
-                   const Vec3& w1, const Vec3& U2, const Vec3& w2, double rate, Vec3 out[4]) {
-  const LinearFlow f = LeesEdwardsBox::flow(rate);
+                   const Vec3& w1, const Vec3& U2, const Vec3& w2, double rate, Vec3 out[4],
+                   const LinearFlow& shape = LeesEdwardsBox::flow(1.0)) {
+  const LinearFlow f = shape.at(rate);
   PairInput in;
   in.x1 = Vec3{};
   in.x2 = d;
@@ -103,6 +104,37 @@ TEST(EngineLubrication, AssembledForcesEqualKernel) {
         for (int k = 0; k < 4; ++k) EXPECT_LT(norm(got[k] - ref[k]), 1e-11 * scale) << int(form) << int(order) << xi << k;
       }
     }
+  }
+}
+
+// The terms take the flow as given (flow.hpp): in a planar extension with a
+// rotation (not the box's shear) the assembled forces are still the kernel's.
+TEST(EngineLubrication, AnyLinearFlowIsTheKernels) {
+  std::mt19937_64 g(9);
+  const LinearFlow shape{Sym3{1.0, -0.7, -0.3, 0.2, -0.1, 0.4}, Vec3{0.3, -0.2, 0.5}, 1.0};
+  for (Form form : {Form::simplified, Form::full}) {
+    LubricationParams p;
+    p.form = form;
+    p.mu = 0.9;
+    const double ai = 1.0, aj = 1.3, rate = 1.7;
+    Vec3 n = rnd(g);
+    n = (1.0 / norm(n)) * n;
+    const Vec3 d = ((ai + aj) * (1.0 + 0.5 * 0.01)) * n;
+    LubricationTerm lub(p);
+    const std::vector<NearPair> near = one_pair(d, ai, aj);
+    const double a[2] = {ai, aj};
+    lub.prepare(near, a, shape, 1);
+    const std::vector<Vec3> U = {rnd(g), rnd(g)}, w = {rnd(g), rnd(g)};
+    std::vector<Vec3> F, T;
+    lub.forces(near, U, w, rate, F, T);
+    const LinearFlow f = shape.at(rate);
+    Vec3 ref[4];
+    kernel_forces(form, p, d, ai, aj, U[0], w[0] + f.omega(), U[1] + f.relative_velocity(d), w[1] + f.omega(), rate,
+                  ref, shape);
+    double scale = 0;
+    for (const Vec3& v : ref) scale = std::max(scale, norm(v));
+    const Vec3 got[4] = {F[0], T[0], F[1], T[1]};
+    for (int k = 0; k < 4; ++k) EXPECT_LT(norm(got[k] - ref[k]), 1e-11 * scale) << int(form) << k;
   }
 }
 
