@@ -41,6 +41,20 @@ bool parse_yes_no(const char *file, int line, const char *word, const char *valu
   return false;
 }
 
+// The index of `value` among the core's names of an option (kFormNames, kRegularizationNames, ...).
+template <std::size_t N>
+int parse_name(const char *file, int line, const char *word, const char *value, const char *const (&names)[N],
+               LAMMPS *lmp) {
+  const std::string v(value);
+  std::string all;
+  for (std::size_t i = 0; i < N; i++) {
+    if (v == names[i]) return static_cast<int>(i);
+    all += (i ? ", " : "") + std::string(names[i]);
+  }
+  lmp->error->all(file, line, "Illegal pair_style polylub {} '{}': expected one of {}", word, v, all);
+  return -1;
+}
+
 }  // namespace
 
 
@@ -103,38 +117,17 @@ void PairPolylub::settings(int narg, char **arg)
       error->all(FLERR, "Illegal pair_style polylub command: keyword {} needs a value", key);
     const char *val = arg[iarg + 1];
     if (key == "order") {
-      const std::string v(val);
-      if (v == "leading") order_ = 0;
-      else if (v == "log") order_ = 1;
-      else if (v == "full") order_ = 2;
-      else error->all(FLERR, "Illegal pair_style polylub order '{}': expected leading, log or full", v);
+      order_ = parse_name(FLERR, "order", val, polylub::kOrderNames, lmp);
     } else if (key == "drag") {
       drag_ = parse_yes_no(FLERR, "drag", val, lmp);
     } else if (key == "strain_correction") {
       strain_correction_ = parse_yes_no(FLERR, "strain_correction", val, lmp);
     } else if (key == "form") {
-      const std::string v(val);
-      form_ = -1;
-      std::string all;
-      for (int i = 0; i < polylub::kForms; i++) {
-        if (v == polylub::kFormNames[i]) form_ = i;
-        all += (i ? ", " : "") + std::string(polylub::kFormNames[i]);
-      }
-      if (form_ < 0) error->all(FLERR, "Illegal pair_style polylub form '{}': expected one of {}", v, all);
+      form_ = parse_name(FLERR, "form", val, polylub::kFormNames, lmp);
     } else if (key == "regularization") {
-      const std::string v(val);
-      regularization_ = -1;
-      for (int i = 0; i < static_cast<int>(std::size(polylub::kRegularizationNames)); i++)
-        if (v == polylub::kRegularizationNames[i]) regularization_ = i;
-      if (regularization_ < 0)
-        error->all(FLERR, "Illegal pair_style polylub regularization '{}': expected floor or shift", v);
+      regularization_ = parse_name(FLERR, "regularization", val, polylub::kRegularizationNames, lmp);
     } else if (key == "in_contact") {
-      const std::string v(val);
-      in_contact_ = -1;
-      for (int i = 0; i < static_cast<int>(std::size(polylub::kContactLubricationNames)); i++)
-        if (v == polylub::kContactLubricationNames[i]) in_contact_ = i;
-      if (in_contact_ < 0)
-        error->all(FLERR, "Illegal pair_style polylub in_contact '{}': expected frozen or off", v);
+      in_contact_ = parse_name(FLERR, "in_contact", val, polylub::kContactLubricationNames, lmp);
     } else {
       error->all(FLERR,
                  "Illegal pair_style polylub keyword '{}': expected order, drag, strain_correction, "
