@@ -114,9 +114,8 @@ POLYLUB_INLINE PairOutputT<T> kernel(const PairInputT<T>& p, const PairOptions& 
 template <bool Stresslet>
 void zero_in_contact(size_t begin, size_t end, const BatchInput& in, const PairOptions& opt, const BatchOutput& out) {
   for (size_t i = begin; i < end; ++i) {
-    const Vec3 d = load3(in.x2, i) - load3(in.x1, i);
-    const double xi = 2.0 * (norm(d) - in.a[i] - in.b[i]) / (in.a[i] + in.b[i]);
-    if (carries_lubrication(xi, opt.in_contact)) continue;
+    const double R = norm(load3(in.x2, i) - load3(in.x1, i));
+    if (carries_lubrication(R <= in.a[i] + in.b[i], opt.in_contact)) continue;
     for (double* o : {out.F1, out.F2, out.T1, out.T2})
       for (int c = 0; c < 3; ++c) o[3 * i + c] = 0.0;
     if constexpr (Stresslet)

@@ -52,15 +52,16 @@ inline constexpr bool kFormHasScalars[] = {
     POLYLUB_FORMS(POLYLUB_FORM_SCALARS)
 #undef POLYLUB_FORM_SCALARS
 };
-// The scalars of a form with the structure (P1) (kernels::<kernel>_scalars) in
-// `out`; false for the others (their pair matrix is the kernel's, probed).
-inline bool form_scalars(Form form, double a, double b, double xi, const PairOptions& opt, Resistance& out) noexcept {
+// The scalars of a form with the structure (P1) (kernels::<kernel>_scalars,
+// kFormHasScalars); zeros for the others, whose pair matrix is the kernel's,
+// probed.
+inline Resistance form_scalars(Form form, double a, double b, double xi, const PairOptions& opt) noexcept {
   switch (form) {
 #define POLYLUB_FORM_SCALARS(name, kernel, simd, flow, full, scalars) \
-  POLYLUB_IF_##scalars(case Form::name: out = kernels::kernel##_scalars(a, b, xi, opt); return true;)
+  POLYLUB_IF_##scalars(case Form::name: return kernels::kernel##_scalars(a, b, xi, opt);)
     POLYLUB_FORMS(POLYLUB_FORM_SCALARS)
 #undef POLYLUB_FORM_SCALARS
-    default: return false;
+    default: return Resistance{};
   }
 }
 

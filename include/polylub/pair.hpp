@@ -48,10 +48,11 @@ struct PairOptions {
   ContactLubrication in_contact = ContactLubrication::frozen;  // pairs with ξ ≤ 0
 };
 
-// Whether a pair at the true gap ξ = 2h/(a+b) carries lubrication under the
-// in-contact rule (the range rule is interaction_distance below).
-inline constexpr bool carries_lubrication(double xi, ContactLubrication c) noexcept {
-  return xi > 0.0 || c == ContactLubrication::frozen;
+// The in-contact rule: whether a pair carries lubrication, given whether it
+// touches or overlaps (true gap ξ ≤ 0, i.e. R ≤ a + b; the range rule is
+// interaction_distance below).
+inline constexpr bool carries_lubrication(bool touching, ContactLubrication c) noexcept {
+  return !touching || c == ContactLubrication::frozen;
 }
 
 // Geometry of a pair: unit normal from 1 to 2, centre distance, gap.

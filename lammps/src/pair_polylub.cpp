@@ -189,10 +189,8 @@ void PairPolylub::collect_share_t(Share &sh, long ii_begin, long ii_end)
       const double rj = radius[j], rs = ri + rj;
       const double r2 = dx * dx + dy * dy + dz * dz;
       if (!(r2 < cf2 * rs * rs)) continue;
-      // the in-contact rule (pair.hpp): ξ ≤ 0 is r ≤ a + b
-      if (in_contact_ && !polylub::carries_lubrication(r2 > rs * rs ? 1.0 : 0.0,
-                                                       static_cast<polylub::ContactLubrication>(in_contact_)))
-        continue;
+      if (!polylub::carries_lubrication(r2 <= rs * rs, static_cast<polylub::ContactLubrication>(in_contact_)))
+        continue;  // the in-contact rule (pair.hpp)
       // sw = −1 when j is sphere 1, else 0 (branch-free: the orientation is a
       // coin toss for the branch predictor)
       const int sw = Canonical ? -(int) (have_tags ? tag[j] < tag[i] : j < i) : 0;

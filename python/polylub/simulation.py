@@ -18,7 +18,7 @@ import numpy as np
 
 from . import _core
 from ._checks import as_float_array
-from .params import DEFAULT_OVERLAP, PARAMS, check_kw, choices, cross_check, kw_default
+from .params import DEFAULT_OVERLAP, PARAMS, check, check_kw, choices, cross_check, kw_default, row
 from .params import default as _P
 from .rheology import Rheology, Stress, StressHistory
 from .suspension import Suspension
@@ -136,7 +136,7 @@ class Simulation:
 
         pos = np.array(suspension.positions, dtype=float)
         if perturbation > 0:
-            rng = np.random.default_rng(int(seed))
+            rng = np.random.default_rng(seed)
             dv = rng.normal(size=pos.shape)
             dv /= np.linalg.norm(dv, axis=1)[:, None]
             pos = pos + perturbation * step_length * float(suspension.radii.min()) * dv
@@ -144,8 +144,8 @@ class Simulation:
         self._control = control
         self._stress_target = target
         self._viscosity = viscosity
-        self._seed = int(seed)
-        self._params = dict(v, seed=int(seed), dt=v["dt"] or None)
+        self._seed = seed
+        self._params = dict(v, dt=v["dt"] or None)
         p = self._params
         options = {e: p[kw] for kw, e in _ENGINE_OF.items()}  # the registry's engine option of each keyword
         options.update(stress=target, kn=kn_now, kt=kt_now, kr=kr_now, dt=dt_v,
@@ -197,9 +197,7 @@ class Simulation:
 
     @threads.setter
     def threads(self, value: int):
-        if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < 0:
-            raise ValueError(f"threads: expected an integer >= 0 (0: by size), got {value!r}")
-        self._engine.threads = int(value)
+        self._engine.threads = check(row("run.threads"), value)  # the registry's rule, as at construction
 
     def state(self) -> dict:
         """Positions, radii, lab-frame velocities and angular velocities, their

@@ -12,9 +12,11 @@ import numpy as np
 
 from . import _core
 from ._checks import as_float_array
+from .params import check as _check
 from .params import default as _default
+from .params import row as _row
 
-_D = _default  # the packing's defaults are the registry's [system] rows (params.py)
+_D = _default  # the packing's defaults and bounds are the registry's [system] rows (params.py)
 
 __all__ = ["Suspension"]
 
@@ -91,13 +93,9 @@ class Suspension:
         """
         n = _count(n)
         phi = _phi(phi)
-        sr = as_float_array(size_ratio, "size_ratio")
-        if sr.ndim != 0 or float(sr) < 1.0:
-            raise ValueError(f"size_ratio: must be a number >= 1 (large/small radius), got {size_ratio!r}")
-        lf = as_float_array(large_fraction, "large_fraction")
-        if lf.ndim != 0 or not (0.0 <= float(lf) <= 1.0):
-            raise ValueError(f"large_fraction: must be in [0, 1], got {large_fraction!r}")
-        radii = _core.bidisperse_radii(n, float(sr), float(lf))
+        sr = _check(_row("system.size_ratio"), size_ratio, "size_ratio")
+        lf = _check(_row("system.large_fraction"), large_fraction, "large_fraction")
+        radii = _core.bidisperse_radii(n, sr, lf)
         return _pack(radii, phi, _aspect(aspect), seed)
 
     @classmethod
@@ -107,9 +105,7 @@ class Suspension:
         +-truncate*sigma, rescaled to mean 1)."""
         n = _count(n)
         phi = _phi(phi)
-        s = as_float_array(sigma, "sigma")
-        if s.ndim != 0 or float(s) < 0:
-            raise ValueError(f"sigma: must be a number >= 0, got {sigma!r}")
+        s = _check(_row("system.polydispersity"), sigma, "sigma")
         if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
             raise ValueError(f"seed: expected a non-negative integer, got {seed!r}")
         radii = _core.lognormal_radii(n, float(s), int(seed), float(truncate))

@@ -74,7 +74,7 @@ struct LubricationParams {
 // The ξ at which the scalars are evaluated, or −1 when the pair carries no
 // lubrication (cut off, switched off, or off in contact).
 inline double effective_gap(double xi, const LubricationParams& p) noexcept {
-  if (!p.enabled || !(xi < p.h_max) || !carries_lubrication(xi, p.in_contact)) return -1.0;  // pair.hpp
+  if (!p.enabled || !(xi < p.h_max) || !carries_lubrication(xi <= 0.0, p.in_contact)) return -1.0;  // pair.hpp
   PairOptions o;
   o.h_min = p.h_min;
   o.regularization = p.regularization;
@@ -277,8 +277,7 @@ class LubricationTerm {
   }
 
   void closed(Rec& r, double ai, double aj) const noexcept {
-    Resistance s{};
-    form_scalars(p_.form, ai, aj, r.xi, options(true, ai, aj), s);  // the form's scalars of (P1)
+    const Resistance s = form_scalars(p_.form, ai, aj, r.xi, options(true, ai, aj));  // the form's scalars of (P1)
     const double mu = p_.mu;
     r.XA = mu * s.XA11; r.YA = mu * s.YA11; r.YB11 = mu * s.YB11; r.YB21 = mu * s.YB21;
     r.YC11 = mu * s.YC11; r.YC12 = mu * s.YC12; r.YC21 = mu * s.YC21; r.YC22 = mu * s.YC22;
