@@ -124,6 +124,13 @@ def _rel(got, want, floor=1e-300):
     return float(np.linalg.norm(got - want) / max(np.linalg.norm(want), floor))
 
 
+def _set_gaps(pairs, xis):
+    """Move x2 of the first pairs along their normals to the dimensionless gaps xis."""
+    for p, xi in zip(pairs, xis):
+        nv = (p["x2"] - p["x1"]) / np.linalg.norm(p["x2"] - p["x1"])
+        p["x2"] = p["x1"] + (p["a"] + p["b"]) * (1 + 0.5 * xi) * nv
+
+
 def _reference(pairs, order, h_min, mu=1.0, strain_correction=False, E=None, Omega=None, regularization="floor",
                form="simplified", in_contact="frozen"):
     key = lambda k: np.array([p[k] for p in pairs])  # noqa: E731
@@ -138,9 +145,7 @@ def test_two_body_matches_polylub(order):
     rng = np.random.default_rng({"leading": 1, "log": 2, "full": 3}[order])
     pairs = _random_pairs(rng, 24)
     # a few at and below the floor, in contact and overlapping
-    for p, xi in zip(pairs[:4], (1e-3, 2e-4, 0.0, -0.01)):
-        nv = (p["x2"] - p["x1"]) / np.linalg.norm(p["x2"] - p["x1"])
-        p["x2"] = p["x1"] + (p["a"] + p["b"]) * (1 + 0.5 * xi) * nv
+    _set_gaps(pairs, (1e-3, 2e-4, 0.0, -0.01))
     mu, h_min, h_max = 0.73, 1e-3, 1.0 if order != "leading" else 1.5
     got = _run_pairs(pairs, f"pair_style polylub {mu} {h_min} {h_max} order {order}")
     ref = _reference(got["pairs"], order, h_min, mu=mu)
@@ -167,9 +172,7 @@ def test_two_body_shift_regularization_matches_polylub():
     engine do (include/polylub/pair.hpp, regularized_gap); it differs from the floor."""
     rng = np.random.default_rng(11)
     pairs = _random_pairs(rng, 12)
-    for p, xi in zip(pairs[:3], (5e-3, 0.0, -0.01)):
-        nv = (p["x2"] - p["x1"]) / np.linalg.norm(p["x2"] - p["x1"])
-        p["x2"] = p["x1"] + (p["a"] + p["b"]) * (1 + 0.5 * xi) * nv
+    _set_gaps(pairs, (5e-3, 0.0, -0.01))
     got = _run_pairs(pairs, "pair_style polylub 1.0 0.01 1.0 regularization shift")
     ref = _reference(got["pairs"], "log", 1e-2, regularization="shift")
     floor = _reference(got["pairs"], "log", 1e-2)
@@ -184,9 +187,7 @@ def test_two_body_in_contact_off_matches_polylub():
     (include/polylub/pair.hpp, carries_lubrication); the others are unchanged."""
     rng = np.random.default_rng(12)
     pairs = _random_pairs(rng, 10)
-    for p, xi in zip(pairs[:3], (-0.01, -1e-4, 2e-3)):
-        nv = (p["x2"] - p["x1"]) / np.linalg.norm(p["x2"] - p["x1"])
-        p["x2"] = p["x1"] + (p["a"] + p["b"]) * (1 + 0.5 * xi) * nv
+    _set_gaps(pairs, (-0.01, -1e-4, 2e-3))
     got = _run_pairs(pairs, "pair_style polylub 1.0 0.001 1.0 in_contact off")
     ref = _reference(got["pairs"], "log", 1e-3, in_contact="off")
     frozen = _reference(got["pairs"], "log", 1e-3)
