@@ -1,5 +1,7 @@
 """``polylub run`` outputs, the plot/info/convert commands, sweeps and the jamming fit."""
 
+import csv
+import io
 import json
 import os
 import subprocess
@@ -55,7 +57,11 @@ def test_outputs(finished):
     t = read_table(out / "rheology.csv")
     assert list(t) == COLUMNS
     assert t["strain"][0] == 0 and t["strain"][-1] == pytest.approx(0.3, abs=1e-12)
-    assert np.all(np.diff(t["step"]) == 1)
+    # rows of output.rheology_every = 1e-3 strain (the default), the first the initial configuration
+    assert t["span"][0] == 0 and np.all(t["span"][1:] > 0) and np.all(np.diff(t["step"]) >= 1)
+    assert len(t["step"]) <= 1 + round(0.3 / 1e-3) + 1 and t["step"][-1] > len(t["step"])
+    assert np.sum(t["span"]) == pytest.approx(t["time"][-1] - t["time"][0], rel=1e-12)
+    assert np.all(np.diff(t["strain"]) <= 1e-3 + t["dt"][1:] * t["shear_rate"][1:] * (t["step"][1:] - t["step"][:-1]))
     comp = sum(t[f"{p}_xy"] for p in ("solvent", "einstein", "lubrication", "contact", "repulsion"))
     assert np.allclose(comp, t["sigma_xy"], rtol=1e-10) and np.allclose(t["eta_r"], t["sigma_xy"])
     assert np.allclose(t["N1"], t["sigma_xx"] - t["sigma_yy"], atol=1e-9)
@@ -64,9 +70,17 @@ def test_outputs(finished):
     assert s["completed"] and s["version"] and s["config"]["system"]["n"] == 100
     assert st["eta_r"] > 1 and np.isfinite(st["eta_r_err"]) and st["strain_window"][0] >= 0.1 - 1e-12
     assert s["timing"]["wall_s"] > 0 and s["timing"]["steps_per_s"] > 0
-    sel = t["strain"] >= 0.1 - 1e-12
-    w = np.gradient(t["strain"][sel])
-    assert st["eta_r"] == pytest.approx(np.sum(w * t["eta_r"][sel]) / np.sum(w), rel=2e-3)
+    # the window: from where the transient is detected to end (at least skip_strain), steady.py
+    # (a window that is not steady is averaged from skip_strain, not from a late fragment)
+    start = st["steady_from"] if st["stationary"] else 0.1
+    assert st["steady_from"] >= 0.1 - 1e-12 and st["strain_window"][0] == pytest.approx(start, abs=2e-3)
+    assert isinstance(st["stationary"], bool) and st["n_effective"] > 0 and st["steady_note"]
+    # 0.2 strain after the transient is too short to be steady: flagged, with how to continue
+    assert not st["stationary"] and st["suggest_strain"] > 0 and "NOT STEADY" in p.stdout
+    assert f"polylub resume {out} --strain" in p.stdout
+    sel = np.r_[0.0, t["strain"][:-1]] >= st["strain_window"][0] - 1e-12  # the rows that begin in the window
+    w = t["span"][sel]
+    assert st["eta_r"] == pytest.approx(np.sum(w * t["eta_r"][sel]) / np.sum(w), rel=1e-12)
     assert (out / "rheology.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
 
 
@@ -143,19 +157,29 @@ def test_active_set_that_does_not_converge_stops_with_exit_1(tmp_path):
 def test_sweep_and_resume(tmp_path):
     cfg = tmp_path / "s.toml"
     cfg.write_text(CONFIG.format(phi=0.45, strain=0.2))
+    short = tmp_path / "short"  # 0.1 strain after the transient: too short to be steady, so no fit
+    p = run("sweep", str(cfg), "--set-range", "system.phi=0.40:0.50:0.05", "--jobs", "2", "--out", str(short),
+            "--set", "output.plots=false")
+    assert p.returncode == 0, p.stderr
+    assert p.stdout.count("NOT STEADY") == 3 and "phi_J" not in p.stdout
+    rows = list(csv.DictReader(io.StringIO((short / "flow_curve.csv").read_text())))
+    assert [r["stationary"] for r in rows] == ["False"] * 3
+    assert json.loads((short / "flow_curve.json").read_text())["fit"] is None
+    cfg.write_text(CONFIG.format(phi=0.45, strain=4.5))  # N = 100: eta_r decorrelates over 0.15-0.25 strain
     out = tmp_path / "sw"
     p = run("sweep", str(cfg), "--set-range", "system.phi=0.40:0.50:0.05", "--jobs", "2", "--out", str(out),
-            "--set", "output.plots=false")
+            "--set", "output.plots=false", "--set", "run.skip_strain=0.5")
     assert p.returncode == 0, p.stderr
     lines = (out / "flow_curve.csv").read_text().splitlines()
     assert lines[0].startswith("system.phi,eta_r,eta_r_err") and len(lines) == 4
     eta = [float(l.split(",")[1]) for l in lines[1:]]
     assert eta[0] < eta[1] < eta[2]  # the viscosity rises with phi
+    assert "NOT STEADY" not in p.stdout, p.stdout
     fit = json.loads((out / "flow_curve.json").read_text())["fit"]
-    assert fit["phi_J"] > 0.5
+    assert fit["phi_J"] > 0.5 and fit["excluded_not_steady"] == []
     assert (out / "flow_curve.png").exists() and "phi_J" in p.stdout
     p2 = run("sweep", str(cfg), "--set-range", "system.phi=0.40:0.50:0.05", "--out", str(out),
-             "--set", "output.plots=false")
+             "--set", "output.plots=false", "--set", "run.skip_strain=0.5")
     assert p2.returncode == 0 and p2.stdout.count("eta_r") >= 3, p2.stderr
     assert (out / "flow_curve.csv").read_text().splitlines() == lines  # resumed: nothing re-run
 
@@ -253,10 +277,26 @@ def test_summary_reports_frozen_contact_sets(finished, tmp_path):
     set that needs two solves counts as frozen)."""
     cfg, out, p = finished
     s = json.loads((out / "summary.json").read_text())
-    assert 0.0 <= s["contacts"]["frozen_share"] < 0.01 and "warning" not in p.stdout
+    assert 0.0 <= s["contacts"]["frozen_share"] < 0.01 and "frozen contact set" not in p.stdout
     q = run("run", str(cfg), "--out", str(tmp_path / "o"), "--set", "contact.max_passes=4", "--set", "run.strain=0.05",
             "--set", "run.skip_strain=0.0")
     assert q.returncode == 0, q.stderr
     s2 = json.loads((tmp_path / "o" / "summary.json").read_text())
     assert s2["contacts"]["frozen_share"] > 0.01
     assert "frozen contact set" in q.stdout
+
+
+def test_coarse_rows_keep_the_steady_averages(finished, tmp_path):
+    """The default rows (1e-3 strain, time averages) give the summary of the per-step table within 0.5 %."""
+    cfg, out, _ = finished
+    fine = tmp_path / "fine"
+    p = run("run", str(cfg), "--out", str(fine), "--quiet", "--set", "output.rheology_every=0",
+            "--set", "output.plots=false")
+    assert p.returncode == 0, p.stderr
+    a = json.loads((out / "summary.json").read_text())["steady"]
+    b = json.loads((fine / "summary.json").read_text())["steady"]
+    tf, tc = read_table(fine / "rheology.csv"), read_table(out / "rheology.csv")
+    assert np.all(tf["span"] == 0) and np.all(np.diff(tf["step"]) == 1) and tf["step"][-1] == tc["step"][-1]
+    assert len(tc["step"]) < 0.6 * len(tf["step"])
+    for k in ("eta_r", "N1", "N2", "pressure"):
+        assert a[k] == pytest.approx(b[k], rel=5e-3, abs=5e-3 * abs(b["eta_r"])), k

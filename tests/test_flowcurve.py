@@ -86,6 +86,7 @@ def test_files_round_trip(tmp_path):
     rows = [dict({"system.phi": p}, **{c: float(i) for i, c in enumerate(fc.CURVE_COLUMNS)}) for p in (0.5, 0.55)]
     for r in rows:
         r["completed"] = True
+        r["stationary"] = r["system.phi"] < 0.52
     fit = dict(phi_J=0.6, phi_J_err=0.01, C=1.0)
     fc.write_flow_curve(str(tmp_path), keys, rows, fit)
     back, fit2, key = fc.read_flow_curve(str(tmp_path))

@@ -34,8 +34,8 @@ def test_table_columns_come_from_the_schema():
     for name, _, clock in FIELDS:
         assert cols.count(name) == 1
     clock = [f[0] for f in FIELDS if f[2]]
-    assert cols[:len(clock)] == clock
-    assert cols[len(clock):len(clock) + 6] == [f"{PARTS[0]}_{c}" for c in ("xx", "yy", "zz", "xy", "xz", "yz")]
+    assert cols[:len(clock)] == clock and cols[len(clock)] == "span"  # the table's own column (coarsen.py)
+    assert cols[len(clock) + 1:len(clock) + 7] == [f"{PARTS[0]}_{c}" for c in ("xx", "yy", "zz", "xy", "xz", "yz")]
 
 
 def test_stress_history_fields_and_round_trip(history, tmp_path):

@@ -12,7 +12,7 @@ import shutil
 import tempfile
 from typing import Iterator
 
-__all__ = ["atomic_path", "atomic_write_text", "write_text", "write_bytes", "append_copy", "fsync_path"]
+__all__ = ["atomic_path", "atomic_write_text", "write_text", "write_bytes", "fsync_path"]
 
 
 def _default_mode() -> int:
@@ -94,10 +94,3 @@ def write_bytes(path, data: bytes) -> None:
     with atomic_path(path) as tmp:
         with open(tmp, "wb") as fh:
             fh.write(data)
-
-
-def append_copy(path, text: str) -> None:
-    """``path`` with ``text`` appended, replaced atomically (a copy is extended, then renamed)."""
-    with atomic_path(path, copy_existing=True) as tmp:
-        with open(tmp, "a", encoding="utf-8", newline="\n") as fh:
-            fh.write(text)

@@ -76,7 +76,7 @@ def _parser():
     return p
 
 
-def _report(summary):
+def _report(summary, out=None):
     st = summary.get("steady")
     if not st:
         print(f"polylub: strain {summary['strain']:.4g} run; no steady average ({summary.get('steady_note', '')})")
@@ -85,12 +85,19 @@ def _report(summary):
           f"N2 = {st['N2']:.4g} ± {st['N2_err']:.2g}   Pi = {st['pressure']:.4g} ± {st['pressure_err']:.2g}   "
           f"(units of mu*gamma_dot; strain {st['strain_window'][0]:.3g} to {st['strain_window'][1]:.3g}, "
           f"contacts/sphere {st['contact_number']:.3g})")
+    if st.get("stationary"):
+        print(f"steady: {st['steady_note']}")
+    else:
+        total = summary["config"]["run"]["strain"] + st.get("suggest_strain", 0.0)
+        hint = f"; continue with: polylub resume {out} --strain {total:.3g}" if out else ""
+        why = st["steady_note"].removeprefix("not steady: ")
+        print(f"warning: NOT STEADY (do not publish these averages as steady values): {why}{hint}")
     c = summary.get("contacts")
     if c:
         target = (f"overlap target {c['overlap_target']:.3g}, " if c["overlap_target"] is not None
                   else "fixed stiffness, ")
         print(f"contacts: {c['scheme']} springs, {target}kn = {c['kn_mean']:.3g} (range {c['kn_min']:.3g} to "
-              f"{c['kn_max']:.3g}), largest overlap {c['overlap_max']:.3g} (median of the per-step maxima "
+              f"{c['kn_max']:.3g}), largest overlap {c['overlap_max']:.3g} (median of the per-row maxima "
               f"{c['overlap_max_median']:.3g}, mean 99th percentile {c['overlap_p99_mean']:.3g}) of the smaller radius")
         if c.get("frozen_share", 0.0) > 0.01:
             print(f"warning: {100 * c['frozen_share']:.1f} % of the steps ended with a frozen contact set (it did not "
@@ -102,11 +109,11 @@ def _dispatch(a):
     from . import runner
     if a.command == "run":
         s = runner.start_run(a.config, a.set, a.out, quiet=a.quiet)
-        _report(s)
+        _report(s, a.out or os.path.splitext(os.path.basename(a.config))[0] + "_run")
         if not a.quiet:
             print(f"outputs in {a.out or os.path.splitext(os.path.basename(a.config))[0] + '_run'}")
     elif a.command == "resume":
-        _report(runner.resume_run(a.dir, quiet=a.quiet, strain=a.strain))
+        _report(runner.resume_run(a.dir, quiet=a.quiet, strain=a.strain), a.dir)
     elif a.command == "sweep":
         from .sweep import parse_range, run_sweep
         if not a.set_range:
@@ -116,7 +123,8 @@ def _dispatch(a):
         rows, fit = run_sweep(a.config, [parse_range(r) for r in a.set_range], a.set, a.out, a.jobs, a.quiet)
         for r in rows:
             key = next(iter(r))
-            print(f"{key} = {r[key]}: eta_r = {r['eta_r']:.5g} ± {r['eta_r_err']:.2g}")
+            flag = "" if r.get("stationary") else "   NOT STEADY (left out of the fit; see its summary.json)"
+            print(f"{key} = {r[key]}: eta_r = {r['eta_r']:.5g} ± {r['eta_r_err']:.2g}{flag}")
         if fit:
             print(f"phi_J = {fit['phi_J']:.4f} ± {fit['phi_J_err']:.4f} (eta_r = C (1 - phi/phi_J)^-2, "
                   f"C = {fit['C']:.3g})")

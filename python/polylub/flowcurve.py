@@ -28,7 +28,8 @@ __all__ = ["CURVE_COLUMNS", "log_weights", "fit_divergence", "profile_beta", "wr
            "read_flow_curve"]
 
 CURVE_COLUMNS = ("eta_r", "eta_r_err", "N1", "N1_err", "N2", "N2_err", "pressure", "pressure_err",
-                 "contact_number", "n_particles", "strain", "completed")
+                 "contact_number", "n_particles", "strain", "completed", "stationary")
+_BOOL = ("completed", "stationary")
 
 
 def log_weights(eta, err=None):
@@ -128,5 +129,5 @@ def read_flow_curve(out):
             meta = json.load(f)
     except (OSError, ValueError) as e:
         raise ValueError(f"{path}: not a readable flow curve ({e})") from None
-    rows = [{k: (float(v) if k != "completed" else v == "True") for k, v in r.items()} for r in rd]
+    rows = [{k: (float(v) if k not in _BOOL else v == "True") for k, v in r.items()} for r in rd]
     return rows, meta.get("fit"), meta.get("key", "system.phi")

@@ -158,6 +158,8 @@ PARAMS = [
           lo=0.0),
     # [output]
     Param("output.checkpoint_every", "float", "strain between checkpoints", 1.0, lo=0.0, lo_open=True),
+    Param("output.rheology_every", "float", "strain per rheology.csv row, each the time average over its interval "
+          "(0: one row per step, instantaneous)", 1e-3, lo=0.0),
     Param("output.trajectory_every", "float", "strain between trajectory frames", 0.1, lo=0.0, lo_open=True),
     Param("output.progress_every", "float", "strain between progress updates (and exact-restart points)", 0.05,
           lo=0.0, lo_open=True),
@@ -181,7 +183,7 @@ UNITS = {
     "run.strain": "strain", "run.max_displacement": "step_length a_min", "run.step_length": "a_min",
     "run.max_strain_step": "strain", "run.dt": "time", "run.tol": "-", "run.skin": "a_min",
     "run.skip_strain": "strain", "run.perturbation": "step_length a_min",
-    "output.checkpoint_every": "strain", "output.trajectory_every": "strain", "output.progress_every": "strain",
+    "output.checkpoint_every": "strain", "output.rheology_every": "strain", "output.trajectory_every": "strain", "output.progress_every": "strain",
     "output.log_every": "s (wall clock)",
 }
 for _p in PARAMS:

@@ -14,6 +14,7 @@ lubrication.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -106,6 +107,15 @@ class Stress:
         return self.contributions["repulsion"]
 
 
+def _count(x) -> np.ndarray:
+    """A count field as int64, or as float where it holds averages (coarsened rows)."""
+    x = np.asarray(x)
+    if x.dtype.kind in "iu":
+        return x.astype(np.int64)
+    x = x.astype(float)
+    return x.astype(np.int64) if np.all(x == np.round(x)) else x
+
+
 def _tensor(six: np.ndarray) -> np.ndarray:
     """(H, 6) in the order xx yy zz xy xz yz -> (H, 3, 3)."""
     t = np.empty(six.shape[:-1] + (3, 3))
@@ -128,12 +138,15 @@ class StressHistory:
     dt`` and the diagnostics ``contacts, frictional, sliding, ..., kn, kt,
     overlap_max, overlap_p99, passes``; src/engine/records.hpp is their one
     definition) is an attribute of the same name, and ``records`` holds them
-    all.
+    all.  ``span`` (H,) is the time each record averages over: 0 for an
+    instantaneous sample (the engine's records), the row's duration for the
+    interval averages of a coarsened rheology.csv (coarsen.py), whose counts
+    are then averages, not integers.
     """
 
-    def __init__(self, records: dict, parts: dict, n: int = 0, viscosity: float = 1.0, sigma=None):
-        self.records = {name: np.asarray(records[name]).astype(np.int64) if integer
-                        else np.asarray(records[name], dtype=float) for name, integer, _ in FIELDS}
+    def __init__(self, records: dict, parts: dict, n: int = 0, viscosity: float = 1.0, sigma=None, span=None):
+        self.records = {name: _count(records[name]) if integer else np.asarray(records[name], dtype=float)
+                        for name, integer, _ in FIELDS}
         self.parts = {k: parts[k] for k in PARTS}
         self.parts["hydrodynamic"] = sum(self.parts[k] for k in GROUPS["hydrodynamic"])
         self.sigma = sum(self.parts[k] for k in PARTS) if sigma is None else sigma
@@ -141,6 +154,7 @@ class StressHistory:
         self.eta_r_parts = {k: v[:, 0, 1] for k, v in self.parts.items()}
         self.n = int(n)
         self.viscosity = float(viscosity)
+        self.span = np.zeros(len(self.sigma)) if span is None else np.asarray(span, dtype=float)
 
     def __getattr__(self, name):
         records = self.__dict__.get("records")
@@ -159,8 +173,9 @@ class StressHistory:
         return int(self.strain.shape[0])
 
 
-def block_average(x: np.ndarray, t: np.ndarray, min_blocks: int = 8):
-    """Mean of the series x(t) over [t0, t_end] (trapezoid weights in t) and the
+def block_average(x: np.ndarray, t: np.ndarray, min_blocks: int = 8, w=None):
+    """Mean of the series x(t) over [t0, t_end] (trapezoid weights in t, or the
+    weights ``w`` of records that are themselves interval averages) and the
     standard error of that mean by block averaging (Flyvbjerg & Petersen 1989).
 
     The series is first averaged into 2^k equal bins of t (so uneven steps
@@ -175,12 +190,19 @@ def block_average(x: np.ndarray, t: np.ndarray, min_blocks: int = 8):
     t = np.asarray(t, dtype=float)
     if x.size == 0:
         raise ValueError("x: empty series")
-    if x.size == 1 or t[-1] == t[0]:
+    if w is not None:
+        w = np.asarray(w, dtype=float)
+        if w.shape != x.shape or not np.all(w >= 0) or not np.sum(w) > 0:
+            raise ValueError("w: the weights must be >= 0, not all zero, one per record")
+        if x.size == 1 or t[-1] == t[0]:
+            return float(np.sum(w * x) / np.sum(w)), float("nan"), 1
+    elif x.size == 1 or t[-1] == t[0]:
         return float(x.mean()), float("nan"), 1
-    w = np.empty_like(t)  # trapezoid weights
-    w[1:-1] = 0.5 * (t[2:] - t[:-2])
-    w[0] = 0.5 * (t[1] - t[0])
-    w[-1] = 0.5 * (t[-1] - t[-2])
+    else:
+        w = np.empty_like(t)  # trapezoid weights
+        w[1:-1] = 0.5 * (t[2:] - t[:-2])
+        w[0] = 0.5 * (t[1] - t[0])
+        w[-1] = 0.5 * (t[-1] - t[-2])
     mean = float(np.sum(w * x) / np.sum(w))
     k = int(np.floor(np.log2(max(2, x.size))))
     nb = 2 ** min(k, 12)
@@ -205,17 +227,24 @@ def block_average(x: np.ndarray, t: np.ndarray, min_blocks: int = 8):
 
 @dataclass(frozen=True)
 class Rheology:
-    """Steady-state averages over the strain window [start + skip_strain, end].
+    """Steady-state averages over the steady window: from the end of the
+    transient (detected after ``skip_strain``, steady.py) to the end.
 
     ``eta_r``, ``N1``, ``N2``, ``pressure`` (units of mu*gamma_dot; under
-    stress control eta_r = sigma/(mu <gamma_dot>)) with ``*_err`` the
-    block-averaging standard errors; ``eta_r_parts`` / ``eta_r_parts_err``
-    for "hydrodynamic", "contact", "repulsion"; ``contact_fraction`` is the
-    mean fraction of spheres with at least one contact, ``contact_number``
-    the mean number of contacts per sphere, ``frictional_fraction`` and
+    stress control eta_r = sigma/(mu <gamma_dot>), time averages) with
+    ``*_err`` the standard errors from the integrated autocorrelation time
+    (sqrt(var g/T), steady.py); ``eta_r_parts`` / ``eta_r_parts_err`` for
+    "hydrodynamic", "contact", "repulsion"; ``contact_fraction`` is the mean
+    fraction of spheres with at least one contact, ``contact_number`` the mean
+    number of contacts per sphere, ``frictional_fraction`` and
     ``sliding_fraction`` the mean fractions of contacts that are frictional
     and sliding; ``shear_rate`` and its error (the imposed value under rate
-    control).
+    control).  ``stationary``, ``steady_from`` (strain), ``n_effective``
+    (independent samples of the window), ``correlation_strain``, ``drift``
+    (relative change between the window's halves), ``suggest_strain`` (strain
+    to add when not stationary) and ``steady_note`` (in words) judge the
+    window, on eta_r under rate control and on the shear rate under stress
+    control.
     """
 
     eta_r: float
@@ -236,22 +265,70 @@ class Rheology:
     eta_r_parts_err: dict = field(default_factory=dict)
     strain_window: tuple = (0.0, 0.0)
     samples: int = 0
+    stationary: bool = False
+    steady_from: float = 0.0
+    n_effective: float = 0.0
+    correlation_strain: float = float("nan")
+    drift: float = float("nan")
+    suggest_strain: float = 0.0
+    steady_note: str = ""
 
     @classmethod
-    def from_history(cls, h: StressHistory, skip_strain: float, control: str, stress_target=None) -> "Rheology":
+    def from_history(cls, h: StressHistory, skip_strain: float, control: str, stress_target=None,
+                     detect: bool = True) -> "Rheology":
+        """detect: the window begins where the transient is detected to end (never before skip_strain);
+        False: at skip_strain (the verdict is still given)."""
+        from . import steady
         if not np.isfinite(skip_strain) or skip_strain < 0:
             raise ValueError(f"skip_strain: must be a finite number >= 0, got {skip_strain!r}")
         g = np.abs(h.strain - h.strain[0])
-        sel = g >= skip_strain - 1e-12
+        time = np.asarray(h.time, dtype=float)
+        # time averages (the mean shear rate of stress control is strain/time, as a rheometer's):
+        # trapezoid weights in time over instantaneous records, the spans of interval averages
+        binned = bool(np.any(h.span > 0))
+        begin = np.r_[g[:1], g[:-1]] if binned else g  # where each record's interval begins
+
+        def after(s):
+            ok = begin >= s - 1e-9 * max(1.0, s)
+            return ok & (h.span > 0) if binned else ok
+
+        sel = after(skip_strain)
         if sel.sum() < 2:
             raise ValueError(f"skip_strain: only {int(sel.sum())} record(s) after skipping {skip_strain} strain units "
                              f"of the {g[-1]:.4g} run; run longer or skip less")
-        t = g[sel]
+        if binned:
+            weight = h.span
+        else:
+            weight = np.zeros_like(time)
+            weight[1:] += 0.5 * np.diff(time)
+            weight[:-1] += 0.5 * np.diff(time)
+        end = float(g[-1])
+        # the uniform grid of the verdict and the errors: at most steady.GRID bins, none narrower than a record
+        width = max((end - skip_strain) / steady.GRID, float(np.median(np.diff(g[sel]))) if sel.sum() > 2 else 0.0,
+                    1e-12)
+        primary = h.shear_rate if control == "stress" else h.eta_r
+        centres, y = steady.uniform(np.asarray(primary)[sel], g[sel], weight[sel], width)
+        v = steady.verdict(centres, y, skip_strain, end, width, "shear rate" if control == "stress" else "eta_r")
+        # the detected window when it is steady; otherwise the run after skip_strain (flagged), not a late
+        # fragment whose error bar would not show its own correlation time
+        sel = after(v.steady_from if detect and v.stationary else skip_strain)
+        if sel.sum() < 2:
+            sel = after(skip_strain)
+        t = time[sel]
+        wt = h.span[sel] if binned else None
+        first = int(np.argmax(sel))
+        window = (float(h.strain[first - 1 if binned and first > 0 else first]), float(h.strain[-1]))
 
         def avg(x):
-            m, e, _ = block_average(np.asarray(x)[sel], t)
+            x = np.asarray(x, dtype=float)
+            m = block_average(x[sel], t, w=wt)[0]
+            _, u = steady.uniform(x[sel], g[sel], weight[sel], width)
+            e = math.sqrt(float(np.var(u)) * steady.statistical_inefficiency(u) / u.size) if u.size > 1 else math.nan
             return m, e
 
+        judged = dict(stationary=v.stationary, steady_from=float(v.steady_from), n_effective=float(v.n_effective),
+                      correlation_strain=float(v.correlation_strain), drift=float(v.drift),
+                      suggest_strain=float(v.suggest_strain), steady_note=v.note)
         n = max(h.n, 1)
         contacts = h.contacts[sel].astype(float)
         safe = np.where(contacts > 0, contacts, np.nan)
@@ -262,7 +339,7 @@ class Rheology:
             sf = float(np.nanmean(h.sliding[sel] / safe)) if np.any(contacts > 0) else 0.0
         rate, rate_err = avg(h.shear_rate)
         if control == "stress":
-            # dimensional stresses averaged over strain, then scaled by <gamma_dot>
+            # dimensional stresses averaged over time, then scaled by <gamma_dot>
             unit = h.viscosity * rate
             dim = h.sigma * (h.viscosity * h.shear_rate)[:, None, None]
             parts_dim = {k: v * (h.viscosity * h.shear_rate)[:, None, None] for k, v in h.parts.items()}
@@ -278,13 +355,12 @@ class Rheology:
             parts = {k: (v[0] / unit, v[1] / abs(unit)) for k, v in parts.items()}
             return cls(eta_r, eta_err, n1m / unit, n1e / abs(unit), n2m / unit, n2e / abs(unit), pm / unit,
                        pe / abs(unit), cf, cn, ff, sf, rate, rate_err, {k: v[0] for k, v in parts.items()},
-                       {k: v[1] for k, v in parts.items()}, (float(h.strain[sel][0]), float(h.strain[-1])),
-                       int(sel.sum()))
+                       {k: v[1] for k, v in parts.items()}, window, int(sel.sum()), **judged)
         eta, eta_err = avg(h.eta_r)
         n1m, n1e = avg(h.N1)
         n2m, n2e = avg(h.N2)
         pm, pe = avg(h.pressure)
         parts = {k: avg(h.eta_r_parts[k]) for k in ("hydrodynamic", "contact", "repulsion")}
         return cls(eta, eta_err, n1m, n1e, n2m, n2e, pm, pe, cf, cn, ff, sf, rate, rate_err,
-                   {k: v[0] for k, v in parts.items()}, {k: v[1] for k, v in parts.items()},
-                   (float(h.strain[sel][0]), float(h.strain[-1])), int(sel.sum()))
+                   {k: v[0] for k, v in parts.items()}, {k: v[1] for k, v in parts.items()}, window,
+                   int(sel.sum()), **judged)

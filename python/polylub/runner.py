@@ -8,11 +8,15 @@ list), so a run resumed from any checkpoint takes exactly the steps that the
 uninterrupted run took: ``rheology.csv`` and the trajectory frames are bitwise
 identical (docs/cli.md §4).
 
-Outputs (DIR): ``config.toml`` (resolved), ``rheology.csv`` (table.py),
-``trajectory.gsd``, ``summary.json``, ``rheology.png``, ``checkpoint/state.npz``.
-Data files are extended and replaced atomically at each checkpoint, before the
-checkpoint itself; a resume first trims them back to the checkpoint's counts,
-so a ``kill -9`` at any moment loses at most one checkpoint interval.
+Outputs (DIR): ``config.toml`` (resolved), ``rheology.csv`` (table.py; one
+row per ``output.rheology_every`` of strain, coarsen.py), ``trajectory.gsd``,
+``summary.json``, ``rheology.png``, ``checkpoint/state.npz``.  At each
+checkpoint the new rows and frames are appended in place and fsynced, then the
+checkpoint is written atomically with the byte size of rheology.csv and the
+frame count of trajectory.gsd; a resume first cuts the two files back to those
+(a part-written last row or frame included), so a ``kill -9`` at any moment
+loses at most one checkpoint interval, and the cost of a checkpoint does not
+grow with the length of the run.
 """
 
 from __future__ import annotations
@@ -26,8 +30,9 @@ import time
 import numpy as np
 
 from . import __version__
-from ._atomic import append_copy, atomic_path, write_text
+from ._atomic import write_text
 from .checkpoint import load_checkpoint, save_checkpoint
+from .coarsen import Coarsener
 from .params import DEFAULT_OVERLAP
 from .config import ConfigError, dump_toml, load_config, simulation_kwargs
 from .progress import Progress
@@ -78,6 +83,7 @@ class _Run:
         self.rows_pending, self.frames_pending = "", []
         self.last_step = meta["last_step"]
         self.signal = None
+        self.rows = Coarsener(self.o.get("rheology_every", 0.0), meta.get("coarsen"))
 
     # -- paths
     def path(self, name):
@@ -111,7 +117,7 @@ class _Run:
                 raise RunError(f"the stress became non-finite at step {h.step[k]}, strain {h.strain[k]:.6g} "
                                f"(largest overlap {h.max_overlap[k]:.3g}, residual {h.residual[k]:.3g}); "
                                f"reduce run.max_displacement or stiffen contact.kn")
-            self.rows_pending += rows_text(h, int(new[0]))
+            self.rows_pending += rows_text(self.rows.rows(h, int(new[0])))
             sel = new[np.abs(h.strain[new] - self.meta["strain0"]) >= self.cfg["run"]["skip_strain"]]
             acc = self.meta.setdefault("eta_acc", [0.0, 0])
             acc[0] += float(np.sum(h.eta_r[sel]))
@@ -141,19 +147,30 @@ class _Run:
 
     def flush(self, elapsed):
         from .io import write_gsd
+        t0 = time.perf_counter()
         if self.rows_pending:
-            append_copy(self.path("rheology.csv"), self.rows_pending)
+            path = self.path("rheology.csv")
+            with open(path, "a", encoding="utf-8", newline="\n") as f:  # in place: O(rows added)
+                f.write(self.rows_pending)
+                f.flush()
+                os.fsync(f.fileno())
             self.meta["rows"] += self.rows_pending.count("\n")
             self.rows_pending = ""
+        self.meta["rheology_bytes"] = os.path.getsize(self.path("rheology.csv"))
         if self.frames_pending:
-            with atomic_path(self.path("trajectory.gsd"), copy_existing=True) as tmp:
-                write_gsd(tmp, self.frames_pending, mode="a" if os.path.exists(self.path("trajectory.gsd")) else "w")
+            write_gsd(self.path("trajectory.gsd"), self.frames_pending,
+                      mode="a" if os.path.exists(self.path("trajectory.gsd")) else "w")  # appends in place
             self.meta["frames"] += len(self.frames_pending)
             self.frames_pending = []
         self.meta["last_step"] = self.last_step
         self.meta["wall_s"] = elapsed
+        self.meta["coarsen"] = self.rows.state()
+        t1 = time.perf_counter()
         state = self.sim.checkpoint()
+        t2 = time.perf_counter()
+        self.meta["output_s"] = self.meta.get("output_s", 0.0) + (t1 - t0)
         save_checkpoint(self.path(os.path.join("checkpoint", "state.npz")), state, self.meta)
+        self.meta["output_s"] += time.perf_counter() - t2
 
     # -- loop
     def loop(self):
@@ -257,15 +274,23 @@ def _trim(out, meta):
     from .io import gsd_frame_count, truncate_gsd
     path = os.path.join(out, "rheology.csv")
     try:
-        with open(path, encoding="utf-8") as f:
-            lines = f.readlines()
+        size = os.path.getsize(path)
     except OSError as e:
         raise ConfigError(f"{path}: cannot read ({e.strerror})") from None
-    keep = 1 + meta["rows"]
-    if len(lines) < keep:
-        raise ConfigError(f"{path}: has {len(lines) - 1} rows, the checkpoint expects {meta['rows']}")
-    if len(lines) > keep or (lines and not lines[-1].endswith("\n")):
-        write_text(path, "".join(lines[:keep]))
+    keep = meta.get("rheology_bytes")
+    if keep is None:  # a checkpoint of an older polylub: by rows
+        with open(path, encoding="utf-8") as f:
+            lines = f.readlines()
+        if len(lines) < 1 + meta["rows"]:
+            raise ConfigError(f"{path}: has {len(lines) - 1} rows, the checkpoint expects {meta['rows']}")
+        keep = sum(len(x.encode("utf-8")) for x in lines[:1 + meta["rows"]])
+    if size < keep:
+        raise ConfigError(f"{path}: has {size} bytes, the checkpoint expects {keep} ({meta['rows']} rows)")
+    if size > keep:
+        with open(path, "r+b") as f:  # in place: the rows after the checkpoint, a part-written one included
+            f.truncate(keep)
+            f.flush()
+            os.fsync(f.fileno())
     traj = os.path.join(out, "trajectory.gsd")
     have = gsd_frame_count(traj) if os.path.exists(traj) else 0
     if have < meta["frames"]:
@@ -315,6 +340,9 @@ def summarize(out, cfg=None, wall=None, completed=None) -> dict:
 def _finish(r, wall):
     summary = summarize(r.out, r.cfg, wall, completed=True)
     summary["timing"]["segments"] = r.meta.get("segments", 1)
+    out_s = r.meta.get("output_s", 0.0)  # appending rows and frames, writing checkpoints
+    summary["timing"]["output_s"] = out_s
+    summary["timing"]["output_share"] = out_s / wall if wall > 0 else None
     write_text(r.path("summary.json"), json.dumps(summary, indent=2, default=float) + "\n")
     if r.o["plots"]:
         from .plots import plot_run

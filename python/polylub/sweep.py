@@ -195,11 +195,15 @@ def collect(out):
         row["n_particles"] = s["config"]["system"]["n"]
         row["strain"] = s.get("strain")
         row["completed"] = bool(s.get("completed"))
+        row["stationary"] = bool(st.get("stationary"))
         rows.append(row)
     fit = None
     if keys[0] == "system.phi" and len(keys) == 1:
-        ok = [r for r in rows if np.isfinite(r["eta_r"]) and r["eta_r"] > 0]
+        # points whose window is not steady (steady.py) are left out of the fit, and named in it
+        ok = [r for r in rows if np.isfinite(r["eta_r"]) and r["eta_r"] > 0 and r["stationary"]]
         fit = fit_divergence([r["system.phi"] for r in ok], [r["eta_r"] for r in ok], [r["eta_r_err"] for r in ok])
+        if fit is not None:
+            fit["excluded_not_steady"] = [r["system.phi"] for r in rows if not r["stationary"]]
     write_flow_curve(out, keys, rows, fit)
     if rows:
         plot_sweep(out)

@@ -1,9 +1,12 @@
-"""The rheology table of a run (``rheology.csv``): one row per committed step.
+"""The rheology table of a run (``rheology.csv``): one row per interval of
+``output.rheology_every`` strain, the time average of the steps in it
+(coarsen.py), or one row per committed step.
 
 The columns derive from the engine's record schema (src/engine/records.hpp,
 exported as rheology.FIELDS and PARTS), stresses in units of mu*gamma_dot of
-the row's configuration: the record's clock ``step, strain, time,
-shear_rate, dt``; for each contribution P in solvent, einstein, lubrication,
+the row (its mean shear rate): the record's clock ``step, strain, time,
+shear_rate, dt``, then ``span`` (the time the row averages over; 0 for an
+instantaneous sample); for each contribution P in solvent, einstein, lubrication,
 contact, repulsion the six components ``P_xx P_yy P_zz P_xy P_xz P_yz``; the
 totals ``sigma_xx ... sigma_yz``; ``eta_r, N1, N2, pressure``;
 ``eta_r_hydrodynamic, eta_r_contact, eta_r_repulsion``; then the record's
@@ -27,7 +30,7 @@ _COMP = ("xx", "yy", "zz", "xy", "xz", "yz")
 _DERIVED = ("eta_r", "N1", "N2", "pressure", "eta_r_hydrodynamic", "eta_r_contact", "eta_r_repulsion")
 _CLOCK = [name for name, _, clock in FIELDS if clock]
 _DIAG = [name for name, _, clock in FIELDS if not clock]
-COLUMNS = (_CLOCK + [f"{p}_{c}" for p in PARTS for c in _COMP] + [f"sigma_{c}" for c in _COMP] + list(_DERIVED)
+COLUMNS = (_CLOCK + ["span"] + [f"{p}_{c}" for p in PARTS for c in _COMP] + [f"sigma_{c}" for c in _COMP] + list(_DERIVED)
            + _DIAG)
 _INT = {name for name, integer, _ in FIELDS if integer}
 
@@ -43,7 +46,7 @@ def _six(t):
 def rows_text(h: StressHistory, start: int = 0) -> str:
     """Rows of the records ``h[start:]`` as CSV text (no header)."""
     sl = slice(start, None)
-    cols = [h.records[c][sl] for c in _CLOCK]
+    cols = [h.records[c][sl] for c in _CLOCK] + [h.span[sl]]
     for p in PARTS:
         cols += list(_six(h.parts[p][sl]).T)
     cols += list(_six(h.sigma[sl]).T)
@@ -53,18 +56,25 @@ def rows_text(h: StressHistory, start: int = 0) -> str:
     out = io.StringIO()
     m = len(cols[0])
     for r in range(m):
-        out.write(",".join(str(int(c[r])) if name in _INT else format(float(c[r]), ".12g")
+        out.write(",".join(str(int(c[r])) if name in _INT and float(c[r]).is_integer() else format(float(c[r]), ".12g")
                            for name, c in zip(COLUMNS, cols)))
         out.write("\n")
     return out.getvalue()
 
 
 def read_table(path) -> dict:
-    """Columns of a rheology.csv as float arrays.  Raises ValueError naming the file."""
+    """Columns of a rheology.csv as float arrays.  Raises ValueError naming the file.
+
+    A last line without its newline (a run killed while it appended rows; the
+    resume cuts it) is not read."""
     try:
         with open(path, encoding="utf-8") as f:
-            head = f.readline().strip().split(",")
-            data = np.loadtxt(f, delimiter=",", ndmin=2)
+            text = f.read()
+        head, _, body = text.partition("\n")
+        head = head.strip().split(",")
+        if body and not body.endswith("\n"):
+            body = body[:body.rfind("\n") + 1]
+        data = np.loadtxt(io.StringIO(body), delimiter=",", ndmin=2)
     except OSError as e:
         raise ValueError(f"{path}: cannot read ({e.strerror})") from None
     except ValueError as e:
@@ -82,4 +92,4 @@ def history_from_table(t: dict, n: int, viscosity: float = 1.0) -> StressHistory
     """A StressHistory of the table's rows (for Rheology.from_history)."""
     parts = {p: _tensor(np.stack([t[f"{p}_{c}"] for c in _COMP], axis=1)) for p in PARTS}
     sigma = _tensor(np.stack([t[f"sigma_{c}"] for c in _COMP], axis=1))
-    return StressHistory(t, parts, n=n, viscosity=viscosity, sigma=sigma)
+    return StressHistory(t, parts, n=n, viscosity=viscosity, sigma=sigma, span=t["span"])

@@ -1,0 +1,129 @@
+"""Bounded rheology tables: the per-step records averaged over intervals of strain.
+
+``output.rheology_every = s`` (strain; 0: one row per step) makes each row of
+rheology.csv the time average of the per-step records over one interval of
+accumulated strain |dγ| (default 1e-3, about 10³ rows per strain).  The
+average is the trapezoid rule in time over the records of the interval,
+
+    <x>_row = Σ_k ½(x_{k−1} + x_k) Δt_k / Σ_k Δt_k,   Δt_k = t_k − t_{k−1},
+
+over the steps k whose end lies in the interval (record k−1 is the last
+record of the row before).  The row's ``span`` is Σ Δt_k, so that the rows'
+span-weighted mean is the trapezoid mean of the records themselves: the
+steady averages of the summary (Rheology.from_history) do not depend on the
+interval, except for where the skipped transient ends (tests/test_coarsen.py).
+
+What a row holds: the clock of its last record (``step, strain, time``),
+``shear_rate`` and ``dt`` the averages over the row (dt = span / steps),
+``span``; the stresses averaged *dimensionally* and divided by
+μ<γ̇>_row, so that σ·μγ̇ of the row is the row's mean dimensional stress
+(under stress control the steady viscosity is σ/μ<γ̇>, time-weighted); the
+counts (contacts, iterations, passes, ...) and the stiffness averaged; the
+largest overlaps and the residual the largest over the row.
+
+Rows end at every segment end of the run (runner.py: the grid of progress,
+trajectory and checkpoint strains), which does not depend on interruptions,
+and the last record is carried in the checkpoint (exact floats in its JSON),
+so a resumed run writes the same bytes.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from .rheology import FIELDS, PARTS, StressHistory
+
+__all__ = ["Coarsener", "MAX_FIELDS"]
+
+#: record fields whose row value is the largest over the row's records
+MAX_FIELDS = ("max_overlap", "overlap_max", "residual")
+_CLOCK_END = ("step", "strain", "time")  # the row's last record
+_NAMES = [name for name, _, _ in FIELDS]
+_STRESS = [f"{p}:{k}" for p in PARTS for k in range(9)]
+
+
+def _vectors(h: StressHistory, start: int) -> np.ndarray:
+    """Records h[start:] as rows: the fields (FIELDS order), then the dimensional parts (3×3 each)."""
+    sl = slice(start, None)
+    unit = (h.viscosity * h.shear_rate[sl])[:, None, None]
+    cols = [np.asarray(h.records[n][sl], dtype=float)[:, None] for n in _NAMES]
+    cols += [(h.parts[p][sl] * unit).reshape(-1, 9) for p in PARTS]
+    return np.concatenate(cols, axis=1)
+
+
+class Coarsener:
+    """Turns the per-step records of one run segment into rows of rheology.csv.
+
+    ``every``: the interval of accumulated strain per row (0: every record is
+    its own row, an instantaneous sample with span 0).  ``state``: from
+    :meth:`state` of the run so far (None: a new run; its first record is
+    written as a sample row).
+    """
+
+    def __init__(self, every: float, state: dict | None = None):
+        self.every = float(every)
+        state = state or {}
+        anchor = state.get("anchor")
+        self.anchor = None if anchor is None else np.asarray(anchor, dtype=float)
+        self.acc = float(state.get("acc", 0.0))  # accumulated |strain| at the anchor
+
+    def state(self) -> dict:
+        """JSON-serialisable state (floats round-trip exactly through json)."""
+        return {"anchor": None if self.anchor is None else [float(v) for v in self.anchor], "acc": self.acc}
+
+    def rows(self, h: StressHistory, start: int = 0) -> StressHistory:
+        """The rows of the records h[start:], the last row ending at the last record."""
+        X = _vectors(h, start)
+        if self.every <= 0.0:
+            self.anchor = X[-1].copy() if len(X) else self.anchor
+            return self._history(X, np.zeros(len(X)), h)
+        out, spans = [], []
+        if self.anchor is None:  # the run's first record: a sample
+            if not len(X):
+                return self._history(np.zeros((0, X.shape[1])), np.zeros(0), h)
+            out.append(X[0])
+            spans.append(0.0)
+            self.anchor, X = X[0].copy(), X[1:]
+        if len(X):
+            Y = np.vstack([self.anchor[None, :], X])
+            it, ist = _NAMES.index("time"), _NAMES.index("strain")
+            dt = np.diff(Y[:, it])
+            acc = self.acc + np.cumsum(np.abs(np.diff(Y[:, ist])))
+            tol = 1e-9 * self.every
+            binno = np.floor((acc - tol) / self.every).astype(np.int64)
+            cut = np.nonzero(np.diff(binno))[0] + 1
+            for lo, hi in zip(np.r_[0, cut], np.r_[cut, len(X)]):
+                out.append(self._average(Y, lo, hi, dt[lo:hi]))
+                spans.append(float(np.sum(dt[lo:hi])))
+            self.anchor = Y[-1].copy()
+            self.acc = float(acc[-1])
+        return self._history(np.array(out).reshape(len(out), -1), np.array(spans), h)
+
+    @staticmethod
+    def _average(Y: np.ndarray, lo: int, hi: int, w: np.ndarray) -> np.ndarray:
+        """The row of the steps lo..hi−1 (records lo+1..hi of Y, Y[lo] the record before)."""
+        mid = 0.5 * (Y[lo:hi] + Y[lo + 1:hi + 1])
+        tw = float(np.sum(w))
+        row = (w @ mid) / tw if tw > 0.0 else mid.mean(axis=0)
+        end = Y[hi]
+        for n in _CLOCK_END:
+            k = _NAMES.index(n)
+            row[k] = end[k]
+        for n in MAX_FIELDS:
+            k = _NAMES.index(n)
+            row[k] = float(np.max(Y[lo + 1:hi + 1, k]))
+        row[_NAMES.index("dt")] = tw / (hi - lo)
+        return row
+
+    @staticmethod
+    def _history(R: np.ndarray, span: np.ndarray, h: StressHistory) -> StressHistory:
+        nf = len(_NAMES)
+        records = {n: R[:, k] for k, n in enumerate(_NAMES)}
+        rate = R[:, _NAMES.index("shear_rate")]
+        with np.errstate(divide="ignore", invalid="ignore"):
+            unit = h.viscosity * np.where(rate != 0.0, rate, math.nan)
+            parts = {p: R[:, nf + 9 * q:nf + 9 * (q + 1)].reshape(-1, 3, 3) / unit[:, None, None]
+                     for q, p in enumerate(PARTS)}
+        return StressHistory(records, parts, n=h.n, viscosity=h.viscosity, span=span)
