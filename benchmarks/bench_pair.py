@@ -3,7 +3,9 @@
 Prints, for 10^6 random pairs (beta in [0.1, 10], xi in [1e-4, 0.5]):
 simplified F+T, simplified with stresslets, and the full contraction, each on
 1 thread and on all threads, and the speed-up against the independent NumPy
-reference (tests/reference) measured in the same run on a subset.
+reference (tests/reference) measured in the same run on a subset; then the
+public pair_lubrication (checks included) at 2·10⁴ and 10⁶ pairs with fresh
+outputs and with out=.
 
     make bench            # or: .venv/bin/python benchmarks/bench_pair.py [--pairs N]
 """
@@ -78,6 +80,26 @@ def time_reference(p, form, order, M=2000):
     return 1e9 * (time.perf_counter() - t0) / M
 
 
+def time_api(M: int, repeat: int = 7):
+    """ns per pair of the public polylub.pair_lubrication (simplified F+T+S, all threads, the checks included)
+    with fresh outputs and with out= (issue 14): best of `repeat` calls after one warm-up."""
+    import polylub
+    p = random_pairs(M, seed=2)
+    kw = dict(x1=p["x1"], x2=p["x2"], a=p["a"], b=p["b"], U1=p["U1"], U2=p["U2"], w1=p["w1"], w2=p["w2"],
+              E=p["E"].reshape(M, 3, 3), Omega=p["Omega"])
+    out = polylub.PairResult(*(np.empty((M, 3)) for _ in range(4)), np.empty((M, 3, 3)), np.empty((M, 3, 3)))
+    res = {}
+    for name, extra in (("fresh", {}), ("out=", {"out": out})):
+        polylub.pair_lubrication(**kw, **extra)
+        best = np.inf
+        for _ in range(repeat):
+            t0 = time.perf_counter()
+            polylub.pair_lubrication(**kw, **extra)
+            best = min(best, time.perf_counter() - t0)
+        res[name] = 1e9 * best / M
+    return res
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--pairs", type=int, default=1_000_000)
@@ -98,6 +120,10 @@ def main() -> None:
             continue
         tr = time_reference(p, form, order)
         print(f"{label:26s} {t1:17.1f} {tn:19.1f} {tr:18.0f} {tr / t1:16.0f}x")
+    print(f"\npolylub.pair_lubrication, simplified F+T+S, {nall} threads, ns per pair (fresh outputs / out=):")
+    for M in (20_000, args.pairs):
+        r = time_api(M)
+        print(f"  {M:>9d} pairs: {r['fresh']:7.1f} / {r['out=']:7.1f}")
 
 
 if __name__ == "__main__":

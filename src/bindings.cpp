@@ -9,6 +9,10 @@
 #include <optional>
 #include <string>
 
+#include <algorithm>
+#include <cmath>
+#include <utility>
+#include <cstdio>
 #include <cstring>
 #include <iterator>
 #include <stdexcept>
@@ -86,8 +90,69 @@ BatchArgs check_batch(int order, In<double>& x1, In<double>& x2, In<double>& a, 
   return r;
 }
 
+std::string g3(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.3g", v);
+  return buf;
+}
+
+// The inputs, checked in place (python/polylub/_pair.py leaves this to us, so that a batch call makes no
+// temporaries): every value finite; E symmetric and traceless to 1e-12 of its largest entry (the messages of
+// _checks.strain_rate); coincident centres have no normal; without a gap floor touching or overlapping spheres
+// are an error.  The messages name the argument (and the pair).
+void check_geometry(const BatchInput& in, double h_min) {
+  const std::pair<const double*, std::size_t> arrays[] = {
+      {in.x1, 3}, {in.x2, 3}, {in.a, 1}, {in.b, 1}, {in.U1, 3}, {in.U2, 3}, {in.w1, 3}, {in.w2, 3},
+      {in.E, 9}, {in.Omega, 3}, {in.mu, 1}};
+  const char* names[] = {"x1", "x2", "a", "b", "U1", "U2", "w1", "w2", "E", "Omega", "mu"};
+  for (std::size_t q = 0; q < std::size(arrays); ++q) {
+    const double* p = arrays[q].first;
+    if (!p) continue;
+    const std::size_t n = arrays[q].second * in.M;
+    for (std::size_t k = 0; k < n; ++k)
+      if (!std::isfinite(p[k])) throw std::invalid_argument(std::string(names[q]) + ": contains NaN or inf");
+  }
+  if (in.E) {
+    double asym = 0.0, trace = 0.0;
+    bool bad_sym = false, bad_tr = false;
+    for (std::size_t k = 0; k < in.M; ++k) {
+      const double* e = in.E + 9 * k;
+      double scale = 0.0;
+      for (int c = 0; c < 9; ++c) scale = std::max(scale, std::fabs(e[c]));
+      const double tol = 1e-12 * (scale > 0.0 ? scale : 1.0);
+      const double s = std::max({std::fabs(e[1] - e[3]), std::fabs(e[2] - e[6]), std::fabs(e[5] - e[7])});
+      const double t = std::fabs(e[0] + e[4] + e[8]);
+      asym = std::max(asym, s);
+      trace = std::max(trace, t);
+      bad_sym = bad_sym || s > tol;
+      bad_tr = bad_tr || t > tol;
+    }
+    if (bad_sym) throw std::invalid_argument("E: must be symmetric (max |E - E^T| = " + g3(asym) + ")");
+    if (bad_tr) throw std::invalid_argument("E: must be traceless (max |tr E| = " + g3(trace) + ")");
+  }
+  std::size_t worst = in.M;
+  double hmin = 0.0;
+  for (std::size_t k = 0; k < in.M; ++k) {
+    const double* p = in.x1 + 3 * k;
+    const double* q = in.x2 + 3 * k;
+    const double d0 = q[0] - p[0], d1 = q[1] - p[1], d2 = q[2] - p[2];
+    const double R = std::sqrt(d0 * d0 + d1 * d1 + d2 * d2);
+    if (R == 0.0)
+      throw std::invalid_argument("x2: coincides with x1 for pair " + std::to_string(k) + "; the normal is undefined");
+    const double h = R - in.a[k] - in.b[k];
+    if (h_min == 0.0 && h <= 0.0 && (worst == in.M || h < hmin)) {
+      worst = k;
+      hmin = h;
+    }
+  }
+  if (worst < in.M)
+    throw std::invalid_argument("x2: spheres touch or overlap (gap h = " + g3(hmin) + " <= 0 for pair " +
+                                std::to_string(worst) + "); pass h_min to floor the gap");
+}
+
 void run_checked(int form, const BatchArgs& args, const BatchOutput& out, int threads) {
   if (form < 0 || form >= kForms) throw std::invalid_argument("form: expected 0.." + std::to_string(kForms - 1));
+  check_geometry(args.in, args.opt.h_min);
   nb::gil_scoped_release release;
   run_batch(static_cast<Form>(form), args.in, args.opt, out, threads);
 }

@@ -77,7 +77,7 @@ def _batch(arrays: dict, M: int, tail: tuple) -> dict:
 def pair_lubrication(x1, x2, a, b, U1, U2, w1, w2, E=None, Omega=None, mu=1.0,
                      form: str = "simplified", order: str = "log", strain_correction: bool = False,
                      h_min=None, pair_only: bool = False, regularization: str = "floor",
-                     in_contact: str = "frozen") -> PairResult:
+                     in_contact: str = "frozen", out=None) -> PairResult:
     """Lubrication forces, torques and stresslets on two spheres.
 
     Inputs are single pairs or arrays broadcast over M pairs: positions and
@@ -95,6 +95,11 @@ def pair_lubrication(x1, x2, a, b, U1, U2, w1, w2, E=None, Omega=None, mu=1.0,
     pairs the lubrication of the regularised gap at contact, "off" gives them
     none (LF_DEM's treatment; pair.hpp, carries_lubrication; the engine's
     ``lubrication_in_contact`` and the plugin's ``in_contact``).
+
+    ``out``: a PairResult (or six arrays F1, F2, T1, T2, S1, S2) of float64
+    C-contiguous arrays of the result's shapes, written in place and returned,
+    so that repeated batch calls allocate no outputs (the numpy ``out=``
+    convention); S1 = S2 = None skips the stresslets.
     """
     choice(form, "form", FORMS)
     choice(order, "order", ORDERS)
@@ -106,12 +111,12 @@ def pair_lubrication(x1, x2, a, b, U1, U2, w1, w2, E=None, Omega=None, mu=1.0,
         raise ValueError(f"regularization: {regularization!r} needs h_min, the gap it shifts by")
     if err := _core.form_order_error(form, order):  # the registry's orders (forms.hpp)
         raise ValueError(err)
-    vecs = {name: vector(val, name) for name, val in
+    # shapes here; finiteness, E's symmetry and trace and the geometry in C++, in place (no temporaries)
+    vecs = {name: vector(val, name, finite=False) for name, val in
             (("x1", x1), ("x2", x2), ("U1", U1), ("U2", U2), ("w1", w1), ("w2", w2))}
-    scal = {"a": positive(per_pair_scalar(a, "a"), "a"), "b": positive(per_pair_scalar(b, "b"), "b"),
-            "mu": positive(per_pair_scalar(mu, "mu"), "mu")}
-    Earr = None if E is None else strain_rate(E, "E")
-    Oarr = None if Omega is None else vector(Omega, "Omega")
+    scal = {k: positive(per_pair_scalar(v, k, finite=False), k) for k, v in (("a", a), ("b", b), ("mu", mu))}
+    Earr = None if E is None else strain_rate(E, "E", values=False)
+    Oarr = None if Omega is None else vector(Omega, "Omega", finite=False)
     if h_min is not None:
         h_arr = positive(as_float_array(h_min, "h_min"), "h_min")
         if h_arr.ndim != 0:
@@ -132,25 +137,44 @@ def pair_lubrication(x1, x2, a, b, U1, U2, w1, w2, E=None, Omega=None, mu=1.0,
     Eb = None if Earr is None else _batch({"E": Earr}, M, (3, 3))["E"]
     Ob = None if Oarr is None else _batch({"Omega": Oarr}, M, (3,))["Omega"]
 
-    R = np.linalg.norm(V["x2"] - V["x1"], axis=1)
-    gap = R - S["a"] - S["b"]
-    if np.any(R == 0):
-        raise ValueError(f"x2: coincides with x1 for pair {int(np.argmax(R == 0))}; the normal is undefined")
-    if h_min is None and np.any(gap <= 0):
-        k = int(np.argmin(gap))
-        raise ValueError(f"x2: spheres touch or overlap (gap h = {gap[k]:.3g} <= 0 for pair {k}); "
-                         "pass h_min to floor the gap")
     if form == "ball_melrose" and np.any(np.abs(S["a"] - S["b"]) > 1e-12 * S["a"]):
         raise ValueError("b: form='ball_melrose' is the equal-sphere form and needs b == a")
 
-    F1, F2, T1, T2, S1, S2 = _core.pair_batch(
-        _FORM_CODE[form], _ORDER_CODE[order], V["x1"], V["x2"], S["a"], S["b"], V["U1"], V["U2"],
-        V["w1"], V["w2"], Eb, Ob, S["mu"], bool(strain_correction),
-        0.0 if h_min is None else h_min, bool(pair_only), True, regularization=regularization,
-        in_contact=in_contact)
+    args = (_FORM_CODE[form], _ORDER_CODE[order], V["x1"], V["x2"], S["a"], S["b"], V["U1"], V["U2"],
+            V["w1"], V["w2"], Eb, Ob, S["mu"], bool(strain_correction), 0.0 if h_min is None else h_min,
+            bool(pair_only))
+    if out is not None:
+        arrays = _outputs(out, M, single)
+        _core.pair_batch_into(*args, *arrays, regularization=regularization, in_contact=in_contact)
+        return out if isinstance(out, PairResult) else PairResult(*arrays)
+    F1, F2, T1, T2, S1, S2 = _core.pair_batch(*args, True, regularization=regularization, in_contact=in_contact)
     if single:
         return PairResult(F1[0], F2[0], T1[0], T2[0], S1[0], S2[0])
     return PairResult(F1, F2, T1, T2, S1, S2)
+
+
+_OUT_NAMES = ("F1", "F2", "T1", "T2", "S1", "S2")
+
+
+def _outputs(out, M: int, single: bool) -> tuple:
+    """The arrays of ``out`` (a PairResult or a sequence of six), checked: float64, C-contiguous, writeable,
+    of the result's shapes; S1 and S2 both None skip the stresslets."""
+    arrays = tuple(getattr(out, n) for n in _OUT_NAMES) if isinstance(out, PairResult) else tuple(out)
+    if len(arrays) != 6:
+        raise ValueError(f"out: expected a PairResult or six arrays (F1, F2, T1, T2, S1, S2), got {len(arrays)}")
+    if (arrays[4] is None) != (arrays[5] is None):
+        raise ValueError("out: S1 and S2 are both arrays or both None (no stresslets)")
+    for name, arr, tail in zip(_OUT_NAMES, arrays, ((3,),) * 4 + ((3, 3),) * 2):
+        if arr is None and name in ("S1", "S2"):
+            continue
+        shape = tail if single else (M,) + tail
+        if not isinstance(arr, np.ndarray) or arr.dtype != np.float64:
+            raise ValueError(f"out.{name}: expected a float64 numpy array of shape {shape}")
+        if arr.shape != shape:
+            raise ValueError(f"out.{name}: expected shape {shape}, got {arr.shape}")
+        if not arr.flags.c_contiguous or not arr.flags.writeable:
+            raise ValueError(f"out.{name}: must be C-contiguous and writeable")
+    return arrays
 
 
 def _raise_len(name, arr, M):

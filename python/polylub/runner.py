@@ -169,6 +169,7 @@ class _Run:
         state = self.sim.checkpoint()
         t2 = time.perf_counter()
         self.meta["output_s"] = self.meta.get("output_s", 0.0) + (t1 - t0)
+        self.meta["checkpoint_solve_s"] = self.meta.get("checkpoint_solve_s", 0.0) + (t2 - t1)
         save_checkpoint(self.path(os.path.join("checkpoint", "state.npz")), state, self.meta)
         self.meta["output_s"] += time.perf_counter() - t2
 
@@ -192,7 +193,9 @@ class _Run:
                 last = done >= total - 1e-9 * max(1.0, total)
                 self.collect()
                 if self._hit("trajectory_every", done) or last:
+                    t0 = time.perf_counter()
                     self.frame()
+                    self.meta["frames_s"] = self.meta.get("frames_s", 0.0) + time.perf_counter() - t0
                 elapsed = wall0 + time.perf_counter() - t_start
                 if self._hit("checkpoint_every", done) or last or self.signal is not None:
                     self.flush(elapsed)
@@ -340,9 +343,12 @@ def summarize(out, cfg=None, wall=None, completed=None) -> dict:
 def _finish(r, wall):
     summary = summarize(r.out, r.cfg, wall, completed=True)
     summary["timing"]["segments"] = r.meta.get("segments", 1)
-    out_s = r.meta.get("output_s", 0.0)  # appending rows and frames, writing checkpoints
-    summary["timing"]["output_s"] = out_s
-    summary["timing"]["output_share"] = out_s / wall if wall > 0 else None
+    # the wall time of the outputs: writing (appending rows and frames, the checkpoint file), the checkpoints'
+    # cold re-solve (Simulation.checkpoint) and building the trajectory frames (particle stresslets)
+    t = summary["timing"]
+    for k in ("output_s", "checkpoint_solve_s", "frames_s"):
+        t[k] = r.meta.get(k, 0.0)
+    t["output_share"] = (t["output_s"] + t["checkpoint_solve_s"] + t["frames_s"]) / wall if wall > 0 else None
     write_text(r.path("summary.json"), json.dumps(summary, indent=2, default=float) + "\n")
     if r.o["plots"]:
         from .plots import plot_run
