@@ -147,6 +147,11 @@ class Engine {
     return sim_->run_to(strain, max_steps);
   }
 
+  double run_accumulated(double amount, std::int64_t max_steps) {
+    nb::gil_scoped_release r;
+    return sim_->run_accumulated(amount, max_steps);
+  }
+
   nb::dict state() const {
     const engine::State& s = sim_->state();
     nb::dict d;
@@ -318,6 +323,14 @@ class Engine {
     d["data"] = to_numpy(std::move(data), {m, 10});
     return d;
   }
+  void set_flow(const std::string& control, double rate, double stress) {
+    engine::Control c;
+    if (control == "rate") c = engine::Control::rate;
+    else if (control == "stress") c = engine::Control::stress;
+    else throw std::invalid_argument("control: unknown value '" + control + "'; expected one of rate, stress");
+    nb::gil_scoped_release r;
+    sim_->set_flow(c, rate, stress);
+  }
   void synchronize() {
     nb::gil_scoped_release r;
     sim_->synchronize();
@@ -449,6 +462,10 @@ void bind_engine(nb::module_& m) {
       .def("contacts", &Engine::contacts)
       .def("neighbor_stats", &Engine::neighbor_stats)
       .def("histories", &Engine::histories, "Committed contact histories (checkpoints).")
+      .def("run_accumulated", &Engine::run_accumulated, nb::arg("amount"), nb::arg("max_steps") = -1,
+           "Step until the accumulated strain |dgamma| reaches amount; returns it (protocols).")
+      .def("set_flow", &Engine::set_flow, nb::arg("control"), nb::arg("shear_rate"), nb::arg("stress"),
+           "Change the control and the rate or target stress; re-solves cold and records (protocols).")
       .def("synchronize", &Engine::synchronize, "Cold re-solve with a fresh neighbour list (checkpoints).")
       .def("restore", &Engine::restore, nb::arg("time"), nb::arg("step"), nb::arg("angles"), nb::arg("i"),
            nb::arg("j"), nb::arg("data"), nb::arg("dt_next"), nb::arg("stiffness"))

@@ -46,16 +46,41 @@ def _cmd(*args):
     return [sys.executable, "-m", "polylub", *args]
 
 
-def _config(tmp_path, strain):
-    p = tmp_path / f"c{strain}.toml"
-    p.write_text(CONFIG.format(strain=strain))
+# A protocol of every kind (issue 14), 1.2 strain in all: a steady start, a reversal, a stress step (stress
+# control: the grid points are reached one step past them) and a two-level rate ramp
+PROTOCOL = """
+[[protocol]]
+kind = "steady"
+strain = 0.3
+[[protocol]]
+kind = "reversal"
+strain = 0.3
+[[protocol]]
+kind = "steady"
+stress = -8.0
+strain = 0.3
+[[protocol]]
+kind = "ramp"
+shear_rate = [-1.0, -2.0]
+levels = 2
+strain = 0.15
+"""
+
+
+def _config(tmp_path, strain, protocol=False):
+    p = tmp_path / f"c{strain}{'p' if protocol else ''}.toml"
+    p.write_text(CONFIG.format(strain=strain) + (PROTOCOL if protocol else ""))
     return p
 
 
-@pytest.fixture(scope="module")
-def reference(tmp_path_factory):
+def _accumulated(meta):
+    return meta["acc"]  # the accumulated strain |dγ| of the run at the checkpoint
+
+
+@pytest.fixture(scope="module", params=["steady", "protocol"])
+def reference(tmp_path_factory, request):
     tmp = tmp_path_factory.mktemp("ref")
-    cfg = _config(tmp, 1.2)
+    cfg = _config(tmp, 1.2, protocol=request.param == "protocol")
     out = tmp / "A"
     p = subprocess.run(_cmd("run", str(cfg), "--out", str(out), "--quiet"), capture_output=True, text=True,
                        env=_env(), timeout=600)
@@ -97,7 +122,7 @@ def _wait_for_checkpoint(path, strain, proc, timeout=300):
             return False
         try:
             _, meta = load_checkpoint(path)
-            if abs(meta["strain"]) >= strain - 1e-9:
+            if _accumulated(meta) >= strain - 1e-9:
                 return True
         except Exception:  # not written yet
             pass
@@ -117,7 +142,7 @@ def test_signal_writes_checkpoint_and_resume_is_bitwise(reference, tmp_path, sig
     assert p.returncode == 128 + int(sig), err
     assert "checkpoint written" in err and f"polylub resume {out}" in err and "Traceback" not in err
     _, meta = load_checkpoint(out / "checkpoint" / "state.npz")
-    assert 0.2 <= meta["strain"] < 1.2  # stopped mid-run, between the regular checkpoints or on one
+    assert 0.2 <= _accumulated(meta) < 1.2  # stopped mid-run, between the regular checkpoints or on one
     t = read_table(out / "rheology.csv")
     assert len(t["step"]) == meta["rows"] and t["step"][-1] == meta["last_step"]
     r = subprocess.run(_cmd("resume", str(out), "--quiet"), capture_output=True, text=True, env=_env(), timeout=600)

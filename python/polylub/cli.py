@@ -77,6 +77,12 @@ def _parser():
 
 
 def _report(summary, out=None):
+    for k, stg in enumerate(summary.get("protocol") or []):
+        s = stg.get("steady")
+        flow = (f"shear_rate {stg['value']:.4g}" if stg["control"] == "rate" else f"stress {stg['value']:.4g}")
+        res = (f"eta_r = {s['eta_r']:.5g} ± {s['eta_r_err']:.2g}" + ("" if s["stationary"] else " (not steady)")
+               if s else f"no average ({stg.get('steady_note', '')})")
+        print(f"stage {k} ({stg['kind']}, {flow}, strain {stg['start']:.4g} to {stg['end']:.4g}): {res}")
     st = summary.get("steady")
     if not st:
         print(f"polylub: strain {summary['strain']:.4g} run; no steady average ({summary.get('steady_note', '')})")
@@ -88,7 +94,8 @@ def _report(summary, out=None):
     if st.get("stationary"):
         print(f"steady: {st['steady_note']}")
     else:
-        total = summary["config"]["run"]["strain"] + st.get("suggest_strain", 0.0)
+        stages = summary.get("protocol")
+        total = (stages[-1]["end"] if stages else summary["config"]["run"]["strain"]) + st.get("suggest_strain", 0.0)
         hint = f"; continue with: polylub resume {out} --strain {total:.3g}" if out else ""
         why = st["steady_note"].removeprefix("not steady: ")
         print(f"warning: NOT STEADY (do not publish these averages as steady values): {why}{hint}")

@@ -16,7 +16,7 @@ interval, except for where the skipped transient ends (tests/test_coarsen.py).
 What a row holds: the clock of its last record (``step, strain, time``),
 ``shear_rate`` and ``dt`` the averages over the row (dt = span / steps),
 ``span``; the stresses averaged *dimensionally* and divided by
-μ<γ̇>_row, so that σ·μγ̇ of the row is the row's mean dimensional stress
+μ|<γ̇>_row|, so that σ·μ|γ̇| of the row is the row's mean dimensional stress
 (under stress control the steady viscosity is σ/μ<γ̇>, time-weighted); the
 counts (contacts, iterations, passes, ...) and the stiffness averaged; the
 largest overlaps and the residual the largest over the row.
@@ -47,7 +47,7 @@ _STRESS = [f"{p}:{k}" for p in PARTS for k in range(9)]
 def _vectors(h: StressHistory, start: int) -> np.ndarray:
     """Records h[start:] as rows: the fields (FIELDS order), then the dimensional parts (3×3 each)."""
     sl = slice(start, None)
-    unit = (h.viscosity * h.shear_rate[sl])[:, None, None]
+    unit = (h.viscosity * np.abs(h.shear_rate[sl]))[:, None, None]
     cols = [np.asarray(h.records[n][sl], dtype=float)[:, None] for n in _NAMES]
     cols += [(h.parts[p][sl] * unit).reshape(-1, 9) for p in PARTS]
     return np.concatenate(cols, axis=1)
@@ -72,6 +72,11 @@ class Coarsener:
     def state(self) -> dict:
         """JSON-serialisable state (floats round-trip exactly through json)."""
         return {"anchor": None if self.anchor is None else [float(v) for v in self.anchor], "acc": self.acc}
+
+    def anchor_at(self, h: StressHistory, k: int) -> None:
+        """Record k of h starts the next row (a re-solve of the last configuration at a new flow,
+        Simulation.set_flow); it writes no row."""
+        self.anchor = _vectors(h, k)[0].copy()
 
     def rows(self, h: StressHistory, start: int = 0) -> StressHistory:
         """The rows of the records h[start:], the last row ending at the last record."""
@@ -123,7 +128,7 @@ class Coarsener:
         records = {n: R[:, k] for k, n in enumerate(_NAMES)}
         rate = R[:, _NAMES.index("shear_rate")]
         with np.errstate(divide="ignore", invalid="ignore"):
-            unit = h.viscosity * np.where(rate != 0.0, rate, math.nan)
+            unit = h.viscosity * np.where(rate != 0.0, np.abs(rate), math.nan)
             parts = {p: R[:, nf + 9 * q:nf + 9 * (q + 1)].reshape(-1, 3, 3) / unit[:, None, None]
                      for q, p in enumerate(PARTS)}
         return StressHistory(records, parts, n=h.n, viscosity=h.viscosity, span=span)

@@ -66,6 +66,14 @@ def resolve(raw: dict, overrides=(), source="config") -> dict:
     """The full config: defaults, then ``raw`` (a parsed TOML dict), then the overrides."""
     cfg = {s: {k: (list(v["default"]) if isinstance(v["default"], list) else v["default"]) for k, v in keys.items()}
            for s, keys in SCHEMA.items()}
+    raw = dict(raw)
+    cfg["protocol"] = None
+    if "protocol" in raw:  # [[protocol]] segments (protocol.py)
+        from .protocol import ProtocolError, parse
+        try:
+            cfg["protocol"] = parse(raw.pop("protocol"))
+        except ProtocolError as e:
+            raise ConfigError(str(e)) from None
     items = []
     for section, table in raw.items():
         if section not in SCHEMA:
@@ -75,6 +83,8 @@ def resolve(raw: dict, overrides=(), source="config") -> dict:
         items += [(section, k, v) for k, v in table.items()]
     items += list(overrides)
     for section, key, value in items:
+        if section == "protocol":
+            raise ConfigError(f"protocol.{key}: protocol segments are set as [[protocol]] tables in the config file")
         if section not in SCHEMA:
             raise ConfigError(f"unknown section '{section}' in key {section}.{key}{_suggest(section, SCHEMA)}")
         if key not in SCHEMA[section]:
@@ -153,5 +163,9 @@ def dump_toml(cfg: dict, comments=True) -> str:
             line = f"{key} = {_toml_value(v)}" if v is not None else f"# {key} = (default)"
             unit = f" [{spec['unit']}]" if spec["unit"] not in ("", "-") else ""
             out.append(f"{line:<40} # {spec['doc']}{unit}" if comments else line)
+        out.append("")
+    for seg in cfg.get("protocol") or []:  # [[protocol]] segments (protocol.py)
+        out.append("[[protocol]]")
+        out += [f"{k} = {_toml_value(v)}" for k, v in seg.items()]
         out.append("")
     return "\n".join(out)

@@ -14,7 +14,7 @@ import numpy as np
 from ._atomic import atomic_path
 from .flowcurve import read_flow_curve
 
-__all__ = ["plot_rheology", "plot_run", "plot_flow_curve", "plot_sweep"]
+__all__ = ["plot_rheology", "plot_run", "plot_protocol", "plot_flow_curve", "plot_sweep"]
 
 
 def _mpl():
@@ -37,6 +37,9 @@ def plot_rheology(table: dict, steady: dict | None = None, axes=None, path=None,
     else:
         fig = axes[0].figure
     g = table["strain"]
+    if np.any(np.diff(g) < 0) and np.any(np.diff(g) > 0):  # a reversal: against the accumulated strain
+        from .protocol import accumulated
+        g = g[0] + accumulated(g)
     for ax, key, label in zip(axes, ("eta_r", "N1", "N2"), (r"$\eta_r$", r"$N_1/\mu\dot\gamma$",
                                                              r"$N_2/\mu\dot\gamma$")):
         ax.plot(g, table[key], lw=0.6, color="C0")
@@ -69,12 +72,69 @@ def plot_run(out):
                 s = json.load(f)
         except (OSError, ValueError) as e:
             raise ValueError(f"{sp}: not readable ({e})") from None
-        steady = s.get("steady")
+        steady = s.get("steady") if not s.get("protocol") else None  # a protocol: protocol.png
+        if s.get("protocol"):
+            fig = plot_protocol(t, s["protocol"], path=os.path.join(out, "protocol.png"))
+            _mpl().close(fig)
         c = s.get("config", {}).get("system", {})
         fr = s.get("config", {}).get("contact", {}).get("friction")
         title = f"N = {c.get('n')}, φ = {c.get('phi')}, μ_s = {fr}"
     fig = plot_rheology(t, steady, path=os.path.join(out, "rheology.png"), title=title)
     _mpl().close(fig)
+
+
+def plot_protocol(table: dict, stages: list, path=None):
+    """A protocol run (protocol.py): eta_r against the accumulated strain with the stages marked; the
+    transient after each reversal against the strain since it, with the steady eta_r before it; the flow
+    curve of the ramps (each level's average against its imposed rate or stress)."""
+    from .protocol import accumulated
+    plt = _mpl()
+    rev = [k for k, s in enumerate(stages) if s["kind"] == "reversal"]
+    ramps = [s for s in stages if s["kind"] == "ramp" and s.get("steady")]
+    n = 1 + bool(rev) + bool(ramps)
+    fig, axes = plt.subplots(1, n, figsize=(5.5 * n, 4), squeeze=False)
+    axes = list(axes[0])
+    acc = accumulated(table["strain"])
+    ax = axes.pop(0)
+    ax.plot(acc, table["eta_r"], lw=0.6, color="C0")
+    for s in stages[1:]:
+        ax.axvline(s["start"], color="0.5", lw=0.8, ls=":")
+    for s in stages:
+        ax.text(0.5 * (s["start"] + s["end"]), ax.get_ylim()[1], s["kind"], ha="center", va="top", fontsize=7)
+    ax.set_xlabel(r"accumulated strain $\int|d\gamma|$")
+    ax.set_ylabel(r"$\eta_r$")
+    ax.grid(alpha=0.3)
+    if rev:
+        ax = axes.pop(0)
+        for j, k in enumerate(rev):
+            lo, hi = stages[k]["start"], stages[k]["end"]
+            m = (acc > lo) & (acc <= hi)
+            ax.plot(acc[m] - lo, table["eta_r"][m], lw=0.8, color=f"C{j}", label=f"reversal at {lo:.3g}")
+            before = stages[k - 1].get("steady") if k > 0 else None
+            if before:
+                ax.axhline(before["eta_r"], color=f"C{j}", ls="--", lw=0.8,
+                           label=f"steady before: {before['eta_r']:.4g}")
+        ax.set_xlabel("strain since the reversal")
+        ax.set_ylabel(r"$\eta_r$")
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=7)
+    if ramps:
+        ax = axes.pop(0)
+        stress = ramps[0]["control"] == "stress"
+        x = [abs(s["steady"]["shear_rate"]) if stress else abs(s["value"]) for s in ramps]
+        y = [s["steady"]["eta_r"] for s in ramps]
+        e = [s["steady"]["eta_r_err"] for s in ramps]
+        ax.errorbar(x, y, yerr=np.nan_to_num(e), fmt="o-", capsize=3)
+        ax.set_xscale("log")
+        ax.set_yscale("log")
+        ax.set_xlabel(r"mean $|\dot\gamma|$ (stress ramp)" if stress else r"$|\dot\gamma|$ (rate ramp)")
+        ax.set_ylabel(r"$\eta_r$")
+        ax.set_title("ramp flow curve (each level's average)", fontsize=9)
+        ax.grid(alpha=0.3, which="both")
+    fig.tight_layout()
+    if path:
+        _save(fig, path)
+    return fig
 
 
 def plot_flow_curve(rows: list, fit: dict | None = None, key="system.phi", ax=None, path=None):

@@ -1,8 +1,9 @@
-"""Stress results and steady-state rheology with block-averaged error bars.
+"""Stress results and steady-state rheology with error bars from the autocorrelation time (steady.py).
 
-Units: every stress here is in units of mu*gamma_dot (mu the solvent
+Units: every stress here is in units of mu*|gamma_dot| (mu the solvent
 viscosity, gamma_dot the shear rate of the configuration), so that
-``eta_r = sigma_xy``.  Under stress control gamma_dot is the instantaneous
+``eta_r = sign(gamma_dot) sigma_xy`` is positive in either direction of shear
+(a reversal, protocol.py), and N1, N2 and the pressure keep their signs.  Under stress control gamma_dot is the instantaneous
 rate solved at that configuration; the steady viscosity is then
 sigma_target / (mu <gamma_dot>) (``Rheology.eta_r``).
 
@@ -29,15 +30,21 @@ GROUPS = {"hydrodynamic": ("solvent", "einstein", "lubrication"), "contact": ("c
           "repulsion": ("repulsion",), "total": PARTS}
 
 
-def _functions(s: np.ndarray):
-    """eta_r, N1, N2, pressure of stress tensors (..., 3, 3) in units of mu*gamma_dot."""
-    return (s[..., 0, 1], s[..., 0, 0] - s[..., 1, 1], s[..., 1, 1] - s[..., 2, 2],
+def _functions(s: np.ndarray, sign=1.0):
+    """eta_r, N1, N2, pressure of stress tensors (..., 3, 3) in units of mu*|gamma_dot|; ``sign`` that of
+    gamma_dot, so that eta_r = sigma_xy/(mu gamma_dot) is positive in either direction of shear while the
+    normal stress differences and the pressure, which do not turn with the flow, keep theirs."""
+    return (sign * s[..., 0, 1], s[..., 0, 0] - s[..., 1, 1], s[..., 1, 1] - s[..., 2, 2],
             -(s[..., 0, 0] + s[..., 1, 1] + s[..., 2, 2]) / 3.0)
+
+
+def _sign(rate):
+    return np.where(np.asarray(rate, dtype=float) < 0, -1.0, 1.0)
 
 
 @dataclass(frozen=True)
 class StressPart:
-    """One contribution: its tensor (units of mu*gamma_dot) and rheological functions."""
+    """One contribution: its tensor (units of mu*|gamma_dot|) and rheological functions."""
 
     sigma: np.ndarray
     eta_r: float
@@ -46,8 +53,8 @@ class StressPart:
     pressure: float
 
     @classmethod
-    def of(cls, sigma: np.ndarray) -> "StressPart":
-        e, n1, n2, p = _functions(sigma)
+    def of(cls, sigma: np.ndarray, sign=1.0) -> "StressPart":
+        e, n1, n2, p = _functions(sigma, sign)
         return cls(sigma, float(e), float(n1), float(n2), float(p))
 
 
@@ -55,7 +62,7 @@ class StressPart:
 class Stress:
     """Instantaneous bulk stress of a configuration.
 
-    ``sigma`` is the total (3, 3) in units of mu*gamma_dot; ``contributions``
+    ``sigma`` is the total (3, 3) in units of mu*|gamma_dot|; ``contributions``
     maps "solvent", "einstein", "lubrication", "contact", "repulsion" and
     "hydrodynamic" to their (3, 3) tensors in the same units;
     ``sigma_dimensional`` is the total in the engine's units.
@@ -75,24 +82,25 @@ class Stress:
 
     @classmethod
     def from_parts(cls, parts: dict, shear_rate: float, viscosity: float, residual=0.0, contacts=0) -> "Stress":
-        unit = viscosity * shear_rate
+        unit = viscosity * abs(shear_rate)
         dim = {k: np.asarray(parts[k], dtype=float) for k in PARTS}
         total = sum(dim[k] for k in PARTS)
         scaled = {k: v / unit for k, v in dim.items()}
         scaled["hydrodynamic"] = sum(scaled[k] for k in GROUPS["hydrodynamic"])
         sigma = total / unit
-        e, n1, n2, p = _functions(sigma)
+        e, n1, n2, p = _functions(sigma, float(_sign(shear_rate)))
         return cls(sigma, scaled, float(e), float(n1), float(n2), float(p), float(shear_rate), float(viscosity),
                    total, float(residual), int(contacts))
 
     def part(self, name: str) -> StressPart:
         """Rheological functions of one contribution (or "hydrodynamic", "total")."""
+        sign = float(_sign(self.shear_rate))
         if name == "total":
-            return StressPart.of(self.sigma)
+            return StressPart.of(self.sigma, sign)
         if name not in self.contributions:
             raise ValueError(f"name: unknown contribution {name!r}; expected one of "
                              f"{', '.join(map(repr, list(self.contributions) + ['total']))}")
-        return StressPart.of(self.contributions[name])
+        return StressPart.of(self.contributions[name], sign)
 
     @property
     def hydrodynamic(self) -> np.ndarray:
@@ -150,8 +158,9 @@ class StressHistory:
         self.parts = {k: parts[k] for k in PARTS}
         self.parts["hydrodynamic"] = sum(self.parts[k] for k in GROUPS["hydrodynamic"])
         self.sigma = sum(self.parts[k] for k in PARTS) if sigma is None else sigma
-        self.eta_r, self.N1, self.N2, self.pressure = _functions(self.sigma)
-        self.eta_r_parts = {k: v[:, 0, 1] for k, v in self.parts.items()}
+        sign = _sign(self.records["shear_rate"])
+        self.eta_r, self.N1, self.N2, self.pressure = _functions(self.sigma, sign)
+        self.eta_r_parts = {k: sign * v[:, 0, 1] for k, v in self.parts.items()}
         self.n = int(n)
         self.viscosity = float(viscosity)
         self.span = np.zeros(len(self.sigma)) if span is None else np.asarray(span, dtype=float)
@@ -165,7 +174,7 @@ class StressHistory:
     @classmethod
     def from_engine(cls, h: dict, n: int, viscosity: float) -> "StressHistory":
         rate = np.asarray(h["shear_rate"])
-        unit = viscosity * np.where(rate != 0, rate, np.nan)
+        unit = viscosity * np.where(rate != 0, np.abs(rate), np.nan)
         parts = {k: _tensor(np.asarray(h[k])) / unit[:, None, None] for k in PARTS}
         return cls(h, parts, n=n, viscosity=viscosity)
 
@@ -341,9 +350,9 @@ class Rheology:
         if control == "stress":
             # dimensional stresses averaged over time, then scaled by <gamma_dot>
             unit = h.viscosity * rate
-            dim = h.sigma * (h.viscosity * h.shear_rate)[:, None, None]
-            parts_dim = {k: v * (h.viscosity * h.shear_rate)[:, None, None] for k, v in h.parts.items()}
-            e, n1, n2, p = _functions(dim)
+            dim = h.sigma * (h.viscosity * np.abs(h.shear_rate))[:, None, None]
+            parts_dim = {k: v * (h.viscosity * np.abs(h.shear_rate))[:, None, None] for k, v in h.parts.items()}
+            e, n1, n2, p = _functions(dim)  # dimensional, sigma_xy signed
             eta, eta_e = avg(e)
             eta_r = eta / unit
             # the target is fixed: the error is that of <gamma_dot>
@@ -353,8 +362,8 @@ class Rheology:
             pm, pe = avg(p)
             parts = {k: avg(parts_dim[k][:, 0, 1]) for k in ("hydrodynamic", "contact", "repulsion")}
             parts = {k: (v[0] / unit, v[1] / abs(unit)) for k, v in parts.items()}
-            return cls(eta_r, eta_err, n1m / unit, n1e / abs(unit), n2m / unit, n2e / abs(unit), pm / unit,
-                       pe / abs(unit), cf, cn, ff, sf, rate, rate_err, {k: v[0] for k, v in parts.items()},
+            return cls(eta_r, eta_err, n1m / abs(unit), n1e / abs(unit), n2m / abs(unit), n2e / abs(unit),
+                       pm / abs(unit), pe / abs(unit), cf, cn, ff, sf, rate, rate_err, {k: v[0] for k, v in parts.items()},
                        {k: v[1] for k, v in parts.items()}, window, int(sel.sum()), **judged)
         eta, eta_err = avg(h.eta_r)
         n1m, n1e = avg(h.N1)

@@ -32,6 +32,7 @@ import numpy as np
 from . import __version__
 from ._atomic import write_text
 from .checkpoint import load_checkpoint, save_checkpoint
+from . import protocol
 from .coarsen import Coarsener
 from .params import DEFAULT_OVERLAP
 from .config import ConfigError, dump_toml, load_config, simulation_kwargs
@@ -89,18 +90,50 @@ class _Run:
     def path(self, name):
         return os.path.join(self.out, name)
 
+    # -- stages (protocol.py; a run without [[protocol]] is one stage) and the accumulated strain |dγ|
+    def stage(self):
+        return self.meta["stages"][self.meta["stage"]]
+
+    def done(self):
+        """Accumulated strain ∫|dγ| since the start of the run."""
+        return self.meta["acc"]
+
+    def total(self):
+        return float(sum(st["length"] for st in self.meta["stages"]))
+
+    def stage_end(self):
+        """Where the current stage ends, in accumulated strain (the nominal sum of the stage lengths)."""
+        return float(sum(st["length"] for st in self.meta["stages"][:self.meta["stage"] + 1]))
+
     # -- grid of segment ends
     def _next(self, every, s):
         k = math.floor(s / every + 1e-9) + 1
         return k * every
 
     def next_target(self):
-        s0, end = self.meta["strain0"], self.meta["strain_end"]
-        sign = 1.0 if end >= s0 else -1.0
-        done = abs(self.sim.strain - s0)
+        """The accumulated strain of the next point of the output grid, the end of the stage or of the run."""
+        done = self.done()
         nxt = min(self._next(self.o[k], done) for k in ("progress_every", "trajectory_every", "checkpoint_every"))
-        nxt = min(nxt, abs(end - s0))
-        return s0 + sign * nxt, nxt
+        return min(nxt, self.stage_end(), self.total())
+
+    def next_stage(self):
+        """At the end of a stage: the flow of the next one (Simulation.set_flow re-solves and records), and
+        that record as the start of the next row."""
+        acc = self.done()  # under stress control one step past the nominal end
+        self.meta["stage"] += 1
+        self.meta["stage_acc"] = acc
+        self.meta["stage_strain"] = self.sim.strain
+        st = self.stage()
+        try:
+            if st["control"] == "rate":
+                self.sim.set_flow(shear_rate=st["value"])
+            else:
+                self.sim.set_flow(stress=st["value"])
+        except ConvergenceError as e:
+            raise RunError(f"{e} (start of protocol stage {self.meta['stage']}, strain {self.sim.strain:.6g})") from None
+        h = self.sim.stress_history()
+        self.rows.anchor_at(h, len(h) - 1)
+        self.sim.clear_history()
 
     def _hit(self, key, done):
         every = self.o[key]
@@ -118,7 +151,7 @@ class _Run:
                                f"(largest overlap {h.max_overlap[k]:.3g}, residual {h.residual[k]:.3g}); "
                                f"reduce run.max_displacement or stiffen contact.kn")
             self.rows_pending += rows_text(self.rows.rows(h, int(new[0])))
-            sel = new[np.abs(h.strain[new] - self.meta["strain0"]) >= self.cfg["run"]["skip_strain"]]
+            sel = new if self.done() >= self.cfg["run"]["skip_strain"] else new[:0]  # the progress line's mean
             acc = self.meta.setdefault("eta_acc", [0.0, 0])
             acc[0] += float(np.sum(h.eta_r[sel]))
             acc[1] += int(sel.size)
@@ -177,21 +210,25 @@ class _Run:
     def loop(self):
         t_start = time.perf_counter()
         wall0 = self.meta["wall_s"]
-        end = self.meta["strain_end"]
-        total = abs(end - self.meta["strain0"])
+        total = self.total()
         prog = Progress(total, quiet=self.quiet, log=self.log, every_s=self.o["log_every"])
-        prog.update(abs(self.sim.strain - self.meta["strain0"]), self.sim.step, self._running_mean())
+        prog.update(self.done(), self.sim.step, self._running_mean())
         handlers = {s: signal.signal(s, self._on_signal) for s in (signal.SIGINT, signal.SIGTERM)}
+        tol = 1e-9 * max(1.0, total)
         try:
-            while abs(self.sim.strain - self.meta["strain0"]) < total - 1e-9 * max(1.0, total):
-                target, done = self.next_target()
+            while self.done() < total - tol:
+                planned = self.next_target()
                 try:
-                    self.sim.run_to(target)
+                    self.meta["acc"] += self.sim.run_accumulated(planned - self.done())
                 except ConvergenceError as e:
                     raise RunError(f"{e} (strain {self.sim.strain:.6g})") from None
-                done = abs(self.sim.strain - self.meta["strain0"])
-                last = done >= total - 1e-9 * max(1.0, total)
+                # the grid point reached: under rate control exactly, under stress control the first step at
+                # or past it (run_to), which counts as the point itself for the frames and checkpoints
+                done = planned if self.done() >= planned - tol else self.done()
+                last = done >= total - tol
                 self.collect()
+                if not last and done >= self.stage_end() - tol:
+                    self.next_stage()  # before the frame and the checkpoint: they hold the new flow
                 if self._hit("trajectory_every", done) or last:
                     t0 = time.perf_counter()
                     self.frame()
@@ -232,8 +269,15 @@ def start_run(config_path, overrides=(), out=None, quiet=False, log=None):
     if out is None:
         out = os.path.splitext(os.path.basename(str(config_path)))[0] + "_run"
     susp, strain0 = build_suspension(cfg)
+    st = run_stages(cfg)
+    kw = simulation_kwargs(cfg)
+    kw.update(control=st[0]["control"])  # the flow of the first stage (a protocol may start with a step)
+    if st[0]["control"] == "rate":
+        kw.update(shear_rate=st[0]["value"], stress=None)
+    else:
+        kw.update(stress=st[0]["value"])
     try:
-        sim = Simulation(susp, **simulation_kwargs(cfg), strain=strain0)
+        sim = Simulation(susp, **kw, strain=strain0)
         sim.compute_stress()
     except ConvergenceError as e:
         raise RunError(f"{e} (initial configuration, strain {strain0:g})") from None
@@ -242,8 +286,7 @@ def start_run(config_path, overrides=(), out=None, quiet=False, log=None):
     _prepare_dir(out)
     write_text(os.path.join(out, "config.toml"), dump_toml(cfg))
     write_text(os.path.join(out, "rheology.csv"), header())
-    meta = dict(config=cfg, strain0=strain0, strain_end=strain0 + math.copysign(cfg["run"]["strain"],
-                cfg["flow"]["stress"] if cfg["flow"]["control"] == "stress" else cfg["flow"]["shear_rate"]),
+    meta = dict(config=cfg, strain0=strain0, stages=st, stage=0, stage_acc=0.0, stage_strain=strain0, acc=0.0,
                 rows=0, frames=0, last_step=-1, wall_s=0.0, n=susp.n, segments=1)
     r = _Run(cfg, out, sim, meta, quiet, log)
     r.collect()
@@ -252,16 +295,32 @@ def start_run(config_path, overrides=(), out=None, quiet=False, log=None):
     return _finish(r, r.loop())
 
 
+def run_stages(cfg) -> list:
+    """The stages of a run (protocol.py): the [[protocol]] segments, or one steady stage of run.strain."""
+    fl = cfg["flow"]
+    control = fl["control"]
+    value = fl["stress"] if control == "stress" else fl["shear_rate"]
+    if cfg.get("protocol"):
+        return protocol.stages(cfg["protocol"], control, value)
+    return [dict(kind="steady", segment=0, level=0, control=control, value=value, length=cfg["run"]["strain"])]
+
+
 def resume_run(out, quiet=False, log=None, strain=None):
     """Continues the run in ``out`` from its checkpoint (to ``strain`` in total if given)."""
     state, meta = load_checkpoint(os.path.join(out, "checkpoint", "state.npz"))
     _trim(out, meta)
     cfg = meta["config"]
+    if "stages" not in meta:  # a checkpoint of a polylub before protocols: one stage
+        cfg.setdefault("protocol", None)
+        meta.update(stages=run_stages(cfg), stage=0, stage_acc=0.0, stage_strain=meta["strain0"],
+                    acc=abs(meta["strain"] - meta["strain0"]))
     if strain is not None:
         if not (strain > 0 and math.isfinite(strain)):
             raise ConfigError(f"--strain: must be > 0, got {strain!r}")
         cfg["run"]["strain"] = float(strain)
-        meta["strain_end"] = meta["strain0"] + math.copysign(float(strain), meta["strain_end"] - meta["strain0"] or 1.0)
+        # the last stage runs on to the new total (a protocol's last segment is extended)
+        st = meta["stages"]
+        st[-1]["length"] = max(st[-1]["length"] + float(strain) - sum(x["length"] for x in st), 0.0)
         write_text(os.path.join(out, "config.toml"), dump_toml(cfg))
     try:
         sim = Simulation.from_checkpoint(state)
@@ -302,6 +361,38 @@ def _trim(out, meta):
         truncate_gsd(traj, meta["frames"])
 
 
+def _plain(rh) -> dict:
+    return {k: (v if not isinstance(v, tuple) else list(v)) for k, v in rh.__dict__.items()}
+
+
+def stage_summaries(t: dict, cfg: dict, n: int) -> list:
+    """Per protocol stage: its flow, its window of accumulated strain and the averages over the rows after
+    min(run.skip_strain, half the stage) (Rheology.from_history on the stage's rows)."""
+    st = run_stages(cfg)
+    acc = protocol.accumulated(t["strain"])
+    begin = np.r_[acc[:1], acc[:-1]]
+    windows = protocol.stage_windows(st)
+    windows[-1] = (windows[-1][0], max(windows[-1][1], float(acc[-1]) if acc.size else 0.0))
+    out = []
+    for s, (lo, hi) in zip(st, windows):
+        tol = 1e-9 * max(1.0, hi)
+        keep = (begin >= lo - tol) & (acc <= hi + tol)
+        if acc.size:
+            keep[0] = keep[0] and lo == 0.0
+        row = dict(s, start=lo, end=hi)
+        sub = {k: v[keep] for k, v in t.items()}
+        try:
+            h = history_from_table(sub, n, cfg["flow"]["viscosity"])
+            rh = Rheology.from_history(h, min(cfg["run"]["skip_strain"], 0.5 * (hi - lo)), s["control"],
+                                       s["value"])
+        except (ValueError, IndexError) as e:
+            row["steady"], row["steady_note"] = None, str(e)
+        else:
+            row["steady"] = _plain(rh)
+        out.append(row)
+    return out
+
+
 def summarize(out, cfg=None, wall=None, completed=None) -> dict:
     """Steady-state averages of DIR/rheology.csv (skipping run.skip_strain), as in summary.json."""
     if cfg is None:
@@ -312,13 +403,21 @@ def summarize(out, cfg=None, wall=None, completed=None) -> dict:
     summary = dict(version=__version__, completed=completed, strain=float(h.strain[-1]) if len(h) else 0.0,
                    steps=int(h.step[-1]) if len(h) else 0, config=cfg)
     skip = cfg["run"]["skip_strain"]
-    try:
-        rh = Rheology.from_history(h, skip, cfg["flow"]["control"], cfg["flow"]["stress"])
-    except ValueError as e:
-        summary["steady"] = None
-        summary["steady_note"] = str(e)
+    if cfg.get("protocol"):
+        # each stage on its own (protocol.py); "steady" is the last stage's
+        summary["protocol"] = stage_summaries(t, cfg, n or 1)
+        last = summary["protocol"][-1] if summary["protocol"] else {}
+        summary["steady"] = last.get("steady")
+        if summary["steady"] is None:
+            summary["steady_note"] = last.get("steady_note", "no rows")
     else:
-        summary["steady"] = {k: (v if not isinstance(v, tuple) else list(v)) for k, v in rh.__dict__.items()}
+        try:
+            rh = Rheology.from_history(h, skip, cfg["flow"]["control"], cfg["flow"]["stress"])
+        except ValueError as e:
+            summary["steady"] = None
+            summary["steady_note"] = str(e)
+        else:
+            summary["steady"] = _plain(rh)
     if len(h):
         w = h.strain >= h.strain[0] + skip if len(h) > 1 else np.ones(len(h), bool)
         w = w if w.any() else np.ones(len(h), bool)
@@ -335,8 +434,9 @@ def summarize(out, cfg=None, wall=None, completed=None) -> dict:
             frozen_share=(float(np.mean(h.passes[w] >= c["max_passes"] // 2)) if c["scheme"] == "implicit" else 0.0))
     if wall is not None:
         steps = summary["steps"]
+        run_strain = float(protocol.accumulated(h.strain)[-1]) if len(h) > 1 else 0.0  # |dγ|, reversals too
         summary["timing"] = dict(wall_s=wall, steps_per_s=steps / wall if wall > 0 else None,
-                                 s_per_strain=wall / abs(summary["strain"] - h.strain[0]) if len(h) > 1 else None)
+                                 s_per_strain=wall / run_strain if run_strain > 0 else None)
     return summary
 
 

@@ -240,6 +240,12 @@ class Simulation:
         self._engine.run_to(_number(strain, "strain"), -1)
         return self
 
+    def run_accumulated(self, strain) -> float:
+        """Advance until the accumulated strain ∫|dγ| reaches ``strain`` (rate control: exactly; stress
+        control: the first step at or past it, the strain possibly going back on the way, as in the recoil
+        after a step down in stress).  Returns the accumulated strain."""
+        return float(self._engine.run_accumulated(_number(strain, "strain", nonneg=True), -1))
+
     def step_once(self, count: int = 1) -> "Simulation":
         """Advance by ``count`` time steps."""
         if isinstance(count, bool) or not isinstance(count, (int, np.integer)) or count < 1:
@@ -291,6 +297,24 @@ class Simulation:
                             float(run_state[0]), np.ascontiguousarray(run_state[1:]))
         return sim
 
+    def set_flow(self, shear_rate=None, stress=None) -> "Simulation":
+        """Change the imposed flow between steps (protocols: reversal, rate or stress steps, ramps): give
+        ``shear_rate`` (rate control from now on) or ``stress`` (stress control, the target sigma_xy in the
+        engine's units mu/time).  The configuration is re-solved at once from a cold start (as
+        :meth:`synchronize`) and recorded, and checkpoints carry the new flow."""
+        if (shear_rate is None) == (stress is None):
+            raise ValueError("set_flow: give shear_rate or stress, not both")
+        if shear_rate is not None:
+            rate = _number(shear_rate, "shear_rate", nonzero=True)
+            control, target = "rate", 0.0
+        else:
+            target = _number(stress, "stress", nonzero=True)
+            control, rate = "stress", self._params["shear_rate"]
+        self._engine.set_flow(control, rate, target)
+        self._control, self._stress_target = control, target
+        self._params.update(control=control, shear_rate=rate, stress=target if control == "stress" else None)
+        return self
+
     def synchronize(self) -> "Simulation":
         """Re-solve the current configuration from a cold start with a fresh
         neighbour list (what :meth:`checkpoint` does first): after it, the run
@@ -322,13 +346,13 @@ class Simulation:
                                      self._control, self._stress_target)
 
     def particle_stress(self) -> dict:
-        """Per-particle stresslets in units of mu*gamma_dot (times a volume: the
+        """Per-particle stresslets in units of mu*|gamma_dot| (times a volume: the
         sum over particles divided by the box volume, plus the solvent's 2E, is
         ``compute_stress().sigma``): "einstein", "lubrication", "contact",
         "repulsion", each (n, 6) as xx, yy, zz, xy, xz, yz.  Pair terms are
         shared equally between the two spheres of the pair."""
         ps = self._engine.particle_stress()
-        unit = self._viscosity * float(self._engine.shear_rate)
+        unit = self._viscosity * abs(float(self._engine.shear_rate))
         return {k: np.asarray(v) / unit for k, v in ps.items()}
 
     def forces(self) -> dict:

@@ -3,7 +3,7 @@
 (coarsen.py), or one row per committed step.
 
 The columns derive from the engine's record schema (src/engine/records.hpp,
-exported as rheology.FIELDS and PARTS), stresses in units of mu*gamma_dot of
+exported as rheology.FIELDS and PARTS), stresses in units of mu*|gamma_dot| of
 the row (its mean shear rate): the record's clock ``step, strain, time,
 shear_rate, dt``, then ``span`` (the time the row averages over; 0 for an
 instantaneous sample); for each contribution P in solvent, einstein, lubrication,

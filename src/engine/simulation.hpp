@@ -163,6 +163,26 @@ class Simulation {
     return k;
   }
 
+  // Steps until the accumulated strain ∫|dγ| since the call reaches `amount`, or max_steps steps (< 0: no
+  // limit); returns the accumulated strain.  Rate control: exactly (the rate keeps its sign; run_to lands on
+  // the strain).  Stress control: the first step at or past it; the strain may go back on the way, as after
+  // a step down in stress, when the contacts' stored elastic stress recoils against the flow.
+  double run_accumulated(double amount, std::int64_t max_steps = -1) {
+    current();
+    const double g0 = s_.strain();
+    if (p_.dynamics.control == Control::rate) {
+      run_to(g0 + (ev_.rate >= 0.0 ? amount : -amount), max_steps);
+      return std::fabs(s_.strain() - g0);
+    }
+    double acc = 0.0;
+    for (std::int64_t k = 0; acc < amount * (1.0 - 1e-12) && (max_steps < 0 || k < max_steps); ++k) {
+      const double g = s_.strain();
+      step();
+      acc += std::fabs(s_.strain() - g);
+    }
+    return acc;
+  }
+
   // Per-particle stresslets (dimensional, not divided by V) at the current
   // solved velocities: each pair's lubrication stresslet S1 + S2 and its
   // contact and repulsion virials −sym(d ⊗ F2) shared equally between its two
@@ -213,6 +233,27 @@ class Simulation {
     committed_ = fb_.contacts().histories();
   }
   const HistoryList& committed_histories() const noexcept { return committed_; }
+
+  // Changes the imposed flow between steps (rheometer protocols: reversal, rate and stress steps, ramps;
+  // python/polylub/protocol.py): the control, the rate (rate control) or the target shear stress (stress
+  // control, dimensional).  The configuration is re-solved at once from a cold start with a fresh neighbour
+  // list, as synchronize() does, and recorded: a second record of this step, at the new flow.
+  void set_flow(Control control, double rate, double stress) {
+    DynamicsParams d = p_.dynamics;
+    d.control = control;
+    d.shear_rate = rate;
+    d.stress = stress;
+    d.validate();
+    p_.dynamics = d;
+    fb_.params().control = control;
+    fb_.params().shear_rate = rate;
+    fb_.params().stress = stress;
+    fb_.reset_guess();
+    nl_ = NeighborList(nl_.params());
+    dt_guess_ = dt_next_;
+    evaluate_at(s_.box, s_.x, committed_, nullptr, 0.0, s_.step);
+    adopt(ev_, 0.0);
+  }
   // Sets the clock, the angles and the contact histories of a configuration
   // read from a checkpoint; the solve and its history record follow on first use.
   // dt_next, the stiffness in force (kn, kt, kr) and the controller's state:
