@@ -179,3 +179,14 @@ def test_every_key_is_documented():
     doc = open(os.path.join(os.path.dirname(__file__), "..", "docs", "cli.md"), encoding="utf-8").read()
     missing = [f"{s}.{k}" for s in SCHEMA for k in SCHEMA[s] if f"`{s}.{k}`" not in doc]
     assert not missing
+
+
+def test_resume_refuses_a_table_of_another_version(cfg, tmp_path):
+    """A rheology.csv whose columns differ (an older polylub, before the span column) is not appended to."""
+    out = tmp_path / "run"
+    assert polylub_cmd("run", str(cfg), "--out", str(out), "--quiet").returncode == 0
+    table = out / "rheology.csv"
+    lines = table.read_text().split("\n", 1)
+    table.write_text(lines[0].replace(",span", "") + "\n" + lines[1])
+    assert_one_line_error(polylub_cmd("resume", str(out), "--strain", "1.0"), "rheology.csv",
+                          "not those of polylub", "start a new run")

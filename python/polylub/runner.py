@@ -308,6 +308,15 @@ def run_stages(cfg) -> list:
 def resume_run(out, quiet=False, log=None, strain=None):
     """Continues the run in ``out`` from its checkpoint (to ``strain`` in total if given)."""
     state, meta = load_checkpoint(os.path.join(out, "checkpoint", "state.npz"))
+    path = os.path.join(out, "rheology.csv")
+    try:
+        with open(path, encoding="utf-8") as f:
+            head = f.readline()
+    except OSError as e:
+        raise ConfigError(f"{path}: cannot read ({e.strerror})") from None
+    if head != header():
+        raise ConfigError(f"{path}: its columns are not those of polylub {__version__} (written by another "
+                          "version); start a new run")
     _trim(out, meta)
     cfg = meta["config"]
     if "stages" not in meta:  # a checkpoint of a polylub before protocols: one stage
