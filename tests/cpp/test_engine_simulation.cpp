@@ -75,6 +75,28 @@ TEST(EngineSimulation, StressControlInvertsRateControl) {
   EXPECT_NEAR(stress.current().stress.total().xy, sxy, 1e-9 * std::fabs(sxy));
 }
 
+TEST(EngineSimulation, SetFlowReversesAndSwitchesControlAndRunAccumulatedLands) {
+  // protocols (python/polylub/protocol.py): a reversal lands exactly on the accumulated strain and the strain
+  // comes back; a switch to stress control solves for the rate whose stress is the target
+  SimulationParams p = frictional();
+  p.contact_solve.scheme = ContactScheme::explicit_springs;
+  Simulation sim(packed(60, 0.5, 5), p);
+  EXPECT_DOUBLE_EQ(sim.run_accumulated(0.01), 0.01);
+  const std::size_t records = sim.history().size();
+  sim.set_flow(Control::rate, -1.0, 0.0);
+  EXPECT_EQ(sim.history().size(), records + 1);  // the re-solve at the new flow is recorded
+  EXPECT_EQ(sim.history().back().step, sim.history()[records - 1].step);
+  EXPECT_DOUBLE_EQ(sim.current().rate, -1.0);
+  EXPECT_NEAR(sim.run_accumulated(0.004), 0.004, 1e-15);
+  EXPECT_NEAR(sim.state().strain(), 0.006, 1e-15);
+  const double sxy = sim.current().stress.total().xy;  // < 0: the reversed flow
+  EXPECT_LT(sxy, 0.0);
+  sim.set_flow(Control::stress, 1.0, sxy);
+  EXPECT_NEAR(sim.current().rate, -1.0, 1e-8);  // the same configuration, the stress of rate −1
+  EXPECT_GE(sim.run_accumulated(0.002), 0.002);
+  EXPECT_THROW(sim.set_flow(Control::rate, 0.0, 0.0), std::invalid_argument);
+}
+
 TEST(EngineSimulation, BadParametersThrowNamingThem) {
   SimulationParams p = frictional();
   p.lubrication.h_min = 0.0;
