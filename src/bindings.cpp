@@ -100,7 +100,7 @@ std::string g3(double v) {
 // temporaries): every value finite; E symmetric and traceless to 1e-12 of its largest entry (the messages of
 // _checks.strain_rate); coincident centres have no normal; without a gap floor touching or overlapping spheres
 // are an error.  The messages name the argument (and the pair).
-void check_geometry(const BatchInput& in, double h_min) {
+void check_inputs(const BatchInput& in, double h_min) {
   const std::pair<const double*, std::size_t> arrays[] = {
       {in.x1, 3}, {in.x2, 3}, {in.a, 1}, {in.b, 1}, {in.U1, 3}, {in.U2, 3}, {in.w1, 3}, {in.w2, 3},
       {in.E, 9}, {in.Omega, 3}, {in.mu, 1}};
@@ -152,7 +152,7 @@ void check_geometry(const BatchInput& in, double h_min) {
 
 void run_checked(int form, const BatchArgs& args, const BatchOutput& out, int threads) {
   if (form < 0 || form >= kForms) throw std::invalid_argument("form: expected 0.." + std::to_string(kForms - 1));
-  check_geometry(args.in, args.opt.h_min);
+  check_inputs(args.in, args.opt.h_min);
   nb::gil_scoped_release release;
   run_batch(static_cast<Form>(form), args.in, args.opt, out, threads);
 }

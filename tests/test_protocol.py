@@ -66,8 +66,7 @@ def test_stages_flatten_the_segments():
         ("steady", "rate", 2.0, 1.0), ("reversal", "rate", -2.0, 2.0), ("steady", "stress", 5.0, 1.0),
         ("ramp", "rate", 1.0, 0.5), ("ramp", "rate", pytest.approx(10.0), 0.5), ("ramp", "rate", 100.0, 0.5),
         ("reversal", "rate", -100.0, 1.0)]
-    assert protocol.total_strain(segs) == 6.5
-    assert protocol.stage_windows(st)[3] == (4.0, 4.5)
+    assert protocol.stage_windows(st)[3] == (4.0, 4.5) and protocol.stage_windows(st)[-1][1] == 6.5
     assert np.allclose(protocol.accumulated([0.0, 0.5, 1.0, 0.7, 0.2]), [0, 0.5, 1.0, 1.3, 1.8])
     from polylub.config import dump_toml, resolve
     cfg = resolve({"protocol": segs})

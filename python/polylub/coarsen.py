@@ -41,7 +41,6 @@ __all__ = ["Coarsener", "MAX_FIELDS"]
 MAX_FIELDS = ("max_overlap", "overlap_max", "residual")
 _CLOCK_END = ("step", "strain", "time")  # the row's last record
 _NAMES = [name for name, _, _ in FIELDS]
-_STRESS = [f"{p}:{k}" for p in PARTS for k in range(9)]
 
 
 def _vectors(h: StressHistory, start: int) -> np.ndarray:

@@ -26,7 +26,7 @@ import math
 
 import numpy as np
 
-__all__ = ["KINDS", "parse", "stages", "total_strain", "accumulated", "stage_windows", "ProtocolError"]
+__all__ = ["KINDS", "parse", "stages", "accumulated", "stage_windows", "ProtocolError"]
 
 KINDS = ("steady", "reversal", "ramp")
 _KEYS = {"steady": {"kind", "strain", "shear_rate", "stress"}, "reversal": {"kind", "strain"},
@@ -120,10 +120,6 @@ def stages(segments: list, control: str, value: float) -> list:
             out.append(dict(kind="ramp", segment=i, level=k, control=control, value=float(v), length=s["strain"]))
         value = vals[-1]
     return out
-
-
-def total_strain(segments: list) -> float:
-    return float(sum(s["strain"] * (s["levels"] if s["kind"] == "ramp" else 1) for s in segments))
 
 
 def stage_windows(st: list):

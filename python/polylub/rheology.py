@@ -22,7 +22,7 @@ import numpy as np
 
 from . import _core
 
-__all__ = ["Stress", "StressPart", "StressHistory", "Rheology", "block_average", "PARTS", "FIELDS"]
+__all__ = ["Stress", "StressPart", "StressHistory", "Rheology", "PARTS", "FIELDS"]
 
 PARTS = tuple(_core.stress_parts())  # the engine's record order (src/engine/records.hpp)
 FIELDS = tuple(_core.record_fields())  # (name, integer, clock) of the record's scalar fields
@@ -182,65 +182,13 @@ class StressHistory:
         return int(self.strain.shape[0])
 
 
-def block_average(x: np.ndarray, t: np.ndarray, min_blocks: int = 8, w=None):
-    """Mean of the series x(t) over [t0, t_end] (trapezoid weights in t, or the
-    weights ``w`` of records that are themselves interval averages) and the
-    standard error of that mean by block averaging (Flyvbjerg & Petersen 1989).
-
-    The series is first averaged into 2^k equal bins of t (so uneven steps
-    weigh by their duration); then the bins are merged pairwise level by
-    level, the standard error of the mean is estimated at each level from the
-    block means, and the largest estimate over the levels with at least
-    ``min_blocks`` blocks is returned (the plateau of the blocking curve, or
-    its conservative upper end when it has none).  Returns (mean, error,
-    blocks used).
-    """
-    x = np.asarray(x, dtype=float)
-    t = np.asarray(t, dtype=float)
-    if x.size == 0:
-        raise ValueError("x: empty series")
-    if w is not None:
-        w = np.asarray(w, dtype=float)
-        if w.shape != x.shape or not np.all(w >= 0) or not np.sum(w) > 0:
-            raise ValueError("w: the weights must be >= 0, not all zero, one per record")
-        if x.size == 1 or t[-1] == t[0]:
-            return float(np.sum(w * x) / np.sum(w)), float("nan"), 1
-    elif x.size == 1 or t[-1] == t[0]:
-        return float(x.mean()), float("nan"), 1
-    else:
-        w = np.empty_like(t)  # trapezoid weights
-        w[1:-1] = 0.5 * (t[2:] - t[:-2])
-        w[0] = 0.5 * (t[1] - t[0])
-        w[-1] = 0.5 * (t[-1] - t[-2])
-    mean = float(np.sum(w * x) / np.sum(w))
-    k = int(np.floor(np.log2(max(2, x.size))))
-    nb = 2 ** min(k, 12)
-    edges = np.linspace(t[0], t[-1], nb + 1)
-    idx = np.clip(np.searchsorted(edges, t, side="right") - 1, 0, nb - 1)
-    sw = np.bincount(idx, weights=w, minlength=nb)
-    sx = np.bincount(idx, weights=w * x, minlength=nb)
-    keep = sw > 0
-    b = sx[keep] / sw[keep]
-    best, used = float("nan"), b.size
-    while b.size >= min_blocks:
-        err = float(np.std(b, ddof=1) / np.sqrt(b.size))
-        if not (err <= best):  # NaN-safe max
-            best, used = err, b.size
-        m = b.size // 2
-        b = 0.5 * (b[0:2 * m:2] + b[1:2 * m:2])
-    if np.isnan(best) and b.size > 1:
-        best = float(np.std(b, ddof=1) / np.sqrt(b.size))
-        used = b.size
-    return mean, best, int(used)
-
-
 @dataclass(frozen=True)
 class Rheology:
     """Steady-state averages over the steady window: from the end of the
     transient (detected after ``skip_strain``, steady.py) to the end.
 
-    ``eta_r``, ``N1``, ``N2``, ``pressure`` (units of mu*gamma_dot; under
-    stress control eta_r = sigma/(mu <gamma_dot>), time averages) with
+    ``eta_r``, ``N1``, ``N2``, ``pressure`` (units of mu*|gamma_dot|; under
+    stress control eta_r = sigma/(mu <gamma_dot>); time averages) with
     ``*_err`` the standard errors from the integrated autocorrelation time
     (sqrt(var g/T), steady.py); ``eta_r_parts`` / ``eta_r_parts_err`` for
     "hydrodynamic", "contact", "repulsion"; ``contact_fraction`` is the mean
@@ -250,7 +198,7 @@ class Rheology:
     and sliding; ``shear_rate`` and its error (the imposed value under rate
     control).  ``stationary``, ``steady_from`` (strain), ``n_effective``
     (independent samples of the window), ``correlation_strain``, ``drift``
-    (relative change between the window's halves), ``suggest_strain`` (strain
+    (the linear trend's relative change over the window), ``suggest_strain`` (strain
     to add when not stationary) and ``steady_note`` (in words) judge the
     window, on eta_r under rate control and on the shear rate under stress
     control.
@@ -323,15 +271,14 @@ class Rheology:
         sel = after(v.steady_from if detect and v.stationary else skip_strain)
         if sel.sum() < 2:
             sel = after(skip_strain)
-        t = time[sel]
-        wt = h.span[sel] if binned else None
+        w_sel = weight[sel]
         first = int(np.argmax(sel))
         window = (float(h.strain[first - 1 if binned and first > 0 else first]), float(h.strain[-1]))
 
         def avg(x):
             x = np.asarray(x, dtype=float)
-            m = block_average(x[sel], t, w=wt)[0]
-            _, u = steady.uniform(x[sel], g[sel], weight[sel], width)
+            m = float(np.sum(w_sel * x[sel]) / np.sum(w_sel))  # the time mean
+            _, u = steady.uniform(x[sel], g[sel], w_sel, width)
             e = math.sqrt(float(np.var(u)) * steady.statistical_inefficiency(u) / u.size) if u.size > 1 else math.nan
             return m, e
 

@@ -99,11 +99,11 @@ class _Run:
         return self.meta["acc"]
 
     def total(self):
-        return float(sum(st["length"] for st in self.meta["stages"]))
+        return protocol.stage_windows(self.meta["stages"])[-1][1]
 
     def stage_end(self):
         """Where the current stage ends, in accumulated strain (the nominal sum of the stage lengths)."""
-        return float(sum(st["length"] for st in self.meta["stages"][:self.meta["stage"] + 1]))
+        return protocol.stage_windows(self.meta["stages"])[self.meta["stage"]][1]
 
     # -- grid of segment ends
     def _next(self, every, s):
@@ -119,10 +119,7 @@ class _Run:
     def next_stage(self):
         """At the end of a stage: the flow of the next one (Simulation.set_flow re-solves and records), and
         that record as the start of the next row."""
-        acc = self.done()  # under stress control one step past the nominal end
         self.meta["stage"] += 1
-        self.meta["stage_acc"] = acc
-        self.meta["stage_strain"] = self.sim.strain
         st = self.stage()
         try:
             if st["control"] == "rate":
@@ -286,7 +283,7 @@ def start_run(config_path, overrides=(), out=None, quiet=False, log=None):
     _prepare_dir(out)
     write_text(os.path.join(out, "config.toml"), dump_toml(cfg))
     write_text(os.path.join(out, "rheology.csv"), header())
-    meta = dict(config=cfg, strain0=strain0, stages=st, stage=0, stage_acc=0.0, stage_strain=strain0, acc=0.0,
+    meta = dict(config=cfg, strain0=strain0, stages=st, stage=0, acc=0.0,
                 rows=0, frames=0, last_step=-1, wall_s=0.0, n=susp.n, segments=1)
     r = _Run(cfg, out, sim, meta, quiet, log)
     r.collect()
@@ -321,15 +318,14 @@ def resume_run(out, quiet=False, log=None, strain=None):
     cfg = meta["config"]
     if "stages" not in meta:  # a checkpoint of a polylub before protocols: one stage
         cfg.setdefault("protocol", None)
-        meta.update(stages=run_stages(cfg), stage=0, stage_acc=0.0, stage_strain=meta["strain0"],
-                    acc=abs(meta["strain"] - meta["strain0"]))
+        meta.update(stages=run_stages(cfg), stage=0, acc=abs(meta["strain"] - meta["strain0"]))
     if strain is not None:
         if not (strain > 0 and math.isfinite(strain)):
             raise ConfigError(f"--strain: must be > 0, got {strain!r}")
         cfg["run"]["strain"] = float(strain)
         # the last stage runs on to the new total (a protocol's last segment is extended)
         st = meta["stages"]
-        st[-1]["length"] = max(st[-1]["length"] + float(strain) - sum(x["length"] for x in st), 0.0)
+        st[-1]["length"] = max(st[-1]["length"] + float(strain) - protocol.stage_windows(st)[-1][1], 0.0)
         write_text(os.path.join(out, "config.toml"), dump_toml(cfg))
     try:
         sim = Simulation.from_checkpoint(state)

@@ -341,7 +341,7 @@ class Simulation:
 
     def rheology(self, skip_strain=_P("run.skip_strain")) -> Rheology:
         """Steady averages after the first ``skip_strain`` strain units of the
-        history, with block-averaged standard errors."""
+        history, with standard errors from the autocorrelation time (steady.py)."""
         return Rheology.from_history(self.stress_history(), _number(skip_strain, "skip_strain", nonneg=True),
                                      self._control, self._stress_target)
 
