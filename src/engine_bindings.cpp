@@ -187,6 +187,7 @@ class Engine {
     nb::dict d;
     for (const engine::StressPartName& p : engine::kStressParts) d[p.name] = from_sym(ev->stress.*p.part);
     d["shear_rate"] = ev->rate;
+    d["rate_unit"] = sim_->rate_unit(ev->rate);
     d["residual"] = ev->residual;
     d["iterations"] = ev->iterations;
     d["pairs"] = ev->near.size();
@@ -323,13 +324,27 @@ class Engine {
     d["data"] = to_numpy(std::move(data), {m, 10});
     return d;
   }
+  static engine::Control control_of(const std::string& control) {
+    if (control == "rate") return engine::Control::rate;
+    if (control == "stress") return engine::Control::stress;
+    throw std::invalid_argument("control: unknown value '" + control + "'; expected one of rate, stress");
+  }
   void set_flow(const std::string& control, double rate, double stress) {
-    engine::Control c;
-    if (control == "rate") c = engine::Control::rate;
-    else if (control == "stress") c = engine::Control::stress;
-    else throw std::invalid_argument("control: unknown value '" + control + "'; expected one of rate, stress");
+    const engine::Control c = control_of(control);
     nb::gil_scoped_release r;
     sim_->set_flow(c, rate, stress);
+  }
+  // An oscillatory flow (flow.hpp): control "rate" (strain amplitude γ0) or "stress" (σ0).
+  void set_oscillation(const std::string& control, double amplitude, double omega, double t0, double strain0,
+                       int steps_per_cycle, bool resolve) {
+    const engine::Control c = control_of(control);
+    engine::Oscillation o{amplitude, omega, t0, strain0, steps_per_cycle};
+    nb::gil_scoped_release r;
+    sim_->set_oscillation(c, o, resolve);
+  }
+  double run_until(double time, std::int64_t max_steps) {
+    nb::gil_scoped_release r;
+    return sim_->run_until(time, max_steps);
   }
   void synchronize() {
     nb::gil_scoped_release r;
@@ -466,6 +481,11 @@ void bind_engine(nb::module_& m) {
            "Step until the accumulated strain |dgamma| reaches amount; returns it (protocols).")
       .def("set_flow", &Engine::set_flow, nb::arg("control"), nb::arg("shear_rate"), nb::arg("stress"),
            "Change the control and the rate or target stress; re-solves cold and records (protocols).")
+      .def("set_oscillation", &Engine::set_oscillation, nb::arg("control"), nb::arg("amplitude"), nb::arg("omega"),
+           nb::arg("t0"), nb::arg("strain0"), nb::arg("steps_per_cycle"), nb::arg("resolve") = true,
+           "An oscillatory strain (rate control) or stress from now on (flow.hpp).")
+      .def("run_until", &Engine::run_until, nb::arg("time"), nb::arg("max_steps") = -1,
+           "Steps until the time lands on `time`; returns the accumulated strain.")
       .def("synchronize", &Engine::synchronize, "Cold re-solve with a fresh neighbour list (checkpoints).")
       .def("restore", &Engine::restore, nb::arg("time"), nb::arg("step"), nb::arg("angles"), nb::arg("i"),
            nb::arg("j"), nb::arg("data"), nb::arg("dt_next"), nb::arg("stiffness"))

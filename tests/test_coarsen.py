@@ -24,7 +24,7 @@ def synthetic(H=401, seed=3, rate_control=False, viscosity=2.0):
     time = np.cumsum(dt)
     strain = np.r_[0.0, np.cumsum(0.5 * (rate[1:] + rate[:-1]) * dt[1:])]
     rec = {n: (rng.integers(0, 50, H) if n in INT else rng.uniform(0.0, 1.0, H)) for n in NAMES}
-    rec.update(step=np.arange(H), strain=strain, time=time, shear_rate=rate, dt=dt)
+    rec.update(step=np.arange(H), strain=strain, time=time, shear_rate=rate, rate_unit=np.abs(rate), dt=dt)
     dim = {p: _tensor(rng.normal(3.0, 1.0, (H, 6))) for p in PARTS}  # dimensional stresses
     parts = {p: v / (viscosity * rate)[:, None, None] for p, v in dim.items()}
     return StressHistory(rec, parts, n=100, viscosity=viscosity), dim

@@ -23,7 +23,9 @@ def test_engine_history_is_the_schema(history):
     h, _ = history
     names = [f[0] for f in FIELDS]
     assert len(names) == len(set(names)) and set(h) == set(names) | set(PARTS)
-    assert [f[0] for f in FIELDS if f[2]] == ["step", "strain", "time", "shear_rate", "dt"]
+    assert [f[0] for f in FIELDS if f[2]] == ["step", "strain", "time", "shear_rate", "rate_unit", "dt"]
+    # outside an oscillation the stresses are in units of mu|gamma_dot|
+    assert np.array_equal(np.asarray(h["rate_unit"]), np.abs(np.asarray(h["shear_rate"])))
     for p in PARTS:
         assert np.asarray(h[p]).shape == (len(h["step"]), 6)
 
@@ -34,8 +36,9 @@ def test_table_columns_come_from_the_schema():
     for name, _, clock in FIELDS:
         assert cols.count(name) == 1
     clock = [f[0] for f in FIELDS if f[2]]
-    assert cols[:len(clock)] == clock and cols[len(clock)] == "span"  # the table's own column (coarsen.py)
-    assert cols[len(clock) + 1:len(clock) + 7] == [f"{PARTS[0]}_{c}" for c in ("xx", "yy", "zz", "xy", "xz", "yz")]
+    # the table's own columns: span (coarsen.py) and stage (protocol.py)
+    assert cols[:len(clock)] == clock and cols[len(clock):len(clock) + 2] == ["span", "stage"]
+    assert cols[len(clock) + 2:len(clock) + 8] == [f"{PARTS[0]}_{c}" for c in ("xx", "yy", "zz", "xy", "xz", "yz")]
 
 
 def test_stress_history_fields_and_round_trip(history, tmp_path):

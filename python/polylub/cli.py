@@ -77,7 +77,19 @@ def _parser():
 
 
 def _report(summary, out=None):
-    for k, stg in enumerate(summary.get("protocol") or []):
+    stages = summary.get("protocol") or []
+    for k, stg in enumerate(stages):
+        if stg["kind"] == "oscillation":
+            o = stg.get("oscillation")
+            flow = (f"strain amplitude {stg['value']:.4g}" if stg["control"] == "rate"
+                    else f"stress amplitude {stg['value']:.4g}") + f", omega {stg['omega']:.4g}"
+            res = (f"G' = {o['G_storage']:.4g} ± {o['G_storage_err']:.2g}, G'' = {o['G_loss']:.4g} ± "
+                   f"{o['G_loss_err']:.2g} (mu/time), eta'_r = G''/(mu omega) = {o['eta_prime_r']:.4g}, "
+                   f"measured strain amplitude {o['strain_amplitude']:.4g}, I3/I1 = {o['I3_I1']:.2g} "
+                   f"(cycles {stg['skip_cycles']} to {stg['cycles']})"
+                   if o else f"no moduli ({stg.get('steady_note', '')})")
+            print(f"stage {k} (oscillation, {flow}): {res}")
+            continue
         s = stg.get("steady")
         flow = (f"shear_rate {stg['value']:.4g}" if stg["control"] == "rate" else f"stress {stg['value']:.4g}")
         res = (f"eta_r = {s['eta_r']:.5g} ± {s['eta_r_err']:.2g}" + ("" if s["stationary"] else " (not steady)")
@@ -85,8 +97,14 @@ def _report(summary, out=None):
         print(f"stage {k} ({stg['kind']}, {flow}, strain {stg['start']:.4g} to {stg['end']:.4g}): {res}")
     st = summary.get("steady")
     if not st:
-        print(f"polylub: strain {summary['strain']:.4g} run; no steady average ({summary.get('steady_note', '')})")
-        return
+        if not (stages and stages[-1]["kind"] == "oscillation"):
+            print(f"polylub: strain {summary['strain']:.4g} run; no steady average ({summary.get('steady_note', '')})")
+    else:
+        _report_steady(summary, st, out)
+    _report_contacts(summary)
+
+
+def _report_steady(summary, st, out):
     print(f"eta_r = {st['eta_r']:.5g} ± {st['eta_r_err']:.2g}   N1 = {st['N1']:.4g} ± {st['N1_err']:.2g}   "
           f"N2 = {st['N2']:.4g} ± {st['N2_err']:.2g}   Pi = {st['pressure']:.4g} ± {st['pressure_err']:.2g}   "
           f"(units of mu*gamma_dot; strain {st['strain_window'][0]:.3g} to {st['strain_window'][1]:.3g}, "
@@ -99,6 +117,9 @@ def _report(summary, out=None):
         hint = f"; continue with: polylub resume {out} --strain {total:.3g}" if out else ""
         why = st["steady_note"].removeprefix("not steady: ")
         print(f"warning: NOT STEADY (do not publish these averages as steady values): {why}{hint}")
+
+
+def _report_contacts(summary):
     c = summary.get("contacts")
     if c:
         target = (f"overlap target {c['overlap_target']:.3g}, " if c["overlap_target"] is not None

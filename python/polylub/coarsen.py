@@ -16,7 +16,8 @@ interval, except for where the skipped transient ends (tests/test_coarsen.py).
 What a row holds: the clock of its last record (``step, strain, time``),
 ``shear_rate`` and ``dt`` the averages over the row (dt = span / steps),
 ``span``; the stresses averaged *dimensionally* and divided by
-μ|<γ̇>_row|, so that σ·μ|γ̇| of the row is the row's mean dimensional stress
+μ|<γ̇>_row| (``rate_unit`` = |<γ̇>_row|; in an oscillation, whose rate passes
+through zero, by its fixed μγ̇_u, ``rate_unit`` = γ0ω or σ0/μ), so that σ·μ|γ̇| of the row is the row's mean dimensional stress
 (under stress control the steady viscosity is σ/μ<γ̇>, time-weighted); the
 counts (contacts, iterations, passes, ...) and the stiffness averaged; the
 largest overlaps and the residual the largest over the row.
@@ -46,7 +47,7 @@ _NAMES = [name for name, _, _ in FIELDS]
 def _vectors(h: StressHistory, start: int) -> np.ndarray:
     """Records h[start:] as rows: the fields (FIELDS order), then the dimensional parts (3×3 each)."""
     sl = slice(start, None)
-    unit = (h.viscosity * np.abs(h.shear_rate[sl]))[:, None, None]
+    unit = (h.viscosity * h.rate_unit[sl])[:, None, None]
     cols = [np.asarray(h.records[n][sl], dtype=float)[:, None] for n in _NAMES]
     cols += [(h.parts[p][sl] * unit).reshape(-1, 9) for p in PARTS]
     return np.concatenate(cols, axis=1)
@@ -67,10 +68,19 @@ class Coarsener:
         anchor = state.get("anchor")
         self.anchor = None if anchor is None else np.asarray(anchor, dtype=float)
         self.acc = float(state.get("acc", 0.0))  # accumulated |strain| at the anchor
+        clock = state.get("clock")
+        self.clock = None if clock is None else (float(clock[0]), float(clock[1]))
 
     def state(self) -> dict:
         """JSON-serialisable state (floats round-trip exactly through json)."""
-        return {"anchor": None if self.anchor is None else [float(v) for v in self.anchor], "acc": self.acc}
+        return {"anchor": None if self.anchor is None else [float(v) for v in self.anchor], "acc": self.acc,
+                "clock": None if self.clock is None else list(self.clock)}
+
+    def by_time(self, every: float | None, origin: float = 0.0) -> None:
+        """Rows of ``every`` time units from ``origin`` on (an oscillation: a fixed number of rows per cycle,
+        protocol.py), or None: of ``every`` accumulated strain again.  Rows end at every record whose time
+        lies on that grid."""
+        self.clock = None if every is None else (float(every), float(origin))
 
     def anchor_at(self, h: StressHistory, k: int) -> None:
         """Record k of h starts the next row (a re-solve of the last configuration at a new flow,
@@ -95,8 +105,13 @@ class Coarsener:
             it, ist = _NAMES.index("time"), _NAMES.index("strain")
             dt = np.diff(Y[:, it])
             acc = self.acc + np.cumsum(np.abs(np.diff(Y[:, ist])))
-            tol = 1e-9 * self.every
-            binno = np.floor((acc - tol) / self.every).astype(np.int64)
+            if self.clock is None:
+                coord, every = acc, self.every
+            else:
+                every, origin = self.clock
+                coord = Y[1:, it] - origin
+            tol = 1e-9 * every
+            binno = np.floor((coord - tol) / every).astype(np.int64)
             cut = np.nonzero(np.diff(binno))[0] + 1
             for lo, hi in zip(np.r_[0, cut], np.r_[cut, len(X)]):
                 out.append(self._average(Y, lo, hi, dt[lo:hi]))
@@ -119,15 +134,20 @@ class Coarsener:
             k = _NAMES.index(n)
             row[k] = float(np.max(Y[lo + 1:hi + 1, k]))
         row[_NAMES.index("dt")] = tw / (hi - lo)
+        # the row's unit: mu|<gamma_dot>| where the records are scaled by their own |gamma_dot| (steady flows,
+        # the time-weighted viscosity of stress control), else their fixed scale (an oscillation's)
+        ir, iu = _NAMES.index("shear_rate"), _NAMES.index("rate_unit")
+        if np.all(Y[lo:hi + 1, iu] == np.abs(Y[lo:hi + 1, ir])):
+            row[iu] = abs(row[ir])
         return row
 
     @staticmethod
     def _history(R: np.ndarray, span: np.ndarray, h: StressHistory) -> StressHistory:
         nf = len(_NAMES)
         records = {n: R[:, k] for k, n in enumerate(_NAMES)}
-        rate = R[:, _NAMES.index("shear_rate")]
+        rate = R[:, _NAMES.index("rate_unit")]
         with np.errstate(divide="ignore", invalid="ignore"):
-            unit = h.viscosity * np.where(rate != 0.0, np.abs(rate), math.nan)
+            unit = h.viscosity * np.where(rate != 0.0, rate, math.nan)
             parts = {p: R[:, nf + 9 * q:nf + 9 * (q + 1)].reshape(-1, 3, 3) / unit[:, None, None]
                      for q, p in enumerate(PARTS)}
         return StressHistory(records, parts, n=h.n, viscosity=h.viscosity, span=span)

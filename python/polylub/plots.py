@@ -86,17 +86,23 @@ def plot_run(out):
 def plot_protocol(table: dict, stages: list, path=None):
     """A protocol run (protocol.py): eta_r against the accumulated strain with the stages marked; the
     transient after each reversal against the strain since it, with the steady eta_r before it; the flow
-    curve of the ramps (each level's average against its imposed rate or stress)."""
+    curve of the ramps (each level's average against its imposed rate or stress); the Lissajous curves of
+    the oscillations (the last cycle of each, elastic σ_xy–γ and viscous σ_xy–γ̇, each normalised by its
+    largest value) and, for an amplitude sweep, G' and G'' against the measured strain amplitude."""
+    from .oscillation import lissajous
     from .protocol import accumulated
     plt = _mpl()
     rev = [k for k, s in enumerate(stages) if s["kind"] == "reversal"]
     ramps = [s for s in stages if s["kind"] == "ramp" and s.get("steady")]
-    n = 1 + bool(rev) + bool(ramps)
+    osc = [k for k, s in enumerate(stages) if s["kind"] == "oscillation" and s.get("oscillation")]
+    n = 1 + bool(rev) + bool(ramps) + 2 * bool(osc) + (len(osc) > 1)
     fig, axes = plt.subplots(1, n, figsize=(5.5 * n, 4), squeeze=False)
     axes = list(axes[0])
     acc = accumulated(table["strain"])
     ax = axes.pop(0)
-    ax.plot(acc, table["eta_r"], lw=0.6, color="C0")
+    eta = np.where(np.isin(table["stage"], [k for k, s in enumerate(stages) if s["kind"] == "oscillation"]),
+                   np.nan, table["eta_r"])  # an oscillation's eta_r column is no viscosity
+    ax.plot(acc, eta, lw=0.6, color="C0")
     for s in stages[1:]:
         ax.axvline(s["start"], color="0.5", lw=0.8, ls=":")
     for s in stages:
@@ -131,6 +137,38 @@ def plot_protocol(table: dict, stages: list, path=None):
         ax.set_ylabel(r"$\eta_r$")
         ax.set_title("ramp flow curve (each level's average)", fontsize=9)
         ax.grid(alpha=0.3, which="both")
+    if osc:
+        ax_e, ax_v = axes.pop(0), axes.pop(0)
+        for j, k in enumerate(osc):
+            s = stages[k]
+            sub = {c: v[table["stage"] == k] for c, v in table.items()}
+            d = lissajous(sub, s["omega"], s["oscillation"]["t0"], s["cycles"] - 1)
+            smax = np.max(np.abs(d["sigma_xy"])) or 1.0
+            lab = (r"$\gamma_0$" if s["control"] == "rate" else r"$\sigma_0$") + f" = {s['value']:.3g}"
+            ax_e.plot(d["strain"] / (np.max(np.abs(d["strain"])) or 1.0), d["sigma_xy"] / smax, lw=0.9,
+                      color=f"C{j}", label=lab)
+            ax_v.plot(d["shear_rate"] / (np.max(np.abs(d["shear_rate"])) or 1.0), d["sigma_xy"] / smax, lw=0.9,
+                      color=f"C{j}", label=lab)
+        ax_e.set_xlabel(r"$\gamma/\gamma_{max}$ (elastic Lissajous)")
+        ax_v.set_xlabel(r"$\dot\gamma/\dot\gamma_{max}$ (viscous Lissajous)")
+        for ax in (ax_e, ax_v):
+            ax.set_ylabel(r"$\sigma_{xy}/\sigma_{max}$")
+            ax.grid(alpha=0.3)
+            ax.legend(fontsize=7)
+        if len(osc) > 1:
+            ax = axes.pop(0)
+            o = [stages[k]["oscillation"] for k in osc]
+            x = [m["strain_amplitude"] for m in o]
+            for key, lab, c in (("G_storage", "G'", "C0"), ("G_loss", "G''", "C3")):
+                ax.errorbar(x, [abs(m[key]) for m in o], yerr=np.nan_to_num([m[f"{key}_err"] for m in o]),
+                            fmt="o-", color=c, capsize=3, label=lab)
+            ax.set_xscale("log")
+            ax.set_yscale("log")
+            ax.set_xlabel(r"strain amplitude $\gamma_0$ (measured)")
+            ax.set_ylabel(r"$|G'|, G''$ ($\mu$/time)")
+            ax.set_title("amplitude sweep (|G'| where negative)", fontsize=9)
+            ax.grid(alpha=0.3, which="both")
+            ax.legend(fontsize=7)
     fig.tight_layout()
     if path:
         _save(fig, path)

@@ -13,10 +13,19 @@ In the TOML, one ``[[protocol]]`` table per segment, in order (docs/cli.md §5):
     stress = [0.1, 10.0]     # (or shear_rate = [...]); spacing "log" (default) or "linear"
     levels = 5
     strain = 1.0             # per level
+    [[protocol]]
+    kind = "oscillation"     # γ(t) = γ_c + γ0 sin ωt (strain_amplitude = γ0) or σ(t) = σ0 sin ωt
+    strain_amplitude = 0.05  # (stress_amplitude = σ0); [from, to] with levels = n: an amplitude sweep
+    omega = 1.0              # angular frequency (default 1)
+    cycles = 10              # per level; skip_cycles (default 1) are left out of G', G''
+    # steps_per_cycle = 500, rows_per_cycle = 100: the least steps and the rows of rheology.csv per cycle
 
 ``stages`` flattens the segments into stages of one flow each: (kind, segment index, control, value, length
-in accumulated strain |dγ|).  The runner (runner.py) lands on every stage end and changes the flow there
-(Simulation.set_flow), so that a protocol restarts exactly, mid-segment included.  ``segment_summaries``
+in accumulated strain |dγ|; an oscillation's length is its nominal 4γ0·cycles, 4σ0·cycles/(μω) under stress,
+for the progress bar only).  The runner (runner.py) lands on every stage end (an oscillation: on every
+cycle's end, in time) and changes the flow there (Simulation.set_flow, set_oscillation), so that a protocol
+restarts exactly, mid-segment included.  An oscillation does not change the flow that the segments after it
+take up (a reversal after it reverses the flow before it).  ``segment_summaries``
 averages each stage from rheology.csv, and ``reversal_curves`` / ``ramp_curve`` give the data of the plots.
 """
 
@@ -28,9 +37,14 @@ import numpy as np
 
 __all__ = ["KINDS", "parse", "stages", "accumulated", "stage_windows", "ProtocolError"]
 
-KINDS = ("steady", "reversal", "ramp")
+KINDS = ("steady", "reversal", "ramp", "oscillation")
 _KEYS = {"steady": {"kind", "strain", "shear_rate", "stress"}, "reversal": {"kind", "strain"},
-         "ramp": {"kind", "strain", "shear_rate", "stress", "levels", "spacing"}}
+         "ramp": {"kind", "strain", "shear_rate", "stress", "levels", "spacing"},
+         "oscillation": {"kind", "strain_amplitude", "stress_amplitude", "omega", "cycles", "levels", "spacing",
+                         "steps_per_cycle", "rows_per_cycle", "skip_cycles"}}
+#: an oscillation's defaults: ω, the least steps per cycle (flow.hpp), the rows of rheology.csv per cycle,
+#: the cycles left out of the moduli (oscillation.py), the levels of an amplitude sweep
+OSCILLATION = {"omega": 1.0, "steps_per_cycle": 500, "rows_per_cycle": 100, "skip_cycles": 1, "levels": 5}
 SPACINGS = ("log", "linear")
 
 
@@ -65,6 +79,9 @@ def parse(raw) -> list:
         if extra:
             raise ProtocolError(f"protocol[{i}].{extra[0]}: not a key of a '{kind}' segment (keys: "
                                 f"{', '.join(sorted(_KEYS[kind]))})")
+        if kind == "oscillation":
+            out.append(_oscillation(seg, i))
+            continue
         if "strain" not in seg:
             raise ProtocolError(f"protocol[{i}].strain: every segment needs its strain (> 0)")
         s = {"kind": kind, "strain": _num(seg, i, "strain", positive=True)}
@@ -96,11 +113,75 @@ def parse(raw) -> list:
     return out
 
 
+def _int(seg, i, key, lo):
+    v = seg[key] if key in seg else OSCILLATION[key]
+    if isinstance(v, bool) or not isinstance(v, int) or v < lo:
+        raise ProtocolError(f"protocol[{i}].{key}: expected an integer >= {lo}, got {v!r}")
+    return v
+
+
+def _oscillation(seg, i) -> dict:
+    have = [k for k in ("strain_amplitude", "stress_amplitude") if k in seg]
+    if len(have) != 1:
+        raise ProtocolError(f"protocol[{i}].strain_amplitude: an oscillation needs strain_amplitude or "
+                            "stress_amplitude" + (", not both" if have else ""))
+    key = have[0]
+    if "cycles" not in seg:
+        raise ProtocolError(f"protocol[{i}].cycles: an oscillation needs its number of cycles (an integer >= 1)")
+    s = {"kind": "oscillation", "cycles": _int(seg, i, "cycles", 1)}
+    s["omega"] = _num(seg, i, "omega", positive=True) if "omega" in seg else OSCILLATION["omega"]
+    s["steps_per_cycle"] = _int(seg, i, "steps_per_cycle", 20)
+    s["rows_per_cycle"] = _int(seg, i, "rows_per_cycle", 8)
+    s["skip_cycles"] = _int(seg, i, "skip_cycles", 0)
+    if s["skip_cycles"] >= s["cycles"]:
+        raise ProtocolError(f"protocol[{i}].skip_cycles: must be below cycles ({s['cycles']}), got "
+                            f"{s['skip_cycles']}")
+    if s["steps_per_cycle"] < s["rows_per_cycle"]:
+        raise ProtocolError(f"protocol[{i}].rows_per_cycle: must not exceed steps_per_cycle "
+                            f"({s['steps_per_cycle']}), got {s['rows_per_cycle']}")
+    amp = seg[key]
+    if isinstance(amp, list):
+        if len(amp) != 2:
+            raise ProtocolError(f"protocol[{i}].{key}: expected a number or [from, to], got {amp!r}")
+        vals = [_num({key: v}, i, key, positive=True) for v in amp]
+        spacing = seg.get("spacing", "log")
+        if spacing not in SPACINGS:
+            raise ProtocolError(f"protocol[{i}].spacing: unknown value {spacing!r}; expected 'log' or 'linear'")
+        s.update(levels=_int(seg, i, "levels", 2), spacing=spacing)
+    else:
+        for k in ("levels", "spacing"):
+            if k in seg:
+                raise ProtocolError(f"protocol[{i}].{k}: only with {key} = [from, to] (an amplitude sweep)")
+        vals = [_num(seg, i, key, positive=True)]
+    s[key] = vals if isinstance(amp, list) else vals[0]
+    return s
+
+
+def _amplitudes(s) -> tuple:
+    """(control, [amplitude of each level]) of an oscillation segment."""
+    key = "strain_amplitude" if "strain_amplitude" in s else "stress_amplitude"
+    v = s[key]
+    if not isinstance(v, list):
+        vals = [v]
+    else:
+        vals = (np.geomspace(*v, s["levels"]) if s["spacing"] == "log" else np.linspace(*v, s["levels"])).tolist()
+    return ("rate" if key == "strain_amplitude" else "stress"), [float(a) for a in vals]
+
+
 def stages(segments: list, control: str, value: float) -> list:
     """One dict per stage (kind, segment, level, control, value, length), from the flow of [flow]
     (``control`` and its ``value``: the rate, or the dimensional target stress)."""
     out = []
     for i, s in enumerate(segments):
+        if s["kind"] == "oscillation":
+            ctl, amps = _amplitudes(s)
+            T = 2.0 * math.pi / s["omega"]
+            for k, a in enumerate(amps):
+                nominal = 4.0 * a * s["cycles"] * (1.0 if ctl == "rate" else 1.0 / s["omega"])
+                out.append(dict(kind="oscillation", segment=i, level=k, control=ctl, value=a, length=nominal,
+                                omega=s["omega"], period=T, cycles=s["cycles"], steps_per_cycle=s["steps_per_cycle"],
+                                rows_per_cycle=s["rows_per_cycle"], skip_cycles=s["skip_cycles"]))
+            continue
         if s["kind"] == "reversal":
             value = -value
         elif s["kind"] == "steady":

@@ -1,7 +1,9 @@
 """Stress results and steady-state rheology with error bars from the autocorrelation time (steady.py).
 
 Units: every stress here is in units of mu*|gamma_dot| (mu the solvent
-viscosity, gamma_dot the shear rate of the configuration), so that
+viscosity, gamma_dot the shear rate of the configuration; in an oscillation,
+protocol.py, the fixed mu*gamma_u of the record's ``rate_unit``: gamma_0*omega or
+sigma_0/mu), so that
 ``eta_r = sign(gamma_dot) sigma_xy`` is positive in either direction of shear
 (a reversal, protocol.py), and N1, N2 and the pressure keep their signs.  Under stress control gamma_dot is the instantaneous
 rate solved at that configuration; the steady viscosity is then
@@ -81,8 +83,10 @@ class Stress:
     contacts: int = 0
 
     @classmethod
-    def from_parts(cls, parts: dict, shear_rate: float, viscosity: float, residual=0.0, contacts=0) -> "Stress":
-        unit = viscosity * abs(shear_rate)
+    def from_parts(cls, parts: dict, shear_rate: float, viscosity: float, residual=0.0, contacts=0,
+                   rate_unit=None) -> "Stress":
+        """``rate_unit``: the rate whose mu*rate_unit is the unit (default |shear_rate|)."""
+        unit = viscosity * (abs(shear_rate) if rate_unit is None else rate_unit)
         dim = {k: np.asarray(parts[k], dtype=float) for k in PARTS}
         total = sum(dim[k] for k in PARTS)
         scaled = {k: v / unit for k, v in dim.items()}
@@ -173,8 +177,8 @@ class StressHistory:
 
     @classmethod
     def from_engine(cls, h: dict, n: int, viscosity: float) -> "StressHistory":
-        rate = np.asarray(h["shear_rate"])
-        unit = viscosity * np.where(rate != 0, np.abs(rate), np.nan)
+        rate = np.asarray(h["rate_unit"])
+        unit = viscosity * np.where(rate != 0, rate, np.nan)
         parts = {k: _tensor(np.asarray(h[k])) / unit[:, None, None] for k in PARTS}
         return cls(h, parts, n=n, viscosity=viscosity)
 
@@ -297,8 +301,8 @@ class Rheology:
         if control == "stress":
             # dimensional stresses averaged over time, then scaled by <gamma_dot>
             unit = h.viscosity * rate
-            dim = h.sigma * (h.viscosity * np.abs(h.shear_rate))[:, None, None]
-            parts_dim = {k: v * (h.viscosity * np.abs(h.shear_rate))[:, None, None] for k, v in h.parts.items()}
+            dim = h.sigma * (h.viscosity * h.rate_unit)[:, None, None]
+            parts_dim = {k: v * (h.viscosity * h.rate_unit)[:, None, None] for k, v in h.parts.items()}
             e, n1, n2, p = _functions(dim)  # dimensional, sigma_xy signed
             eta, eta_e = avg(e)
             eta_r = eta / unit

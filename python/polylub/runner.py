@@ -99,11 +99,29 @@ class _Run:
         return self.meta["acc"]
 
     def total(self):
+        """The nominal length of the run (protocol.stage_windows; the progress bar's scale)."""
         return protocol.stage_windows(self.meta["stages"])[-1][1]
 
     def stage_end(self):
-        """Where the current stage ends, in accumulated strain (the nominal sum of the stage lengths)."""
-        return protocol.stage_windows(self.meta["stages"])[self.meta["stage"]][1]
+        """Where the current (steady, reversal or ramp) stage ends, in accumulated strain."""
+        return self.meta["stage_acc0"] + self.stage()["length"]
+
+    def stage_complete(self):
+        st = self.stage()
+        if st["kind"] == "oscillation":
+            return self.meta["cycle"] >= st["cycles"]
+        return self.done() >= self.stage_end() - 1e-9 * max(1.0, self.stage_end())
+
+    def finished(self):
+        return self.meta["stage"] == len(self.meta["stages"]) - 1 and self.stage_complete()
+
+    def position(self):
+        """Progress on the nominal scale of total(): the stages before, and the share of this one run."""
+        st = self.stage()
+        lo = protocol.stage_windows(self.meta["stages"])[self.meta["stage"]][0]
+        if st["kind"] == "oscillation":
+            return lo + st["length"] * self.meta["cycle"] / st["cycles"]
+        return lo + min(max(self.done() - self.meta["stage_acc0"], 0.0), st["length"])
 
     # -- grid of segment ends
     def _next(self, every, s):
@@ -111,26 +129,43 @@ class _Run:
         return k * every
 
     def next_target(self):
-        """The accumulated strain of the next point of the output grid, the end of the stage or of the run."""
+        """The accumulated strain of the next point of the output grid, or the end of the stage."""
         done = self.done()
         nxt = min(self._next(self.o[k], done) for k in ("progress_every", "trajectory_every", "checkpoint_every"))
-        return min(nxt, self.stage_end(), self.total())
+        return min(nxt, self.stage_end())
 
     def next_stage(self):
-        """At the end of a stage: the flow of the next one (Simulation.set_flow re-solves and records), and
-        that record as the start of the next row."""
+        """At the end of a stage: the flow of the next one (begin_stage), and that record as the start of
+        the next row."""
+        # the next stage starts where this one ends on the nominal scale (the grid points of a stress-controlled
+        # stage are reached a step past them), or after an oscillation, whose strain is what it is, where it is
+        start = self.done() if self.stage()["kind"] == "oscillation" else self.stage_end()
         self.meta["stage"] += 1
-        st = self.stage()
-        try:
-            if st["control"] == "rate":
-                self.sim.set_flow(shear_rate=st["value"])
-            else:
-                self.sim.set_flow(stress=st["value"])
-        except ConvergenceError as e:
-            raise RunError(f"{e} (start of protocol stage {self.meta['stage']}, strain {self.sim.strain:.6g})") from None
+        self.begin_stage(start)
         h = self.sim.stress_history()
         self.rows.anchor_at(h, len(h) - 1)
         self.sim.clear_history()
+
+    def begin_stage(self, start=0.0):
+        """The flow of the current stage into force (Simulation.set_flow or set_oscillation: re-solved and
+        recorded), its clock in the meta, and the rows' interval (an oscillation: rows_per_cycle per cycle)."""
+        st = self.stage()
+        self.meta["stage_acc0"] = start
+        try:
+            if st["kind"] == "oscillation":
+                key = "strain_amplitude" if st["control"] == "rate" else "stress_amplitude"
+                self.sim.set_oscillation(**{key: st["value"]}, omega=st["omega"],
+                                         steps_per_cycle=st["steps_per_cycle"])
+                self.meta["cycle"], self.meta["osc_t0"] = 0, self.sim.time
+                self.rows.by_time(st["period"] / st["rows_per_cycle"], self.sim.time)
+            else:
+                if st["control"] == "rate":
+                    self.sim.set_flow(shear_rate=st["value"])
+                else:
+                    self.sim.set_flow(stress=st["value"])
+                self.rows.by_time(None)
+        except ConvergenceError as e:
+            raise RunError(f"{e} (start of protocol stage {self.meta['stage']}, strain {self.sim.strain:.6g})") from None
 
     def _hit(self, key, done):
         every = self.o[key]
@@ -147,8 +182,10 @@ class _Run:
                 raise RunError(f"the stress became non-finite at step {h.step[k]}, strain {h.strain[k]:.6g} "
                                f"(largest overlap {h.max_overlap[k]:.3g}, residual {h.residual[k]:.3g}); "
                                f"reduce run.max_displacement or stiffen contact.kn")
-            self.rows_pending += rows_text(self.rows.rows(h, int(new[0])))
-            sel = new if self.done() >= self.cfg["run"]["skip_strain"] else new[:0]  # the progress line's mean
+            self.rows_pending += rows_text(self.rows.rows(h, int(new[0])), stage=self.meta["stage"])
+            # the progress line's mean (not of an oscillation, whose eta_r column is sigma_xy/(mu gamma_0 omega))
+            steady = self.stage()["kind"] != "oscillation" and self.done() >= self.cfg["run"]["skip_strain"]
+            sel = new if steady else new[:0]
             acc = self.meta.setdefault("eta_acc", [0.0, 0])
             acc[0] += float(np.sum(h.eta_r[sel]))
             acc[1] += int(sel.size)
@@ -207,35 +244,43 @@ class _Run:
     def loop(self):
         t_start = time.perf_counter()
         wall0 = self.meta["wall_s"]
-        total = self.total()
-        prog = Progress(total, quiet=self.quiet, log=self.log, every_s=self.o["log_every"])
-        prog.update(self.done(), self.sim.step, self._running_mean())
+        prog = Progress(self.total(), quiet=self.quiet, log=self.log, every_s=self.o["log_every"])
+        prog.update(self.position(), self.sim.step, self._running_mean())
         handlers = {s: signal.signal(s, self._on_signal) for s in (signal.SIGINT, signal.SIGTERM)}
-        tol = 1e-9 * max(1.0, total)
         try:
-            while self.done() < total - tol:
-                planned = self.next_target()
+            while not self.finished():
+                st = self.stage()
                 try:
-                    self.meta["acc"] += self.sim.run_accumulated(planned - self.done())
+                    if st["kind"] == "oscillation":
+                        # one cycle, landing on its end in time: a stroboscopic frame and a checkpoint at each
+                        t_end = self.meta["osc_t0"] + (self.meta["cycle"] + 1) * st["period"]
+                        self.meta["acc"] += self.sim.run_until(t_end)
+                        self.meta["cycle"] += 1
+                        frame = checkpoint = True
+                    else:
+                        planned = self.next_target()
+                        tol = 1e-9 * max(1.0, planned)
+                        self.meta["acc"] += self.sim.run_accumulated(planned - self.done())
+                        # the grid point reached: under rate control exactly, under stress control the first
+                        # step at or past it (run_to), which counts as the point itself for frames and checkpoints
+                        done = planned if self.done() >= planned - tol else self.done()
+                        frame, checkpoint = self._hit("trajectory_every", done), self._hit("checkpoint_every", done)
                 except ConvergenceError as e:
                     raise RunError(f"{e} (strain {self.sim.strain:.6g})") from None
-                # the grid point reached: under rate control exactly, under stress control the first step at
-                # or past it (run_to), which counts as the point itself for the frames and checkpoints
-                done = planned if self.done() >= planned - tol else self.done()
-                last = done >= total - tol
+                last = self.finished()
                 self.collect()
-                if not last and done >= self.stage_end() - tol:
+                if not last and self.stage_complete():
                     self.next_stage()  # before the frame and the checkpoint: they hold the new flow
-                if self._hit("trajectory_every", done) or last:
+                if frame or last:
                     t0 = time.perf_counter()
                     self.frame()
                     self.meta["frames_s"] = self.meta.get("frames_s", 0.0) + time.perf_counter() - t0
                 elapsed = wall0 + time.perf_counter() - t_start
-                if self._hit("checkpoint_every", done) or last or self.signal is not None:
+                if checkpoint or last or self.signal is not None:
                     self.flush(elapsed)
                 else:
                     self.sim.synchronize()  # an exact-restart point (a SIGINT checkpoint may come here)
-                prog.update(done, self.sim.step, self._running_mean())
+                prog.update(self.position(), self.sim.step, self._running_mean())
                 if self.signal is not None:
                     raise Interrupted(self.signal, self.sim.strain, self.out)
         finally:
@@ -269,13 +314,12 @@ def start_run(config_path, overrides=(), out=None, quiet=False, log=None):
     st = run_stages(cfg)
     kw = simulation_kwargs(cfg)
     kw.update(control=st[0]["control"])  # the flow of the first stage (a protocol may start with a step)
-    if st[0]["control"] == "rate":
-        kw.update(shear_rate=st[0]["value"], stress=None)
+    if st[0]["control"] == "rate":  # an oscillation starts at its largest rate, gamma_0 omega
+        kw.update(shear_rate=st[0]["value"] * st[0].get("omega", 1.0), stress=None)
     else:
         kw.update(stress=st[0]["value"])
     try:
         sim = Simulation(susp, **kw, strain=strain0)
-        sim.compute_stress()
     except ConvergenceError as e:
         raise RunError(f"{e} (initial configuration, strain {strain0:g})") from None
     except ValueError as e:
@@ -283,9 +327,15 @@ def start_run(config_path, overrides=(), out=None, quiet=False, log=None):
     _prepare_dir(out)
     write_text(os.path.join(out, "config.toml"), dump_toml(cfg))
     write_text(os.path.join(out, "rheology.csv"), header())
-    meta = dict(config=cfg, strain0=strain0, stages=st, stage=0, acc=0.0,
+    meta = dict(config=cfg, strain0=strain0, stages=st, stage=0, acc=0.0, stage_acc0=0.0,
                 rows=0, frames=0, last_step=-1, wall_s=0.0, n=susp.n, segments=1)
     r = _Run(cfg, out, sim, meta, quiet, log)
+    if st[0]["kind"] == "oscillation":
+        r.begin_stage()  # the first solve is the oscillation's
+    try:
+        sim.compute_stress()
+    except ConvergenceError as e:
+        raise RunError(f"{e} (initial configuration, strain {strain0:g})") from None
     r.collect()
     r.frame()
     r.flush(0.0)
@@ -319,9 +369,13 @@ def resume_run(out, quiet=False, log=None, strain=None):
     if "stages" not in meta:  # a checkpoint of a polylub before protocols: one stage
         cfg.setdefault("protocol", None)
         meta.update(stages=run_stages(cfg), stage=0, acc=abs(meta["strain"] - meta["strain0"]))
+    meta.setdefault("stage_acc0", protocol.stage_windows(meta["stages"])[meta["stage"]][0])
     if strain is not None:
         if not (strain > 0 and math.isfinite(strain)):
             raise ConfigError(f"--strain: must be > 0, got {strain!r}")
+        if meta["stages"][-1]["kind"] == "oscillation":
+            raise ConfigError("--strain: the run ends in an oscillation, whose length is its cycles; add a "
+                              "[[protocol]] segment in a new run instead")
         cfg["run"]["strain"] = float(strain)
         # the last stage runs on to the new total (a protocol's last segment is extended)
         st = meta["stages"]
@@ -371,27 +425,39 @@ def _plain(rh) -> dict:
 
 
 def stage_summaries(t: dict, cfg: dict, n: int) -> list:
-    """Per protocol stage: its flow, its window of accumulated strain and the averages over the rows after
-    min(run.skip_strain, half the stage) (Rheology.from_history on the stage's rows)."""
+    """Per protocol stage (the rows of its ``stage`` column): its flow, its window of accumulated strain, and
+    the averages over the rows after min(run.skip_strain, half the stage) (Rheology.from_history), or for an
+    oscillation its moduli (oscillation.moduli)."""
+    from .oscillation import moduli
     st = run_stages(cfg)
     acc = protocol.accumulated(t["strain"])
-    begin = np.r_[acc[:1], acc[:-1]]
-    windows = protocol.stage_windows(st)
-    windows[-1] = (windows[-1][0], max(windows[-1][1], float(acc[-1]) if acc.size else 0.0))
+    stage = np.asarray(t["stage"], dtype=np.int64)
+    mu = cfg["flow"]["viscosity"]
     out = []
-    for s, (lo, hi) in zip(st, windows):
-        tol = 1e-9 * max(1.0, hi)
-        keep = (begin >= lo - tol) & (acc <= hi + tol)
-        if acc.size:
-            keep[0] = keep[0] and lo == 0.0
+    for k, s in enumerate(st):
+        keep = stage == k
+        idx = np.nonzero(keep)[0]
+        lo = float(acc[max(idx[0] - 1, 0)]) if idx.size else (out[-1]["end"] if out else 0.0)
+        hi = float(acc[idx[-1]]) if idx.size else lo
         row = dict(s, start=lo, end=hi)
-        sub = {k: v[keep] for k, v in t.items()}
+        sub = {c: v[keep] for c, v in t.items()}
+        if s["kind"] == "oscillation":
+            row["steady"] = None
+            try:
+                first = int(idx[0])
+                t0 = float(t["time"][first] - (t["span"][first] if t["span"][first] > 0 else t["dt"][first]))
+                row["oscillation"] = moduli(sub, s["omega"], t0, s["cycles"], s["skip_cycles"], mu)
+                row["oscillation"]["t0"] = t0
+            except (ValueError, IndexError) as e:
+                row["oscillation"], row["steady_note"] = None, str(e) or "no rows"
+            out.append(row)
+            continue
         try:
-            h = history_from_table(sub, n, cfg["flow"]["viscosity"])
-            rh = Rheology.from_history(h, min(cfg["run"]["skip_strain"], 0.5 * (hi - lo)), s["control"],
+            h = history_from_table(sub, n, mu)
+            rh = Rheology.from_history(h, min(cfg["run"]["skip_strain"], 0.5 * s["length"]), s["control"],
                                        s["value"])
         except (ValueError, IndexError) as e:
-            row["steady"], row["steady_note"] = None, str(e)
+            row["steady"], row["steady_note"] = None, str(e) or "no rows"
         else:
             row["steady"] = _plain(rh)
         out.append(row)
@@ -414,7 +480,9 @@ def summarize(out, cfg=None, wall=None, completed=None) -> dict:
         last = summary["protocol"][-1] if summary["protocol"] else {}
         summary["steady"] = last.get("steady")
         if summary["steady"] is None:
-            summary["steady_note"] = last.get("steady_note", "no rows")
+            summary["steady_note"] = ("the run ends in an oscillation: its moduli are protocol[-1].oscillation"
+                                      if last.get("kind") == "oscillation" and last.get("oscillation")
+                                      else last.get("steady_note", "no rows"))
     else:
         try:
             rh = Rheology.from_history(h, skip, cfg["flow"]["control"], cfg["flow"]["stress"])

@@ -282,6 +282,7 @@ class Simulation:
                              f"(expected {CHECKPOINT_FORMAT})")
         params = dict(data["params"])
         perturbation = params.pop("perturbation", 0.0)
+        osc = params.pop("oscillation", None)
         run_state = np.asarray(data["run_state"], float).reshape(-1)
         if run_state.shape != (10,) or not np.all(np.isfinite(run_state)):
             raise ValueError("checkpoint: run_state must hold 10 finite numbers")
@@ -289,6 +290,10 @@ class Simulation:
                           np.asarray(data["box"], float))
         sim = cls(susp, **params, strain=float(np.asarray(data["strain"])))
         sim._params["perturbation"] = perturbation
+        if osc is not None:  # set before restore: the first solve is at the restored time's flow
+            sim._engine.set_oscillation(osc["control"], osc["amplitude"], osc["omega"], osc["t0"], osc["strain0"],
+                                        osc["steps_per_cycle"], False)
+            sim._params["oscillation"] = dict(osc)
         sim._engine.restore(float(np.asarray(data["time"])), int(np.asarray(data["step"])),
                             np.ascontiguousarray(data["angles"], dtype=float),
                             np.ascontiguousarray(data["history_i"], dtype=float),
@@ -313,7 +318,44 @@ class Simulation:
         self._engine.set_flow(control, rate, target)
         self._control, self._stress_target = control, target
         self._params.update(control=control, shear_rate=rate, stress=target if control == "stress" else None)
+        self._params.pop("oscillation", None)
         return self
+
+    def set_oscillation(self, strain_amplitude=None, stress_amplitude=None, omega=1.0, steps_per_cycle=500):
+        """An oscillatory flow from now on (protocols, protocol.py): the strain γ_c + γ0 sin ω(t − t0) under
+        rate control (``strain_amplitude`` γ0, γ_c and t0 the current strain and time), or the shear stress
+        σ0 sin ω(t − t0) under stress control (``stress_amplitude`` σ0, in μ/time); at least
+        ``steps_per_cycle`` steps per period.  Re-solved and recorded at once, as :meth:`set_flow`; the
+        recorded stresses are then in units of μγ0ω (or σ0), the ``rate_unit`` of the records."""
+        if (strain_amplitude is None) == (stress_amplitude is None):
+            raise ValueError("set_oscillation: give strain_amplitude or stress_amplitude, not both")
+        control = "rate" if strain_amplitude is not None else "stress"
+        amp = _number(strain_amplitude if control == "rate" else stress_amplitude,
+                      "strain_amplitude" if control == "rate" else "stress_amplitude", positive=True)
+        omega = _number(omega, "omega", positive=True)
+        if isinstance(steps_per_cycle, bool) or not isinstance(steps_per_cycle, (int, np.integer)) \
+                or steps_per_cycle < 8:
+            raise ValueError(f"steps_per_cycle: expected an integer >= 8, got {steps_per_cycle!r}")
+        osc = dict(control=control, amplitude=amp, omega=omega, t0=self.time, strain0=self.strain,
+                   steps_per_cycle=int(steps_per_cycle))
+        self._engine.set_oscillation(control, amp, omega, osc["t0"], osc["strain0"], osc["steps_per_cycle"], True)
+        self._control = control
+        self._stress_target = amp if control == "stress" else 0.0
+        # a checkpoint rebuilds the run from its params: a valid steady flow of the same control, then this
+        self._params.update(control=control, shear_rate=amp * omega if control == "rate" else self._params["shear_rate"],
+                            stress=amp if control == "stress" else None, oscillation=osc)
+        return self
+
+    @property
+    def oscillation(self):
+        """The oscillation in force (set_oscillation's parameters, with t0 and strain0), or None."""
+        osc = self._params.get("oscillation")
+        return None if osc is None else dict(osc)
+
+    def run_until(self, time) -> float:
+        """Advance until the time reaches ``time`` exactly (the last step shortened); returns the
+        accumulated strain ∫|dγ| of the steps."""
+        return float(self._engine.run_until(_number(time, "time"), -1))
 
     def synchronize(self) -> "Simulation":
         """Re-solve the current configuration from a cold start with a fresh
@@ -331,7 +373,7 @@ class Simulation:
         """Solve the velocities of the current configuration (without moving it)
         and return its instantaneous stress, in units of mu*gamma_dot."""
         c = self._engine.current()
-        return Stress.from_parts(c, c["shear_rate"], self._viscosity, c["residual"], c["contacts"])
+        return Stress.from_parts(c, c["shear_rate"], self._viscosity, c["residual"], c["contacts"], c["rate_unit"])
 
     def stress_history(self) -> StressHistory:
         """Arrays by record (one per committed step): strain, time, stresses."""

@@ -4,9 +4,10 @@
 
 The columns derive from the engine's record schema (src/engine/records.hpp,
 exported as rheology.FIELDS and PARTS), stresses in units of mu*|gamma_dot| of
-the row (its mean shear rate): the record's clock ``step, strain, time,
-shear_rate, dt``, then ``span`` (the time the row averages over; 0 for an
-instantaneous sample); for each contribution P in solvent, einstein, lubrication,
+the row (its mean shear rate; in an oscillation, whose rate passes through
+zero, of the fixed ``rate_unit``): the record's clock ``step, strain, time,
+shear_rate, rate_unit, dt``, then ``span`` (the time the row averages over; 0 for an
+instantaneous sample) and ``stage`` (the protocol stage of the row, protocol.py; 0 without one); for each contribution P in solvent, einstein, lubrication,
 contact, repulsion the six components ``P_xx P_yy P_zz P_xy P_xz P_yz``; the
 totals ``sigma_xx ... sigma_yz``; ``eta_r, N1, N2, pressure``;
 ``eta_r_hydrodynamic, eta_r_contact, eta_r_repulsion``; then the record's
@@ -30,9 +31,9 @@ _COMP = ("xx", "yy", "zz", "xy", "xz", "yz")
 _DERIVED = ("eta_r", "N1", "N2", "pressure", "eta_r_hydrodynamic", "eta_r_contact", "eta_r_repulsion")
 _CLOCK = [name for name, _, clock in FIELDS if clock]
 _DIAG = [name for name, _, clock in FIELDS if not clock]
-COLUMNS = (_CLOCK + ["span"] + [f"{p}_{c}" for p in PARTS for c in _COMP] + [f"sigma_{c}" for c in _COMP] + list(_DERIVED)
+COLUMNS = (_CLOCK + ["span", "stage"] + [f"{p}_{c}" for p in PARTS for c in _COMP] + [f"sigma_{c}" for c in _COMP] + list(_DERIVED)
            + _DIAG)
-_INT = {name for name, integer, _ in FIELDS if integer}
+_INT = {name for name, integer, _ in FIELDS if integer} | {"stage"}
 
 
 def header() -> str:
@@ -43,10 +44,10 @@ def _six(t):
     return np.stack([t[:, 0, 0], t[:, 1, 1], t[:, 2, 2], t[:, 0, 1], t[:, 0, 2], t[:, 1, 2]], axis=1)
 
 
-def rows_text(h: StressHistory, start: int = 0) -> str:
-    """Rows of the records ``h[start:]`` as CSV text (no header)."""
+def rows_text(h: StressHistory, start: int = 0, stage: int = 0) -> str:
+    """Rows of the records ``h[start:]`` as CSV text (no header), all of protocol stage ``stage``."""
     sl = slice(start, None)
-    cols = [h.records[c][sl] for c in _CLOCK] + [h.span[sl]]
+    cols = [h.records[c][sl] for c in _CLOCK] + [h.span[sl], np.full(len(h.span[sl]), stage)]
     for p in PARTS:
         cols += list(_six(h.parts[p][sl]).T)
     cols += list(_six(h.sigma[sl]).T)

@@ -36,6 +36,7 @@ inline const std::vector<RecordField>& record_fields() {
       POLYLUB_FIELD("strain", false, true, r.strain),
       POLYLUB_FIELD("time", false, true, r.time),
       POLYLUB_FIELD("shear_rate", false, true, r.rate),
+      POLYLUB_FIELD("rate_unit", false, true, r.unit),
       POLYLUB_FIELD("dt", false, true, r.dt),
       POLYLUB_FIELD("contacts", true, false, r.contacts.contacts),
       POLYLUB_FIELD("frictional", true, false, r.contacts.frictional),

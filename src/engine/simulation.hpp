@@ -45,6 +45,7 @@ struct StepRecord {
   std::size_t pairs;              // interacting pairs
   ContactStats contacts;
   double kn, kt;                  // contact stiffness in force at this configuration
+  double unit;                    // γ̇_u: the stresses' unit is μγ̇_u (|rate|; an oscillation's fixed scale, flow.hpp)
 };
 
 class Simulation {
@@ -81,7 +82,7 @@ class Simulation {
   // The solve at the current configuration (done on first use).
   const Evaluation& current() {
     if (!ready_) {
-      evaluate_at(s_.box, s_.x, committed_, nullptr, 0.0, s_.step);
+      evaluate_at(s_.box, s_.x, committed_, nullptr, 0.0, s_.step, s_.time);
       adopt(ev_, 0.0);
     }
     return ev_;
@@ -98,9 +99,12 @@ class Simulation {
     current();
     const IntegratorParams& ip = p_.integrator;
     const bool implicit = fb_.contacts().implicit();
-    double dt = implicit ? dt_next_ : choose_dt(ip, vmax(ev_), ev_.rate, length());
-    if (target_ && ev_.rate != 0.0 && p_.dynamics.control == Control::rate) {
-      const double left = (*target_ - s_.strain()) / ev_.rate;  // land exactly on the target strain
+    double dt = implicit ? dt_next_ : pick_dt(vmax(ev_), ev_.rate);
+    double left = -1.0;  // land exactly on the target time, or on the target strain of a steady rate
+    if (target_time_) left = *target_time_ - s_.time;
+    else if (target_ && ev_.rate != 0.0 && p_.dynamics.control == Control::rate && !osc_.active())
+      left = (*target_ - s_.strain()) / ev_.rate;
+    {
       if (left > 0.0 && left < dt * (1.0 + 1e-9)) {
         if (implicit && left < dt * (1.0 - 1e-9)) {  // the springs must be taken over the shorter step
           fb_.evaluate(s_.box, s_.x, s_.a, nl_, committed_, nullptr, 0.0, s_.step, ev_, left, true);
@@ -110,7 +114,10 @@ class Simulation {
         dt = left;
       }
     }
-    const double g0 = s_.strain(), r0 = ev_.rate;
+    const double g0 = s_.strain(), r0 = ev_.rate, t1 = s_.time + dt;
+    // the box's strain after the step at the mean rate r: the trapezoid rule, or the oscillation's exact γ(t)
+    const bool exact = osc_.active() && p_.dynamics.control == Control::rate;
+    auto strain_after = [&](double r) { return exact ? osc_.strain_at(t1) : g0 + r * dt; };
     apply_stiffness();
     const HistoryList base = committed_;
     if (ip.scheme == Scheme::euler) {
@@ -118,15 +125,16 @@ class Simulation {
       const KinematicsList kin = ev_.kin;
       const std::vector<Vec3> wn = ev_.w;
       LeesEdwardsBox box = s_.box;
-      box.set_strain(g0 + r0 * dt);
-      evaluate_at(box, xn_, base, &kin, dt, s_.step + 1);
+      box.set_strain(strain_after(r0));
+      evaluate_at(box, xn_, base, &kin, dt, s_.step + 1, t1);
       commit(box, xn_, r0, r0, wn, wn, dt);
     } else {
       const std::vector<Vec3> Un = ev_.U, wn = ev_.w;
       const KinematicsList kn = ev_.kin;
       euler_move(s_.x, Un, s_.box.flow(r0), dt, xs_);
       LeesEdwardsBox box = s_.box;
-      box.set_strain(g0 + r0 * dt);
+      box.set_strain(strain_after(r0));
+      apply_flow(t1);
       fb_.evaluate(box, xs_, s_.a, nl_, base, &kn, dt, s_.step + 1, ev_, implicit ? dt : 0.0);
       const double rs = ev_.rate;
       int iters = ev_.iterations;
@@ -134,8 +142,8 @@ class Simulation {
       const KinematicsList kavg = ContactTerm::average(kn, ev_.kin);
       heun_move(s_.x, Un, s_.box.flow(r0), xs_, ev_.U, s_.box.flow(rs), dt, xn_);
       const std::vector<Vec3> ws = ev_.w;
-      box.set_strain(g0 + 0.5 * (r0 + rs) * dt);
-      evaluate_at(box, xn_, base, &kavg, dt, s_.step + 1);
+      box.set_strain(strain_after(0.5 * (r0 + rs)));
+      evaluate_at(box, xn_, base, &kavg, dt, s_.step + 1, t1);
       ev_.iterations += iters;
       ev_.residual = std::max(ev_.residual, res);
       // angles with the mean lab-frame spin of the two stages
@@ -170,7 +178,7 @@ class Simulation {
   double run_accumulated(double amount, std::int64_t max_steps = -1) {
     current();
     const double g0 = s_.strain();
-    if (p_.dynamics.control == Control::rate) {
+    if (p_.dynamics.control == Control::rate && !osc_.active()) {
       run_to(g0 + (ev_.rate >= 0.0 ? amount : -amount), max_steps);
       return std::fabs(s_.strain() - g0);
     }
@@ -180,6 +188,27 @@ class Simulation {
       step();
       acc += std::fabs(s_.strain() - g);
     }
+    return acc;
+  }
+
+  // Steps until the time reaches `time` exactly (the last step shortened to land on it), or max_steps steps
+  // (< 0: no limit); returns the accumulated strain ∫|dγ| of the steps (oscillations: whole cycles).
+  double run_until(double time, std::int64_t max_steps = -1) {
+    current();
+    double acc = 0.0;
+    target_time_ = &time;
+    try {
+      for (std::int64_t k = 0; (max_steps < 0 || k < max_steps) &&
+                               time - s_.time > 1e-12 * std::max(1.0, std::fabs(time)); ++k) {
+        const double g = s_.strain();
+        step();
+        acc += std::fabs(s_.strain() - g);
+      }
+    } catch (...) {
+      target_time_ = nullptr;
+      throw;
+    }
+    target_time_ = nullptr;
     return acc;
   }
 
@@ -226,7 +255,7 @@ class Simulation {
     fb_.reset_guess();
     nl_ = NeighborList(nl_.params());
     dt_guess_ = dt_next_;
-    evaluate_at(s_.box, s_.x, committed_, nullptr, 0.0, s_.step);
+    evaluate_at(s_.box, s_.x, committed_, nullptr, 0.0, s_.step, s_.time);
     s_.U = ev_.U;
     s_.w = ev_.w;
     s_.shear_rate = ev_.rate;
@@ -239,6 +268,7 @@ class Simulation {
   // control, dimensional).  The configuration is re-solved at once from a cold start with a fresh neighbour
   // list, as synchronize() does, and recorded: a second record of this step, at the new flow.
   void set_flow(Control control, double rate, double stress) {
+    osc_ = Oscillation{};
     DynamicsParams d = p_.dynamics;
     d.control = control;
     d.shear_rate = rate;
@@ -248,11 +278,23 @@ class Simulation {
     fb_.params().control = control;
     fb_.params().shear_rate = rate;
     fb_.params().stress = stress;
-    fb_.reset_guess();
-    nl_ = NeighborList(nl_.params());
-    dt_guess_ = dt_next_;
-    evaluate_at(s_.box, s_.x, committed_, nullptr, 0.0, s_.step);
-    adopt(ev_, 0.0);
+    resolve_cold();
+  }
+  // An oscillatory flow from now on (flow.hpp): strain (rate control) or stress; with `resolve`, re-solved
+  // and recorded as set_flow does; without, only set (a run restored from a checkpoint, before restore()).
+  void set_oscillation(Control control, const Oscillation& o, bool resolve) {
+    o.validate();
+    osc_ = o;
+    p_.dynamics.control = control;
+    fb_.params().control = control;
+    if (resolve) resolve_cold();
+    else apply_flow(s_.time);
+  }
+  const Oscillation& oscillation() const noexcept { return osc_; }
+  // γ̇_u of a configuration solved at `rate`: μγ̇_u is the unit of its recorded stresses (StepRecord::unit).
+  double rate_unit(double rate) const noexcept {
+    if (!osc_.active()) return std::fabs(rate);
+    return p_.dynamics.control == Control::rate ? osc_.amplitude * osc_.omega : osc_.amplitude / p_.lubrication.mu;
   }
   // Sets the clock, the angles and the contact histories of a configuration
   // read from a checkpoint; the solve and its history record follow on first use.
@@ -341,7 +383,26 @@ class Simulation {
   StepRecord record(const Evaluation& ev, double dt) const {
     const contact::ContactParams& c = fb_.contacts().params();
     return {s_.step, s_.strain(), s_.time, ev.rate, dt, ev.stress, ev.residual, ev.iterations,
-            ev.near.size(), ev.contacts, c.kn, c.kt};
+            ev.near.size(), ev.contacts, c.kn, c.kt, rate_unit(ev.rate)};
+  }
+  // The re-solve of set_flow / set_oscillation: cold, with a fresh neighbour list, recorded.
+  void resolve_cold() {
+    fb_.reset_guess();
+    nl_ = NeighborList(nl_.params());
+    dt_guess_ = dt_next_;
+    evaluate_at(s_.box, s_.x, committed_, nullptr, 0.0, s_.step, s_.time);
+    adopt(ev_, 0.0);
+  }
+  // The oscillation's rate or target stress at time t into the balance (no oscillation: nothing).
+  void apply_flow(double t) {
+    if (!osc_.active()) return;
+    if (p_.dynamics.control == Control::rate) fb_.params().shear_rate = p_.dynamics.shear_rate = osc_.rate_at(t);
+    else fb_.params().stress = p_.dynamics.stress = osc_.stress_at(t);
+  }
+  // The adaptive step (integrator.hpp), within an oscillation's cap.
+  double pick_dt(double vmax, double rate) const {
+    const double dt = choose_dt(p_.integrator, vmax, rate, length());
+    return osc_.active() ? std::min(dt, osc_.max_dt()) : dt;
   }
   void adopt(const Evaluation& ev, double dt) {
     ready_ = true;
@@ -361,7 +422,8 @@ class Simulation {
   // one solved for by more than kSlack (a step then moves a sphere by at most
   // kSlack·max_displacement·step_length·a_min).
   void evaluate_at(const LeesEdwardsBox& box, const std::vector<Vec3>& x, const HistoryList& base,
-                   const KinematicsList* kin, double dt_carry, std::int64_t stepno) {
+                   const KinematicsList* kin, double dt_carry, std::int64_t stepno, double time) {
+    apply_flow(time);
     if (!fb_.contacts().implicit()) {
       fb_.evaluate(box, x, s_.a, nl_, base, kin, dt_carry, stepno, ev_);
       dt_next_ = 0.0;
@@ -369,7 +431,7 @@ class Simulation {
     }
     const IntegratorParams& ip = p_.integrator;
     const double rate = p_.dynamics.control == Control::rate ? p_.dynamics.shear_rate : s_.shear_rate;
-    double dt = dt_guess_ > 0.0 ? dt_guess_ : set_factor_ * choose_dt(ip, 0.0, rate, length());
+    double dt = dt_guess_ > 0.0 ? dt_guess_ : set_factor_ * pick_dt(0.0, rate);
     const int frozen_at = fb_.contacts().solve_params().frozen_from();
     for (int t = 0;; ++t) {
       factor_in_ = set_factor_;
@@ -380,12 +442,12 @@ class Simulation {
         if (ev_.contacts.passes >= frozen_at) set_factor_ = std::max(kMinFactor, 0.5 * set_factor_);
         else if (ev_.contacts.passes <= frozen_at / 2) set_factor_ = std::min(1.0, kGrow * set_factor_);
       }
-      const double want = set_factor_ * choose_dt(ip, vmax(ev_), ev_.rate, length());
+      const double want = set_factor_ * pick_dt(vmax(ev_), ev_.rate);
       if (ip.dt > 0.0 || want * kSlack >= dt || t == 4) break;
       dt = want;
     }
     dt_next_ = dt;
-    dt_guess_ = set_factor_ * choose_dt(ip, vmax(ev_), ev_.rate, length());  // for the next configuration
+    dt_guess_ = set_factor_ * pick_dt(vmax(ev_), ev_.rate);  // for the next configuration
   }
   static constexpr double kSlack = 1.5;
   static constexpr double kMinFactor = 1.0 / 64, kGrow = 1.2;
@@ -423,6 +485,7 @@ class Simulation {
   void commit(const LeesEdwardsBox& box, std::vector<Vec3>& y, double r0, double r1, const std::vector<Vec3>& w0,
               const std::vector<Vec3>& w1, double dt) {
     const LinearFlow f0 = s_.box.flow(r0), f1 = s_.box.flow(r1);
+    const double dgamma = osc_.active() ? std::fabs(box.strain() - s_.box.strain()) : 0.5 * std::fabs(r0 + r1) * dt;
     for (std::size_t i = 0; i < s_.size(); ++i)
       s_.angle[i] += (0.5 * dt) * (w0[i] + f0.omega() + w1[i] + f1.omega());
     s_.box = box;
@@ -431,7 +494,7 @@ class Simulation {
     s_.time += dt;
     ++s_.step;
     adopt(ev_, dt);
-    adjust_stiffness(0.5 * std::fabs(r0 + r1) * dt);
+    adjust_stiffness(dgamma);
   }
 
   SimulationParams p_;
@@ -451,6 +514,8 @@ class Simulation {
   double set_factor_ = 1.0, factor_in_ = 1.0;
   std::vector<Vec3> xs_, xn_;
   const double* target_ = nullptr;
+  const double* target_time_ = nullptr;
+  Oscillation osc_;  // none unless set_oscillation
 };
 
 }  // namespace polylub::engine
