@@ -110,14 +110,19 @@ def test_reversal_physics_and_summary(reversal):
     assert "[[protocol]]" in (out / "config.toml").read_text()
 
 
-@pytest.mark.parametrize("name", ["reversal.toml", "stress_ramp.toml", "stress_steps.toml"])
+@pytest.mark.parametrize("name", ["reversal.toml", "stress_ramp.toml", "stress_steps.toml", "oscillation.toml"])
 def test_examples_run_shortened(tmp_path, name):
-    """Each example protocol, with n = 100, phi = 0.45 and every segment at 5 % of its strain."""
+    """Each example protocol, with n = 100, phi = 0.45, every segment at 5 % of its strain and every
+    oscillation at two small amplitudes of two cycles."""
     with open(os.path.join(ROOT, "examples", name), "rb") as f:
         raw = tomllib.load(f)
     from polylub.config import dump_toml, resolve
     for seg in raw["protocol"]:
-        seg["strain"] *= 0.05
+        if seg["kind"] == "oscillation":
+            seg.update(strain_amplitude=[0.001, 0.05], levels=2, cycles=2, skip_cycles=1, steps_per_cycle=100,
+                       rows_per_cycle=20)
+        else:
+            seg["strain"] *= 0.05
     raw["system"].update(n=100, phi=0.45)  # the protocol machinery, not the physics (phi 0.54 thickens slowly)
     raw.setdefault("output", {}).update(checkpoint_every=0.05, trajectory_every=0.05)
     raw["run"]["skip_strain"] = 0.02
@@ -126,6 +131,7 @@ def test_examples_run_shortened(tmp_path, name):
     p = run("run", str(cfg), "--out", str(tmp_path / "o"))
     assert p.returncode == 0, p.stderr
     s = json.loads((tmp_path / "o" / "summary.json").read_text())
-    n = sum(seg.get("levels", 1) if seg["kind"] == "ramp" else 1 for seg in raw["protocol"])
-    assert len(s["protocol"]) == n and all(x["steady"] for x in s["protocol"])
+    n = sum(seg.get("levels", 1) if seg["kind"] in ("ramp", "oscillation") else 1 for seg in raw["protocol"])
+    assert len(s["protocol"]) == n
+    assert all(x["oscillation"]["G_loss"] > 0 if x["kind"] == "oscillation" else x["steady"] for x in s["protocol"])
     assert (tmp_path / "o" / "protocol.png").exists()

@@ -16,7 +16,9 @@ rows per cycle.  With the complex first harmonics x̂ = b_1 − i a_1 (x = Re x�
 
 and I3/I1 = |σ̂_3|/|σ̂_1|.  The errors are the standard errors of the per-cycle values (the same fit on each
 cycle alone).  Units: the moduli are dimensional (μ/time); ``eta_prime_r`` = G''/(μω) and
-``eta_dprime_r`` = G'/(μω) are relative to the solvent, comparable with a steady η_r.
+``eta_dprime_r`` = G'/(μω) are relative to the solvent, comparable with a steady η_r, and
+``eta_prime_r_parts`` splits η'_r by contribution (hydrodynamic, contact, repulsion) as the steady
+``eta_r_parts`` do.
 """
 
 from __future__ import annotations
@@ -26,6 +28,9 @@ import math
 import numpy as np
 
 __all__ = ["moduli", "harmonic_fit", "lissajous"]
+
+_GROUPS = {"hydrodynamic": ("solvent", "einstein", "lubrication"), "contact": ("contact",),
+           "repulsion": ("repulsion",)}
 
 
 def _basis(ta, tb, omega, t0, point):
@@ -100,7 +105,14 @@ def moduli(t: dict, omega: float, t0: float, cycles: int, skip_cycles: int, visc
         return float(np.sum(w * np.asarray(t[col], dtype=float)[used]) / np.sum(w))
 
     mu_w = viscosity * omega
-    return dict(G_storage=float(G.real), G_storage_err=err(per.real), G_loss=float(G.imag),
+    # the loss modulus by contribution (the hydrodynamic one: solvent, Einstein and lubrication stresses)
+    unit = viscosity * np.asarray(t["rate_unit"], dtype=float)[used]
+    parts = {}
+    for name, cols in _GROUPS.items():
+        if all(f"{c}_xy" in t for c in cols):
+            x = sum(np.asarray(t[f"{c}_xy"], dtype=float)[used] for c in cols) * unit
+            parts[name] = float((harmonic_fit(time[used], span[used], x, omega, t0)[0] / g1).imag / mu_w)
+    return dict(eta_prime_r_parts=parts,G_storage=float(G.real), G_storage_err=err(per.real), G_loss=float(G.imag),
                 G_loss_err=err(per.imag), tan_delta=float(G.imag / G.real) if G.real != 0 else math.inf,
                 delta=float(math.atan2(G.imag, G.real)), eta_prime_r=float(G.imag / mu_w),
                 eta_prime_r_err=err(per.imag) / mu_w, eta_dprime_r=float(G.real / mu_w),
