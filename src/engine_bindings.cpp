@@ -336,9 +336,9 @@ class Engine {
   }
   // An oscillatory flow (flow.hpp): control "rate" (strain amplitude γ0) or "stress" (σ0).
   void set_oscillation(const std::string& control, double amplitude, double omega, double t0, double strain0,
-                       int steps_per_cycle, bool resolve) {
+                       double max_dt, bool resolve) {
     const engine::Control c = control_of(control);
-    engine::Oscillation o{amplitude, omega, t0, strain0, steps_per_cycle};
+    engine::Oscillation o{amplitude, omega, t0, strain0, max_dt};
     nb::gil_scoped_release r;
     sim_->set_oscillation(c, o, resolve);
   }
@@ -482,7 +482,7 @@ void bind_engine(nb::module_& m) {
       .def("set_flow", &Engine::set_flow, nb::arg("control"), nb::arg("shear_rate"), nb::arg("stress"),
            "Change the control and the rate or target stress; re-solves cold and records (protocols).")
       .def("set_oscillation", &Engine::set_oscillation, nb::arg("control"), nb::arg("amplitude"), nb::arg("omega"),
-           nb::arg("t0"), nb::arg("strain0"), nb::arg("steps_per_cycle"), nb::arg("resolve") = true,
+           nb::arg("t0"), nb::arg("strain0"), nb::arg("max_dt"), nb::arg("resolve") = true,
            "An oscillatory strain (rate control) or stress from now on (flow.hpp).")
       .def("run_until", &Engine::run_until, nb::arg("time"), nb::arg("max_steps") = -1,
            "Steps until the time lands on `time`; returns the accumulated strain.")

@@ -20,6 +20,8 @@ import pytest
 from polylub.checkpoint import load_checkpoint
 from polylub.table import read_table
 
+from checkpoint_wait import wait_for_checkpoint
+
 CONFIG = """
 [system]
 n = 100
@@ -116,18 +118,7 @@ def assert_same_outputs(a, b):
 
 
 def _wait_for_checkpoint(path, strain, proc, timeout=300):
-    t0 = time.time()
-    while time.time() - t0 < timeout:
-        if proc.poll() is not None:
-            return False
-        try:
-            _, meta = load_checkpoint(path)
-            if _accumulated(meta) >= strain - 1e-9:
-                return True
-        except Exception:  # not written yet
-            pass
-        time.sleep(0.02)
-    raise AssertionError("no checkpoint appeared")
+    return wait_for_checkpoint(path, proc, lambda meta: _accumulated(meta) >= strain - 1e-9, timeout)
 
 
 @pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM])

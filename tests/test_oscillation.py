@@ -13,7 +13,6 @@ import os
 import signal
 import subprocess
 import sys
-import time
 
 import numpy as np
 import pytest
@@ -23,6 +22,8 @@ from polylub.checkpoint import load_checkpoint
 from polylub.oscillation import harmonic_fit, moduli
 from polylub.protocol import ProtocolError, parse, stages
 from polylub.table import read_table
+
+from checkpoint_wait import wait_for_checkpoint
 
 
 def _susp(n=60, phi=0.40, seed=5):
@@ -231,28 +232,13 @@ def test_run_reports_moduli_rows_and_plots(reference, tmp_path):
     assert o2["G_storage"] == pytest.approx(o["G_storage"], abs=2e-3 * o["G_loss"])
 
 
-def _wait(path, proc, cond, timeout=300):
-    t0 = time.time()
-    while time.time() - t0 < timeout:
-        if proc.poll() is not None:
-            return False
-        try:
-            _, meta = load_checkpoint(path)
-            if cond(meta):
-                return True
-        except Exception:  # not written yet
-            pass
-        time.sleep(0.01)
-    raise AssertionError("no checkpoint appeared")
-
-
 def test_interrupted_mid_oscillation_resumes_bitwise(reference, tmp_path):
     cfg, ref, _ = reference
     out = tmp_path / "C"
     p = subprocess.Popen(_cmd("run", str(cfg), "--out", str(out)), stdout=subprocess.PIPE, stderr=subprocess.PIPE,
                          text=True, env=_env())
     ck = out / "checkpoint" / "state.npz"
-    assert _wait(ck, p, lambda m: m["stage"] == 1 and m.get("cycle", 0) >= 1)
+    assert wait_for_checkpoint(ck, p, lambda m: m["stage"] == 1 and m.get("cycle", 0) >= 1)
     p.send_signal(signal.SIGINT)
     _, err = p.communicate(timeout=300)
     assert p.returncode == 128 + int(signal.SIGINT), err
@@ -279,3 +265,29 @@ def test_resume_strain_refused_after_an_oscillation(tmp_path):
     r = subprocess.run(_cmd("resume", str(tmp_path / "E"), "--strain", "3"), capture_output=True, text=True,
                        env=_env(), timeout=60)
     assert r.returncode == 2 and "--strain: the run ends in an oscillation" in r.stderr and "Traceback" not in r.stderr
+
+
+@pytest.mark.parametrize("control", ["strain", "stress"])
+def test_checkpoint_mid_oscillation_restores_exactly(control):
+    """Simulation.checkpoint half-way through a cycle, restored: the same steps bit for bit."""
+    omega = 1.3
+    sim = Simulation(_susp(), friction=0.5)
+    sim.compute_stress()
+    key = "strain_amplitude" if control == "strain" else "stress_amplitude"
+    sim.set_oscillation(**{key: 0.05 if control == "strain" else 0.3}, omega=omega, steps_per_cycle=50)
+    t0 = sim.time
+    T = 2 * math.pi / omega
+    sim.run_until(t0 + 0.55 * T)
+    state = sim.checkpoint()
+    back = Simulation.from_checkpoint(state)
+    assert back.oscillation == sim.oscillation
+    sim.clear_history()
+    back.clear_history()
+    sim.run_until(t0 + 1.5 * T)
+    back.run_until(t0 + 1.5 * T)
+    a, b = sim.stress_history(), back.stress_history()  # b also holds the restored configuration's solve
+    assert len(b) == len(a) + 1 and len(a) > 40
+    for k in ("time", "strain", "shear_rate", "rate_unit"):
+        assert np.array_equal(getattr(a, k), getattr(b, k)[1:]), k
+    assert np.array_equal(a.sigma, b.sigma[1:])
+    assert np.array_equal(sim.state()["positions"], back.state()["positions"])

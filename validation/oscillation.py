@@ -26,11 +26,12 @@ from __future__ import annotations
 import argparse
 import json
 import os
-import subprocess
 import sys
-from concurrent.futures import ProcessPoolExecutor
 
 import numpy as np
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from protocol_runs import HEAD, launch, run_all  # noqa: E402
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 RUNS = os.path.join(HERE, "runs", "oscillation")
@@ -41,20 +42,7 @@ AMPLITUDES, CYCLES, SKIP, OMEGA = (0.001, 1.0), 5, 2, 1.0
 LEVELS = 4  # 0.001, 0.01, 0.1, 1
 RESOLUTION = {"base": (500, 100), "fine": (1000, 200)}  # steps_per_cycle, rows_per_cycle
 
-CONFIG = """[system]
-n = {n}
-phi = {phi}
-seed = {seed}
-[contact]
-friction = 0.0
-[run]
-skip_strain = 1.0
-threads = 1
-[output]
-checkpoint_every = 0.5
-trajectory_every = 1.0
-plots = false
-[[protocol]]
+CONFIG = HEAD + """[[protocol]]
 kind = "steady"
 strain = {pre}
 [[protocol]]
@@ -75,30 +63,15 @@ def _dir(phi, seed, res):
 
 def _one(args):
     phi, seed, res = args
-    d = _dir(phi, seed, res)
-    if os.path.exists(os.path.join(d, "summary.json")):
-        return d, 0
-    os.makedirs(RUNS, exist_ok=True)
-    cfg = d + ".toml"
     spc, rpc = RESOLUTION[res]
-    with open(cfg, "w", encoding="utf-8") as f:
-        f.write(CONFIG.format(n=N, phi=phi, seed=seed, pre=PRE, a0=AMPLITUDES[0], a1=AMPLITUDES[1], levels=LEVELS,
-                              omega=OMEGA, cycles=CYCLES, skip=SKIP, spc=spc, rpc=rpc))
-    if os.path.exists(os.path.join(d, "checkpoint", "state.npz")):
-        cmd = [sys.executable, "-m", "polylub", "resume", d, "--quiet"]
-    else:
-        cmd = [sys.executable, "-m", "polylub", "run", cfg, "--out", d, "--quiet"]
-    return d, subprocess.call(cmd, env=dict(os.environ, OMP_NUM_THREADS="1"), stdout=subprocess.DEVNULL)
+    return launch(_dir(phi, seed, res), CONFIG.format(n=N, phi=phi, seed=seed, pre=PRE, a0=AMPLITUDES[0],
+                                                      a1=AMPLITUDES[1], levels=LEVELS, omega=OMEGA, cycles=CYCLES,
+                                                      skip=SKIP, spc=spc, rpc=rpc))
 
 
 def run(jobs):
     todo = [(phi, s, "base") for phi in PHIS for s in SEEDS] + [(PHIS[0], SEEDS[0], "fine")]
-    with ProcessPoolExecutor(jobs) as ex:
-        rc = 0
-        for d, code in ex.map(_one, todo):
-            print(f"{d}: {'ok' if code == 0 else f'exit {code}'}", flush=True)
-            rc |= code
-    return rc
+    return run_all(_one, todo, jobs)
 
 
 def _start_configuration(d):

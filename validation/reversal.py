@@ -19,11 +19,12 @@ from __future__ import annotations
 import argparse
 import json
 import os
-import subprocess
 import sys
-from concurrent.futures import ProcessPoolExecutor
 
 import numpy as np
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from protocol_runs import HEAD, launch, run_all  # noqa: E402
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 RUNS = os.path.join(HERE, "runs", "reversal")
@@ -31,20 +32,7 @@ OUT = os.path.join(HERE, "reversal.json")
 PLOT = os.path.join(HERE, "..", "docs", "img", "validation_reversal.png")
 N, PRE, POST, SEEDS, PHIS, BIN = 500, 3.0, 3.0, (0, 1), (0.45, 0.50), 0.02
 
-CONFIG = """[system]
-n = {n}
-phi = {phi}
-seed = {seed}
-[contact]
-friction = 0.0
-[run]
-skip_strain = 1.0
-threads = 1
-[output]
-checkpoint_every = 0.5
-trajectory_every = 1.0
-plots = false
-[[protocol]]
+CONFIG = HEAD + """[[protocol]]
 kind = "steady"
 strain = {pre}
 [[protocol]]
@@ -59,28 +47,11 @@ def _dir(phi, seed):
 
 def _one(args):
     phi, seed = args
-    d = _dir(phi, seed)
-    if os.path.exists(os.path.join(d, "summary.json")):
-        return d, 0
-    os.makedirs(RUNS, exist_ok=True)
-    cfg = d + ".toml"
-    with open(cfg, "w", encoding="utf-8") as f:
-        f.write(CONFIG.format(n=N, phi=phi, seed=seed, pre=PRE, post=POST))
-    if os.path.exists(os.path.join(d, "checkpoint", "state.npz")):
-        cmd = [sys.executable, "-m", "polylub", "resume", d, "--quiet"]
-    else:
-        cmd = [sys.executable, "-m", "polylub", "run", cfg, "--out", d, "--quiet"]
-    return d, subprocess.call(cmd, env=dict(os.environ, OMP_NUM_THREADS="1"))
+    return launch(_dir(phi, seed), CONFIG.format(n=N, phi=phi, seed=seed, pre=PRE, post=POST))
 
 
 def run(jobs):
-    todo = [(phi, s) for phi in PHIS for s in SEEDS]
-    with ProcessPoolExecutor(jobs) as ex:
-        rc = 0
-        for d, code in ex.map(_one, todo):
-            print(f"{d}: {'ok' if code == 0 else f'exit {code}'}", flush=True)
-            rc |= code
-    return rc
+    return run_all(_one, [(phi, s) for phi in PHIS for s in SEEDS], jobs)
 
 
 def transient(d):

@@ -7,6 +7,7 @@
     python validation/run_validation.py stiffness [--jobs 2]   # kn = 1e4, 1e6, 1e7 (1e5: flow) at phi = 0.50, 0.56 (+ dense)
     python validation/run_validation.py dtcheck [--jobs 2]     # stiffness-check runs repeated with 4x shorter steps
     python validation/run_validation.py thickening [--jobs 2]  # critical load + repulsion, stress control
+    python validation/run_validation.py thickening_rigid [--jobs 2]  # the same in the rigid limit (N = 200, bounds)
     python validation/run_validation.py collect                # -> validation/flow_curves.csv, docs/img/*.png
     python validation/run_validation.py smoke --out DIR        # N = 200, 2 phi, both frictions (make test)
 
@@ -168,18 +169,24 @@ def stiffness_table(name):
 STRESSES = [0.03, 0.1, 0.3, 1.0, 3.0, 10.0]
 
 
-def run_thickening(jobs, phis=(0.50, 0.54)):
+def run_thickening(jobs, phis=(0.50, 0.54), tag="thickening", stresses=STRESSES):
+    """tag "thickening": kn = 1e5 explicit springs (thickening.toml); "thickening_rigid": the default contacts
+    in the rigid limit at N = 200 (thickening_rigid.toml; bounds)."""
     rc = 0
     for phi in phis:
-        rc |= sweep("thickening.toml", [f"flow.stress={_csv(STRESSES)}"], os.path.join(RUNS, f"thickening_phi{phi:g}"),
+        rc |= sweep(f"{tag}.toml", [f"flow.stress={_csv(stresses)}"], os.path.join(RUNS, f"{tag}_phi{phi:g}"),
                     jobs, sets=[f"system.phi={phi:g}"])
     return rc
 
 
-def thickening_table():
+#: the rigid-limit sweep: its stresses (the low end, deep in the repulsive regime, is the costliest)
+RIGID_STRESSES = [0.1, 0.3, 1.0, 3.0, 10.0]
+
+
+def thickening_table(tag="thickening"):
     out = []
-    for phi in (0.50, 0.54):
-        d = os.path.join(RUNS, f"thickening_phi{phi:g}")
+    for phi in (0.50, 0.54, 0.56):
+        d = os.path.join(RUNS, f"{tag}_phi{phi:g}")
         if not os.path.exists(os.path.join(d, "sweep.json")):
             continue
         for p, s in load_points(d):
@@ -280,6 +287,7 @@ def collect():
     for name in ("frictionless", "frictional"):
         extra[f"stiffness_{name}"] = stiffness_table(name)
     extra["thickening"] = thickening_table()
+    extra["thickening_rigid"] = thickening_table("thickening_rigid")
     extra["dtcheck"] = dtcheck_table()
     extra["jamming"] = jamming_diagnostics(frictionless, stiff)
     with open(os.path.join(HERE, "validation_results.json"), "w") as f:
@@ -400,6 +408,11 @@ def results_markdown(table, extra):
               ["φ", "σa²/F_CL", "η_r", "frictional fraction of contacts", "contacts/sphere"], extra.get("thickening"),
               lambda r: [f"{r['phi']:.2f}", f"{r['stress']:g}", _pm(r["eta_r"], r["eta_r_err"]),
                          f"{r['frictional_fraction']:.3f}", f"{r['contact_number']:.3g}"])
+    _md_table(L, "Shear thickening in the rigid limit (the default contacts, N = 200, one seed: bounds)",
+              ["φ", "σa²/F_CL", "η_r", "mean shear rate", "frictional fraction of contacts", "contacts/sphere"],
+              extra.get("thickening_rigid"),
+              lambda r: [f"{r['phi']:.2f}", f"{r['stress']:g}", _pm(r["eta_r"], r["eta_r_err"]),
+                         f"{r['shear_rate']:.4g}", f"{r['frictional_fraction']:.3f}", f"{r['contact_number']:.3g}"])
     return "\n".join(L) + "\n"
 
 
@@ -416,7 +429,7 @@ def smoke(out):
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("what", choices=("flow", "stiff", "stiff0", "lfdem", "stiffness", "dtcheck", "thickening",
-                                     "collect", "smoke", "all"))
+                                     "thickening_rigid", "collect", "smoke", "all"))
     ap.add_argument("--jobs", type=int, default=2)
     ap.add_argument("--out", default=None, help="smoke: output directory")
     ap.add_argument("--only", choices=("frictionless", "frictional"), help="flow/stiffness: one friction only")
@@ -441,6 +454,8 @@ def main(argv=None):
         rc |= run_dtcheck(a.jobs)
     if a.what in ("thickening", "all"):
         rc |= run_thickening(a.jobs, tuple(a.phi) if a.phi else (0.50, 0.54))
+    if a.what == "thickening_rigid":
+        rc |= run_thickening(a.jobs, tuple(a.phi) if a.phi else (0.50, 0.54), "thickening_rigid", RIGID_STRESSES)
     if a.what in ("collect", "all"):
         rc |= collect()
     return rc

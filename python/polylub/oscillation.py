@@ -127,7 +127,8 @@ def lissajous(t: dict, omega: float, t0: float, cycle: int, viscosity: float = 1
     period = 2.0 * math.pi / omega
     time, span, sxy, strain = _table_columns(t, viscosity)
     tol = 1e-9 * period
-    k = (time - span >= t0 + cycle * period - tol) & (time <= t0 + (cycle + 1) * period + tol)
+    # the rows that end within the cycle, and the one that ends at its start: a closed curve
+    k = (time >= t0 + cycle * period - tol) & (time <= t0 + (cycle + 1) * period + tol)
     g = strain[k]
     return dict(strain=g - (g.mean() if g.size else 0.0), shear_rate=np.asarray(t["shear_rate"], float)[k],
                 sigma_xy=sxy[k])

@@ -103,6 +103,11 @@ def plot_protocol(table: dict, stages: list, path=None):
     eta = np.where(np.isin(table["stage"], [k for k, s in enumerate(stages) if s["kind"] == "oscillation"]),
                    np.nan, table["eta_r"])  # an oscillation's eta_r column is no viscosity
     ax.plot(acc, eta, lw=0.6, color="C0")
+    if acc.size > 1:
+        ax.set_xlim(0.0, float(acc[-1]))
+    for s in stages:
+        if s["kind"] == "oscillation":
+            ax.axvspan(s["start"], s["end"], color="0.92", zorder=0)
     for s in stages[1:]:
         ax.axvline(s["start"], color="0.5", lw=0.8, ls=":")
     for s in stages:

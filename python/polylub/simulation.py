@@ -59,6 +59,11 @@ def _number(value, name, *, positive=False, nonneg=False, nonzero=False) -> floa
     return v
 
 
+def _max_dt(osc) -> float:
+    """An oscillation's longest step: its period over steps_per_cycle."""
+    return 2.0 * math.pi / (osc["omega"] * osc["steps_per_cycle"])
+
+
 _D = kw_default  # every keyword default is the registry's (params.py)
 _KEYWORDS = {p.kw for p in PARAMS if p.kw}
 _ENGINE_OF = {p.kw: p.engine for p in PARAMS if p.kw and p.engine}
@@ -292,7 +297,7 @@ class Simulation:
         sim._params["perturbation"] = perturbation
         if osc is not None:  # set before restore: the first solve is at the restored time's flow
             sim._engine.set_oscillation(osc["control"], osc["amplitude"], osc["omega"], osc["t0"], osc["strain0"],
-                                        osc["steps_per_cycle"], False)
+                                        _max_dt(osc), False)
             sim._params["oscillation"] = dict(osc)
         sim._engine.restore(float(np.asarray(data["time"])), int(np.asarray(data["step"])),
                             np.ascontiguousarray(data["angles"], dtype=float),
@@ -338,7 +343,7 @@ class Simulation:
             raise ValueError(f"steps_per_cycle: expected an integer >= 8, got {steps_per_cycle!r}")
         osc = dict(control=control, amplitude=amp, omega=omega, t0=self.time, strain0=self.strain,
                    steps_per_cycle=int(steps_per_cycle))
-        self._engine.set_oscillation(control, amp, omega, osc["t0"], osc["strain0"], osc["steps_per_cycle"], True)
+        self._engine.set_oscillation(control, amp, omega, osc["t0"], osc["strain0"], _max_dt(osc), True)
         self._control = control
         self._stress_target = amp if control == "stress" else 0.0
         # a checkpoint rebuilds the run from its params: a valid steady flow of the same control, then this

@@ -43,8 +43,9 @@ namespace polylub::engine {
 // An oscillatory flow of a rheometer protocol (python/polylub/protocol.py), from the phase origin t0:
 //   strain oscillation (rate control):    γ(t) = γ_c + γ0 sin ω(t − t0),  γ̇(t) = γ0 ω cos ω(t − t0);
 //   stress oscillation (stress control):  σ_xy(t) = σ0 sin ω(t − t0).
-// The box follows γ(t) exactly under rate control; the step is at most 2π/(ω·steps_per_cycle), so that a
-// cycle is resolved however small the amplitude (the displacement rule alone takes ~2πγ0/ℓ steps).
+// The box follows γ(t) exactly under rate control; the step is at most max_dt (the caller's share of the
+// period, python/polylub/simulation.py: T/steps_per_cycle), so that a cycle is resolved however small the
+// amplitude (the displacement rule alone takes ~2πγ0/ℓ steps).
 // The stresses of an oscillating run are recorded in units of μγ̇_u with the fixed γ̇_u = γ0ω (strain) or
 // σ0/μ (stress), as the rate passes through zero twice a cycle.
 struct Oscillation {
@@ -52,20 +53,19 @@ struct Oscillation {
   double omega = 0.0;       // ω > 0; 0: no oscillation
   double t0 = 0.0;          // the phase origin
   double strain0 = 0.0;     // γ_c, the strain at t0 (rate control)
-  int steps_per_cycle = 0;  // at least this many steps per period
+  double max_dt = 0.0;      // the longest step
 
   bool active() const noexcept { return omega > 0.0; }
   double phase(double t) const noexcept { return omega * (t - t0); }
   double rate_at(double t) const noexcept { return amplitude * omega * std::cos(phase(t)); }
   double strain_at(double t) const noexcept { return strain0 + amplitude * std::sin(phase(t)); }
   double stress_at(double t) const noexcept { return amplitude * std::sin(phase(t)); }
-  double max_dt() const noexcept { return 2.0 * 3.14159265358979323846 / (omega * steps_per_cycle); }
   void validate() const {
     if (!(amplitude > 0.0) || !std::isfinite(amplitude))
       throw std::invalid_argument("amplitude: the oscillation amplitude must be finite and > 0");
     if (!(omega > 0.0) || !std::isfinite(omega)) throw std::invalid_argument("omega: must be finite and > 0");
     if (!std::isfinite(t0) || !std::isfinite(strain0)) throw std::invalid_argument("t0, strain0: must be finite");
-    if (steps_per_cycle < 8) throw std::invalid_argument("steps_per_cycle: must be >= 8");
+    if (!(max_dt > 0.0) || !std::isfinite(max_dt)) throw std::invalid_argument("max_dt: must be finite and > 0");
   }
 };
 

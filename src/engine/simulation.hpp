@@ -402,7 +402,7 @@ class Simulation {
   // The adaptive step (integrator.hpp), within an oscillation's cap.
   double pick_dt(double vmax, double rate) const {
     const double dt = choose_dt(p_.integrator, vmax, rate, length());
-    return osc_.active() ? std::min(dt, osc_.max_dt()) : dt;
+    return osc_.active() ? std::min(dt, osc_.max_dt) : dt;
   }
   void adopt(const Evaluation& ev, double dt) {
     ready_ = true;

@@ -102,9 +102,9 @@ TEST(EngineSimulation, OscillationFollowsItsStrainAndLandsOnItsPeriods) {
   Simulation sim(packed(60, 0.5, 5), p);
   sim.current();
   const double g0 = sim.state().strain(), t0 = sim.state().time, w = 2.0, amp = 0.01;
-  sim.set_oscillation(Control::rate, Oscillation{amp, w, t0, g0, 40}, true);
-  EXPECT_DOUBLE_EQ(sim.current().rate, amp * w);  // cos 0
   const double T = 2.0 * 3.14159265358979323846 / w;
+  sim.set_oscillation(Control::rate, Oscillation{amp, w, t0, g0, T / 40}, true);
+  EXPECT_DOUBLE_EQ(sim.current().rate, amp * w);  // cos 0
   const std::size_t first = sim.history().size();
   const double acc = sim.run_until(t0 + T);
   EXPECT_NEAR(sim.state().time, t0 + T, 1e-12);
@@ -116,8 +116,8 @@ TEST(EngineSimulation, OscillationFollowsItsStrainAndLandsOnItsPeriods) {
     EXPECT_DOUBLE_EQ(h[k].unit, amp * w);
     EXPECT_LE(h[k].dt, T / 40 * (1.0 + 1e-12));
   }
-  EXPECT_THROW(sim.set_oscillation(Control::rate, Oscillation{amp, 0.0, t0, g0, 40}, true), std::invalid_argument);
-  EXPECT_THROW(sim.set_oscillation(Control::rate, Oscillation{amp, w, t0, g0, 4}, true), std::invalid_argument);
+  EXPECT_THROW(sim.set_oscillation(Control::rate, Oscillation{amp, 0.0, t0, g0, T / 40}, true), std::invalid_argument);
+  EXPECT_THROW(sim.set_oscillation(Control::rate, Oscillation{amp, w, t0, g0, 0.0}, true), std::invalid_argument);
   sim.set_flow(Control::rate, 1.0, 0.0);  // a steady flow again: no oscillation
   EXPECT_FALSE(sim.oscillation().active());
   EXPECT_DOUBLE_EQ(sim.history().back().unit, 1.0);
