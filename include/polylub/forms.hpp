@@ -22,6 +22,7 @@
 #include "kernels/ball_melrose.hpp"
 #include "kernels/full.hpp"
 #include "kernels/lammps_poly.hpp"
+#include "kernels/lfdem.hpp"
 #include "kernels/simplified.hpp"
 
 // A translation unit may append rows (a test's form) by defining
@@ -35,6 +36,7 @@
   X(simplified, simplified, true, false, true, true)     \
   X(ball_melrose, ball_melrose, true, false, true, true) \
   X(lammps_poly, lammps_poly, false, true, false, false) \
+  X(lfdem, lfdem, false, true, false, false)             \
   POLYLUB_EXTRA_FORMS(X)
 
 // POLYLUB_IF_<flag>(text): the text where a row's flag is true.

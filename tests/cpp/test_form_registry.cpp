@@ -39,7 +39,7 @@ Vec3 rnd(std::mt19937_64& g) {
 }  // namespace
 
 TEST(FormRegistry, TheNewFormHasItsEnumNameAndOption) {
-  EXPECT_EQ(kForms, 5);
+  EXPECT_EQ(kForms, 6);  // the five of forms.hpp and this test's
   EXPECT_EQ(std::string(kFormNames[static_cast<int>(Form::doubled)]), "doubled");
   const engine::EngineOption& o = engine::engine_option("form");
   EXPECT_EQ(engine::choice_index(o, "doubled"), static_cast<int>(Form::doubled));

@@ -114,6 +114,37 @@ def pair_blocks(s, n):
     return R
 
 
+def pair(x1, x2, a1, a2, U1, U2, w1, w2, E, Om, delta, tangential=True):
+    """Forces, torques and stresslets (F1, F2, T1, T2, S1, S2) of one lubricated pair (0 < ξ, spec §3.4) with
+    lab velocities in the flow v∞ = E·x + Ω×x, per 6πη0 (multiply by 6πμ for polylub's units); tangential:
+    lubrication_model "tangential" (False: "normal", every Y-scalar 0)."""
+    x1, x2 = np.asarray(x1, float), np.asarray(x2, float)
+    d = x2 - x1
+    R_ = np.linalg.norm(d)
+    n = d / R_
+    xi = 2 * R_ / (a1 + a2) - 2
+    s = lubrication_scalars(a1, a2, xi, delta)
+    if not tangential:
+        s = {k: (v if k in X_NAMES else (0.0, 0.0, 0.0, 0.0)) for k, v in s.items()}
+    u1 = np.asarray(U1, float) - (E @ x1 + np.cross(Om, x1))
+    u2 = np.asarray(U2, float) - (E @ x2 + np.cross(Om, x2))
+    v1, v2 = np.asarray(w1, float) - Om, np.asarray(w2, float) - Om
+    FT = -pair_blocks(s, n) @ np.r_[u1, v1, u2, v2]
+    en = E @ n
+    e = n @ en
+    XG, YG, YH, XM, YM = s["XG"], s["YG"], s["YH"], s["XM"], s["YM"]
+    FT[0:3] += (XG[0] + XG[2]) * e * n + 2 * (YG[0] + YG[2]) * (en - e * n)
+    FT[6:9] += (XG[1] + XG[3]) * e * n + 2 * (YG[1] + YG[3]) * (en - e * n)
+    FT[3:6] += -2 * (YH[0] + YH[2]) * np.cross(en, n)
+    FT[9:12] += -2 * (YH[1] + YH[3]) * np.cross(en, n)
+    nn = np.outer(n, n)
+    S1 = (-(XG[0] * (n @ u1) + XG[1] * (n @ u2)) * nn - YG[0] * Q(n, u1) - YG[1] * Q(n, u2)
+          - YM[0] * H(n, v1) - YM[1] * H(n, v2) + 1.5 * (XM[0] + XM[1]) * e * nn + (YM[0] + YM[1]) * Q(n, en))
+    S2 = (-(XG[2] * (n @ u1) + XG[3] * (n @ u2)) * nn - YG[2] * Q(n, u1) - YG[3] * Q(n, u2)
+          - YM[2] * H(n, v1) - YM[3] * H(n, v2) + 1.5 * (XM[2] + XM[3]) * e * nn + (YM[2] + YM[3]) * Q(n, en))
+    return FT[0:3], FT[6:9], FT[3:6], FT[9:12], S1, S2
+
+
 def lfdem_stress(x, a, box, params):
     """x (N, 3) positions and a (N,) radii in LF_DEM's axes and box [lx, ly, lz] (strain 0: no Lees–Edwards
     shift); params: lub_max_gap, lub_reduce_parameter, kn, contact_relaxation_time (t_n > 0),
