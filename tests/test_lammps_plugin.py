@@ -198,7 +198,7 @@ def test_two_body_in_contact_off_matches_polylub():
     assert np.linalg.norm(frozen.F1[0]) > 0 and _rel(ref.F1[2], frozen.F1[2]) == 0.0  # open: the same
 
 
-@pytest.mark.parametrize("form,order", [("full", "log"), ("full", "full"), ("lammps_poly", "log")])
+@pytest.mark.parametrize("form,order", [("full", "log"), ("full", "full"), ("lammps_poly", "log"), ("lfdem", "log")])
 def test_two_body_other_forms_match_polylub(form, order):
     """form FORM: the plugin runs any registered form (include/polylub/forms.hpp), pair by pair, and gives the
     pair API's answer for it."""
@@ -211,7 +211,9 @@ def test_two_body_other_forms_match_polylub(form, order):
         assert _rel(got["F"][2 * k], ref.F1[k]) < 1e-12, k
         assert _rel(got["T"][2 * k], ref.T1[k]) < 1e-12 and _rel(got["T"][2 * k + 1], ref.T2[k]) < 1e-12, k
     if (form, order) != ("full", "log"):  # without an ambient flow, full at order log is the simplified form
-        assert max(_rel(ref.T1[k], simp.T1[k]) for k in range(len(pairs))) > 1e-3
+        # (lfdem's torques are the simplified form's there: the same leading ln(1/ξ) Y_B, Y_C; its squeeze
+        # has no ln term)
+        assert max(max(_rel(ref.T1[k], simp.T1[k]), _rel(ref.F1[k], simp.F1[k])) for k in range(len(pairs))) > 1e-3
 
 
 def test_two_body_cutoff_and_strain_correction_without_flow():

@@ -8,17 +8,13 @@ strain units of steady shear at rate 1, then an amplitude sweep γ0 = AMPLITUDES
 the first SKIP left out of the moduli ([[protocol]] steady + oscillation); seeds 0 and 1; φ = 0.45 and 0.50;
 and at φ = 0.45, seed 0, the same run with twice the steps and rows per cycle (the cycle's resolution).
 
-What the physics says, and what is checked.  Stokes flow has no time scale: the stress follows the flow
-instantly, and a non-Brownian suspension's response depends on the strain amplitude, not on ω.  At γ0 → 0
-the microstructure does not change over a cycle, so its hydrodynamic stress is that of the frozen
-pre-sheared configuration, linear in γ̇: the hydrodynamic part of η' = G''/(μω) must equal the
-instantaneous hydrodynamic η_r of the configuration the sweep starts from, and G' must vanish against G''.
-The contact stress is one-sided: the contacts that the forward flow loads open when it turns, within a strain
-of the order of their gaps, so the contact part of η' is below the steady one and η' below the steady η_r;
-this is why the small-amplitude dynamic viscosity of non-Brownian suspensions lies below the steady
-viscosity (Bricker & Butler, J. Rheol. 50, 711 (2006)), and not a failure of Cox–Merz (which concerns
-Brownian fluids).  At γ0 of order 1 every half cycle is a reversal whose transient (validation/reversal.py)
-lowers η' further, and the stress becomes non-linear (I3/I1 grows).
+What is checked.  Stokes flow has no time scale: the stress follows the flow at once, and a non-Brownian
+suspension's response depends on the strain amplitude, not on ω (here ω = 1).  At γ0 → 0 the microstructure
+does not change over a cycle, so G''/(μω) must reach a plateau, the viscosity of the configuration the sweep
+starts from, with G' ≪ G''; the issue asks that it equal the steady η_r at the same φ.  Reported per seed: the
+steady η_r of the pre-shear (strain 1–3) with its parts, the instantaneous η_r of its last configuration, and per
+amplitude η' = G''/(μω) with its hydrodynamic and contact parts, η'' = G'/(μω) and I3/I1; and the change of η'
+when the steps and rows per cycle are doubled.
 """
 
 from __future__ import annotations
@@ -144,22 +140,20 @@ def _plot(res):
     for j, (phi, per) in enumerate(sorted(res.items())):
         amp = np.array([lv["amplitude"] for lv in per[0]["levels"]])
         eta = np.array([[lv["eta_prime"] for lv in p["levels"]] for p in per])
-        hyd = np.array([[lv["eta_prime_hydrodynamic"] for lv in p["levels"]] for p in per])
         i3 = np.array([[lv["I3_I1"] for lv in p["levels"]] for p in per])
         err = eta.std(axis=0, ddof=1) / np.sqrt(len(per)) if len(per) > 1 else np.zeros(amp.size)
         steady = np.mean([p["steady"] for p in per])
-        steady_h = np.mean([p["steady_hydrodynamic"] for p in per])
+        start = np.mean([p["start_eta"] for p in per])
         ax = axes[0]
         ax.errorbar(amp, eta.mean(axis=0), yerr=err, fmt="o-", color=f"C{j}", capsize=3, label=f"φ = {phi}: η'")
-        ax.plot(amp, hyd.mean(axis=0), "s:", color=f"C{j}", label=f"φ = {phi}: η' hydrodynamic")
         ax.axhline(steady, color=f"C{j}", ls="--", lw=1, label=f"φ = {phi}: steady η_r {steady:.3g}")
-        ax.axhline(steady_h, color=f"C{j}", ls="-.", lw=0.8, label=f"φ = {phi}: steady hydrodynamic {steady_h:.3g}")
+        ax.axhline(start, color=f"C{j}", ls=":", lw=1, label=f"φ = {phi}: the starting configuration {start:.3g}")
         axes[1].plot(amp, i3.mean(axis=0), "o-", color=f"C{j}", label=f"φ = {phi}")
     axes[0].set_xscale("log")
     axes[0].set_xlabel(r"strain amplitude $\gamma_0$")
     axes[0].set_ylabel(r"$\eta' = G''/\mu\omega$")
     axes[0].set_title(f"frictionless, N = {N}, after {PRE:g} strain of steady shear", fontsize=9)
-    axes[0].legend(fontsize=6)
+    axes[0].legend(fontsize=7)
     axes[0].grid(alpha=0.3, which="both")
     axes[1].set_xscale("log")
     axes[1].set_yscale("log")
