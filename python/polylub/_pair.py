@@ -85,7 +85,8 @@ def pair_lubrication(x1, x2, a, b, U1, U2, w1, w2, E=None, Omega=None, mu=1.0,
     or (M, 3, 3), symmetric and traceless; ``Omega`` (3,) or (M, 3).  All
     velocities are lab-frame.  ``form`` is one of "simplified" (physics.md §3,
     default), "full" (grand-resistance contraction), "ball_melrose" (equal
-    spheres) or "lammps_poly" (bug-for-bug LAMMPS lubricate/poly).  With
+    spheres), "lammps_poly" (bug-for-bug LAMMPS lubricate/poly) or "lfdem" (LF_DEM's
+    lubrication, docs/physics.md §3; with regularization "shift").  With
     ``h_min`` None, touching or overlapping spheres are an error; otherwise
     the dimensionless gap xi = 2h/(a+b) is regularised at ``h_min``:
     ``regularization`` "floor" evaluates the scalars at max(xi, h_min),
