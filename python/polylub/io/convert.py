@@ -16,10 +16,12 @@ from typing import Iterable, Iterator, List, Union
 
 import numpy as np
 
+from .._atomic import atomic_write_text
 from ._frame import Frame
 from .gsd_io import gsd_series, iter_gsd, read_gsd, write_gsd
 from .lammps_data import read_lammps_data, write_lammps_data
 from .lfdem import read_lfdem, write_lfdem
+from .lfdem_data import is_lfdem_data, lfdem_rheology, read_lfdem_data
 from .xyz import iter_xyz, read_xyz, write_xyz
 
 #: Extension (lower case) → format name.
@@ -109,10 +111,23 @@ def convert(src, dst, index: Union[int, None] = -1) -> int:
     ``index`` selects one frame; ``index=None`` converts all frames (the
     destination must then be GSD or XYZ unless the source has one frame).
     """
+    if is_lfdem_data(src):  # an LF_DEM data_* time series: its rheology as CSV, polylub's names and axes
+        return _data_to_csv(src, dst)
     detect_format(dst)
     frames: List[Frame] = list(iter_frames(src)) if index is None else [load(src, index)]
     save(dst, frames)
     return len(frames)
+
+
+def _data_to_csv(src, dst) -> int:
+    if os.path.splitext(os.fspath(dst))[1].lower() != ".csv":
+        raise ValueError(f"{os.fspath(dst)}: an LF_DEM data file ({os.fspath(src)}) converts to a .csv table")
+    cols = lfdem_rheology(read_lfdem_data(src))
+    names = list(cols)
+    rows = np.column_stack([cols[k] for k in names]) if names else np.zeros((0, 0))
+    text = ",".join(names) + "\n" + "".join(",".join(format(v, ".12g") for v in r) + "\n" for r in rows)
+    atomic_write_text(dst, text)
+    return len(rows)
 
 
 def info(path) -> dict:

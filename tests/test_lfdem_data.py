@@ -1,0 +1,81 @@
+"""LF_DEM's data_* time series (issue 15, item 4; ../shared/spec/lfdem.md §8.4): read by column name, mapped to
+polylub's names, converted to CSV by ``polylub convert``; bad files get one line naming the line."""
+
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from polylub.io import lfdem_rheology, read_lfdem_data
+
+NAMES = ["time", "cumulated shear strain", "shear rate", "viscosity", "Viscosity(contact)", "Viscosity(dashpot)",
+         "Viscosity(hydro)", "Viscosity(repulsion)", "inviscid function 0th", "inviscid function 3rd", "N1 viscosity",
+         "N2 viscosity", "particle pressure", "particle pressure contact", "energy", "min gap",
+         "max tangential displacement", "max rolling displacement", "contact number", "frictional contact number",
+         "number of interaction", "max velocity", "max angular velocity", "dt", "kn", "kt", "kr"]
+
+
+def write_data(path, rows, units="hydro", extra_cols=True):
+    head = ["# LF_DEM version 00fa7cc", "# np 500", "# VF 0.55", "# Lx 17.7452", "# Ly 17.7452", "# Lz 17.7452",
+            "# flow_type shear", f"# data in {units} units."]
+    head += [f"#{k + 1}: {n}" for k, n in enumerate(NAMES)]
+    if extra_cols:
+        head.append(f"#{len(NAMES) + 1}-{len(NAMES) + 3}: shear strain")
+    body = [" ".join(format(v, ".6g") for v in r) for r in rows]
+    path.write_text("\n".join(head) + "\n\n" + "\n".join(body) + "\n")
+
+
+def _rows(m=4):
+    rng = np.random.default_rng(1)
+    r = rng.uniform(-3, 30, (m, len(NAMES) + 3))
+    r[:, 1] = np.linspace(0, 0.06, m)
+    return r
+
+
+def test_read_by_name_and_map(tmp_path):
+    rows = _rows()
+    p = tmp_path / "data_x.dat"
+    write_data(p, rows)
+    d = read_lfdem_data(p)
+    assert d["header"]["np"] == 500 and d["header"]["VF"] == 0.55 and d["header"]["units"] == "hydro"
+    assert np.allclose(d["columns"]["viscosity"], [float(format(v, ".6g")) for v in rows[:, 3]])
+    assert d["columns"]["shear strain"].shape == (4, 3)
+    r = lfdem_rheology(d)
+    assert np.array_equal(r["eta_r"], d["columns"]["viscosity"]) and np.array_equal(r["N2"], d["columns"]["N2 viscosity"])
+    assert np.array_equal(r["strain"], d["columns"]["cumulated shear strain"])
+    out = tmp_path / "rheology.csv"
+    p2 = subprocess.run([sys.executable, "-m", "polylub", "convert", str(p), str(out)], capture_output=True, text=True)
+    assert p2.returncode == 0, p2.stderr
+    head = out.read_text().splitlines()[0].split(",")
+    assert head[:2] == ["strain", "shear_rate"] and "eta_r" in head and "pressure" in head
+    table = np.loadtxt(out, delimiter=",", skiprows=1)
+    assert table.shape == (4, len(head)) and np.allclose(table[:, head.index("eta_r")], r["eta_r"])
+
+
+def test_bad_files_name_the_line(tmp_path):
+    p = tmp_path / "data_bad.dat"
+    rows = _rows()
+    write_data(p, rows)
+    text = p.read_text().splitlines()
+    text[-1] = text[-1].rsplit(" ", 1)[0]  # one field short
+    p.write_text("\n".join(text) + "\n")
+    with pytest.raises(ValueError, match=r"data_bad.dat: line \d+: \d+ fields, the header declares 30 columns"):
+        read_lfdem_data(p)
+    q = tmp_path / "data_gap.dat"
+    write_data(q, rows)
+    q.write_text(q.read_text().replace("#5: Viscosity(contact)", "#6: Viscosity(contact)"))
+    with pytest.raises(ValueError, match=r"line 13: column 6 where column 5 was expected"):
+        read_lfdem_data(q)
+    r = tmp_path / "data_units.dat"
+    write_data(r, rows, units="repulsion")
+    with pytest.raises(ValueError, match="units: the data are in 'repulsion' units"):
+        lfdem_rheology(read_lfdem_data(r))
+    p3 = subprocess.run([sys.executable, "-m", "polylub", "convert", str(p), str(tmp_path / "o.csv")],
+                        capture_output=True, text=True)
+    assert p3.returncode == 2 and "fields, the header declares" in p3.stderr and "Traceback" not in p3.stderr
+    good = tmp_path / "data_good.dat"
+    write_data(good, rows)
+    p4 = subprocess.run([sys.executable, "-m", "polylub", "convert", str(good), str(tmp_path / "o.gsd")],
+                        capture_output=True, text=True)
+    assert p4.returncode == 2 and "converts to a .csv table" in p4.stderr
