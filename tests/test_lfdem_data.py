@@ -1,6 +1,7 @@
 """LF_DEM's data_* time series (issue 15, item 4; ../shared/spec/lfdem.md §8.4): read by column name, mapped to
 polylub's names, converted to CSV by ``polylub convert``; bad files get one line naming the line."""
 
+import os
 import subprocess
 import sys
 
@@ -79,3 +80,44 @@ def test_bad_files_name_the_line(tmp_path):
     p4 = subprocess.run([sys.executable, "-m", "polylub", "convert", str(good), str(tmp_path / "o.gsd")],
                         capture_output=True, text=True)
     assert p4.returncode == 2 and "converts to a .csv table" in p4.stderr
+
+
+# ---- the parameter file (spec §8.3)
+from polylub.io import read_lfdem_params  # noqa: E402
+
+BENCH_PARAMS = os.path.join(os.path.dirname(__file__), "..", "..", "shared", "bench", "lfdem", "p_mu0.txt")
+
+
+def test_params_of_the_benchmark(tmp_path):
+    src = BENCH_PARAMS if os.path.exists(BENCH_PARAMS) else None
+    p = tmp_path / "p.txt"
+    p.write_text(open(src).read() if src else
+                 "lubrication_model = tangential;\nlub_max_gap = 0.5;\nlub_reduce_parameter = 1e-3;\n"
+                 "friction_model = 0;\nkn = 10000h;\nkt = 5000h;\ncontact_relaxation_time = 1e-3h;\n"
+                 "contact_relaxation_time_tan = -1h;\nintegration_method = 1;\ndisp_max = 1e-3;\n"
+                 "time_end = 5h;\ntime_interval_output_data = 2e-2h;\n")
+    d = read_lfdem_params(p)
+    assert d["lubrication_model"] == "tangential" and d["lub_max_gap"] == 0.5 and d["lub_reduce_parameter"] == 1e-3
+    assert d["friction_model"] == 0 and d["integration_method"] == 1 and d["disp_max"] == 1e-3
+    assert d["kn"] == (10000.0, "h") and d["kt"] == (5000.0, "h") and d["contact_relaxation_time"] == (1e-3, "h")
+    assert d["contact_relaxation_time_tan"] == (-1.0, "h") and d["time_end"] == (5.0, "h")
+
+
+def test_params_comment_rules_and_errors(tmp_path):
+    p = tmp_path / "p.txt"
+    p.write_text("/* before: fine */ kn = 2e3kn; fixed_dt = true; mu_static = 0.5; trailing text")
+    assert read_lfdem_params(p) == {"kn": (2000.0, "kn"), "fixed_dt": True, "mu_static": 0.5}
+    bad = [("kn = 1e4h /* after the value wipes it */;", r"statement 1: empty"),
+           ("kn = 1e4h; // no", r"'//' comments are not allowed"),
+           ("kn = 1e4;", r"kn: a dimensional value needs a unit suffix"),
+           ("kn = 1e4q;", r"kn: a dimensional value needs a unit suffix"),
+           ("bogus_key = 1;", r"bogus_key: not a parameter that polylub reads"),
+           ("fixed_dt = yes;", r"fixed_dt: expected true or false"),
+           ("friction_model = 1.5;", r"friction_model: expected an integer"),
+           ("disp_max = 1e-3h;", r"disp_max: expected a plain number"),
+           ("kn 1e4h;", r"statement 1: expected key = value"),
+           ("/* open kn = 1e4h;", r"statement 1: an unterminated /\* comment")]
+    for text, msg in bad:
+        p.write_text(text)
+        with pytest.raises(ValueError, match=msg):
+            read_lfdem_params(p)

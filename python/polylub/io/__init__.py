@@ -29,6 +29,7 @@ from ._frame import Frame, lattice_offsets, radius_types, wrap_primary
 from .convert import FORMATS, convert, detect_format, format_info, frame_count, info, iter_frames, load, save
 from .lfdem import read_lfdem, write_lfdem
 from .lfdem_data import lfdem_rheology, read_lfdem_data
+from .lfdem_params import read_lfdem_params
 from .gsd_io import append_gsd, gsd_frame_count, gsd_series, iter_gsd, read_gsd, truncate_gsd, write_gsd
 from .lammps_data import read_lammps_data, write_lammps_data
 from .xyz import iter_xyz, read_xyz, write_xyz, xyz_frame_count
@@ -37,7 +38,7 @@ __all__ = [
     "Frame", "FORMATS", "load", "save", "convert", "info", "format_info", "detect_format",
     "frame_count", "iter_frames",
     "write_gsd", "append_gsd", "read_gsd", "iter_gsd", "gsd_frame_count", "gsd_series", "truncate_gsd",
-    "write_lammps_data", "read_lammps_data", "read_lfdem", "write_lfdem", "read_lfdem_data", "lfdem_rheology",
+    "write_lammps_data", "read_lammps_data", "read_lfdem", "write_lfdem", "read_lfdem_data", "lfdem_rheology", "read_lfdem_params",
     "write_xyz", "read_xyz", "iter_xyz", "xyz_frame_count",
     "wrap_primary", "lattice_offsets", "radius_types",
 ]
