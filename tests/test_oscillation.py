@@ -239,11 +239,15 @@ def test_interrupted_mid_oscillation_resumes_bitwise(reference, tmp_path):
                          text=True, env=_env())
     ck = out / "checkpoint" / "state.npz"
     assert wait_for_checkpoint(ck, p, lambda m: m["stage"] == 1 and m.get("cycle", 0) >= 1)
+    p.send_signal(signal.SIGSTOP)  # frozen at once: the SIGINT then ends it at the next cycle's end
+    _, seen = load_checkpoint(ck)
     p.send_signal(signal.SIGINT)
+    p.send_signal(signal.SIGCONT)
     _, err = p.communicate(timeout=300)
     assert p.returncode == 128 + int(signal.SIGINT), err
     _, meta = load_checkpoint(ck)
-    assert meta["stage"] == 1 and 1 <= meta["cycle"] < 4, meta["stage"]  # stopped inside the oscillation
+    if seen["stage"] == 1 and seen["cycle"] <= 2:  # (a slow poll may see a later cycle)
+        assert meta["stage"] == 1 and 1 <= meta["cycle"] < 4, meta["cycle"]  # stopped inside the oscillation
     r = subprocess.run(_cmd("resume", str(out), "--quiet"), capture_output=True, text=True, env=_env(), timeout=600)
     assert r.returncode == 0, r.stderr
     assert (ref / "rheology.csv").read_bytes() == (out / "rheology.csv").read_bytes()
@@ -291,3 +295,34 @@ def test_checkpoint_mid_oscillation_restores_exactly(control):
         assert np.array_equal(getattr(a, k), getattr(b, k)[1:]), k
     assert np.array_equal(a.sigma, b.sigma[1:])
     assert np.array_equal(sim.state()["positions"], back.state()["positions"])
+
+
+def test_strain_targets_refused_while_oscillating_and_params_rebuild():
+    sim = Simulation(_susp(), friction=0.0)
+    sim.set_oscillation(strain_amplitude=0.01, omega=1.0, steps_per_cycle=40)
+    for call in (lambda: sim.run(0.5), lambda: sim.run_to(0.5)):
+        with pytest.raises(ValueError, match="the flow oscillates"):
+            call()
+    assert "oscillation" not in sim.params
+    Simulation(_susp(), **sim.params)  # the keywords rebuild a run (the oscillation is sim.oscillation)
+    with pytest.raises(ValueError, match="give one of strain_amplitude and stress_amplitude$"):
+        sim.set_oscillation(omega=1.0)
+    with pytest.raises(ValueError, match="not both"):
+        sim.set_oscillation(strain_amplitude=0.1, stress_amplitude=1.0)
+    with pytest.raises(ValueError, match="omega: .* too large"):
+        sim.set_oscillation(strain_amplitude=0.1, omega=1e308)
+    sim.set_flow(shear_rate=1.0)  # a steady flow again: strain targets work
+    sim.run_to(sim.strain + 0.001)
+
+
+def test_moduli_of_one_cycle_have_no_error_bar_not_nan():
+    omega = 1.0
+    sim = Simulation(_susp(seed=1), friction=0.0)
+    sim.compute_stress()
+    sim.clear_history()
+    sim.set_oscillation(strain_amplitude=1e-3, omega=omega, steps_per_cycle=60)
+    t0 = sim.time
+    sim.run_until(t0 + 2 * math.pi / omega)
+    m = moduli(_rows(sim.stress_history()), omega, t0, 1, 0)
+    assert m["G_loss_err"] is None and m["eta_prime_r_err"] is None and m["G_loss"] > 0
+    json.dumps(m, allow_nan=False)  # valid JSON: no NaN or Infinity

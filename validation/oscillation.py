@@ -71,8 +71,9 @@ def run(jobs):
 
 
 def _start_configuration(d):
-    """The instantaneous eta_r and its hydrodynamic part of the configuration the sweep starts from (the
-    re-solve of the pre-shear's last configuration at the oscillation's start: the last row of stage 0)."""
+    """eta_r and its hydrodynamic and contact parts at the end of the pre-shear: the last row of stage 0 (an
+    average over its last 1e-3 strain; the oscillation's own first solve starts stage 1's rows and is not a
+    row itself)."""
     from polylub.table import read_table
     t = read_table(os.path.join(d, "rheology.csv"))
     k = np.nonzero(t["stage"] == 0)[0][-1]

@@ -76,6 +76,15 @@ def _parser():
     return p
 
 
+def _pm(err):
+    """' ± err', or ' (one cycle: no error)' where there is none."""
+    return f" ± {err:.2g}" if err is not None else " (one cycle: no error)"
+
+
+def _g(x):
+    return "-" if x is None else f"{x:.2g}"
+
+
 def _report(summary, out=None):
     stages = summary.get("protocol") or []
     for k, stg in enumerate(stages):
@@ -83,9 +92,9 @@ def _report(summary, out=None):
             o = stg.get("oscillation")
             flow = (f"strain amplitude {stg['value']:.4g}" if stg["control"] == "rate"
                     else f"stress amplitude {stg['value']:.4g}") + f", omega {stg['omega']:.4g}"
-            res = (f"G' = {o['G_storage']:.4g} ± {o['G_storage_err']:.2g}, G'' = {o['G_loss']:.4g} ± "
-                   f"{o['G_loss_err']:.2g} (mu/time), eta'_r = G''/(mu omega) = {o['eta_prime_r']:.4g}, "
-                   f"measured strain amplitude {o['strain_amplitude']:.4g}, I3/I1 = {o['I3_I1']:.2g} "
+            res = (f"G' = {o['G_storage']:.4g}{_pm(o['G_storage_err'])}, G'' = {o['G_loss']:.4g}"
+                   f"{_pm(o['G_loss_err'])} (mu/time), eta'_r = G''/(mu omega) = {o['eta_prime_r']:.4g}, "
+                   f"measured strain amplitude {o['strain_amplitude']:.4g}, I3/I1 = {_g(o['I3_I1'])} "
                    f"(cycles {stg['skip_cycles']} to {stg['cycles']})"
                    if o else f"no moduli ({stg.get('steady_note', '')})")
             print(f"stage {k} (oscillation, {flow}): {res}")

@@ -17,7 +17,8 @@ What a row holds: the clock of its last record (``step, strain, time``),
 ``shear_rate`` and ``dt`` the averages over the row (dt = span / steps),
 ``span``; the stresses averaged *dimensionally* and divided by
 μ|<γ̇>_row| (``rate_unit`` = |<γ̇>_row|; in an oscillation, whose rate passes
-through zero, by its fixed μγ̇_u, ``rate_unit`` = γ0ω or σ0/μ), so that σ·μ|γ̇| of the row is the row's mean dimensional stress
+through zero, by its fixed μγ̇_u, ``rate_unit`` = γ0ω or σ0/μ; so σ·μ·``rate_unit``
+of a row is the row's mean dimensional stress), so that σ·μ|γ̇| of the row is the row's mean dimensional stress
 (under stress control the steady viscosity is σ/μ<γ̇>, time-weighted); the
 counts (contacts, iterations, passes, ...) and the stiffness averaged; the
 largest overlaps and the residual the largest over the row.

@@ -15,7 +15,7 @@ rows per cycle.  With the complex first harmonics x̂ = b_1 − i a_1 (x = Re x�
     G* = σ̂/γ̂ = G' + i G'',   tan δ = G''/G',   η' = G''/ω,   η'' = G'/ω,
 
 and I3/I1 = |σ̂_3|/|σ̂_1|.  The errors are the standard errors of the per-cycle values (the same fit on each
-cycle alone).  Units: the moduli are dimensional (μ/time); ``eta_prime_r`` = G''/(μω) and
+cycle alone; None with one cycle, as tan δ with G' = 0 and I3/I1 without stress).  Units: the moduli are dimensional (μ/time); ``eta_prime_r`` = G''/(μω) and
 ``eta_dprime_r`` = G'/(μω) are relative to the solvent, comparable with a steady η_r, and
 ``eta_prime_r_parts`` splits η'_r by contribution (hydrodynamic, contact, repulsion) as the steady
 ``eta_r_parts`` do.
@@ -96,8 +96,8 @@ def moduli(t: dict, omega: float, t0: float, cycles: int, skip_cycles: int, visc
     per = np.array(per)
     n = per.size
 
-    def err(x):
-        return float(np.std(x, ddof=1) / math.sqrt(n)) if n > 1 else math.nan
+    def err(x, scale=1.0):  # None with a single cycle (no spread to measure)
+        return float(np.std(x, ddof=1) / math.sqrt(n)) / scale if n > 1 else None
 
     w = np.where(span[used] > 0, span[used], 1.0)
 
@@ -113,11 +113,11 @@ def moduli(t: dict, omega: float, t0: float, cycles: int, skip_cycles: int, visc
             x = sum(np.asarray(t[f"{c}_xy"], dtype=float)[used] for c in cols) * unit
             parts[name] = float((harmonic_fit(time[used], span[used], x, omega, t0)[0] / g1).imag / mu_w)
     return dict(eta_prime_r_parts=parts,G_storage=float(G.real), G_storage_err=err(per.real), G_loss=float(G.imag),
-                G_loss_err=err(per.imag), tan_delta=float(G.imag / G.real) if G.real != 0 else math.inf,
+                G_loss_err=err(per.imag), tan_delta=float(G.imag / G.real) if G.real != 0 else None,
                 delta=float(math.atan2(G.imag, G.real)), eta_prime_r=float(G.imag / mu_w),
-                eta_prime_r_err=err(per.imag) / mu_w, eta_dprime_r=float(G.real / mu_w),
-                eta_dprime_r_err=err(per.real) / mu_w, strain_amplitude=float(abs(g1)),
-                stress_amplitude=float(abs(s1)), I3_I1=float(abs(s3) / abs(s1)) if abs(s1) > 0 else math.nan,
+                eta_prime_r_err=err(per.imag, mu_w), eta_dprime_r=float(G.real / mu_w),
+                eta_dprime_r_err=err(per.real, mu_w), strain_amplitude=float(abs(g1)),
+                stress_amplitude=float(abs(s1)), I3_I1=float(abs(s3) / abs(s1)) if abs(s1) > 0 else None,
                 N1=mean("N1"), N2=mean("N2"), pressure=mean("pressure"), omega=float(omega),
                 cycles_used=int(cycles - skip_cycles), rows_used=int(used.sum()))
 

@@ -165,7 +165,7 @@ def plot_protocol(table: dict, stages: list, path=None):
             o = [stages[k]["oscillation"] for k in osc]
             x = [m["strain_amplitude"] for m in o]
             for key, lab, c in (("G_storage", "G'", "C0"), ("G_loss", "G''", "C3")):
-                ax.errorbar(x, [abs(m[key]) for m in o], yerr=np.nan_to_num([m[f"{key}_err"] for m in o]),
+                ax.errorbar(x, [abs(m[key]) for m in o], yerr=[m[f"{key}_err"] or 0.0 for m in o],
                             fmt="o-", color=c, capsize=3, label=lab)
             ax.set_xscale("log")
             ax.set_yscale("log")

@@ -21,8 +21,8 @@ In the TOML, one ``[[protocol]]`` table per segment, in order (docs/cli.md §5):
     # steps_per_cycle = 500, rows_per_cycle = 100: the least steps and the rows of rheology.csv per cycle
 
 ``stages`` flattens the segments into stages of one flow each: (kind, segment index, control, value, length
-in accumulated strain |dγ|; an oscillation's length is its nominal 4γ0·cycles, 4σ0·cycles/(μω) under stress,
-for the progress bar only).  The runner (runner.py) lands on every stage end (an oscillation: on every
+in accumulated strain |dγ|; an oscillation's length is its nominal 4γ0·cycles, under stress 4σ0·cycles/ω (the
+strain of a fluid of unit viscosity), for the progress bar only).  The runner (runner.py) lands on every stage end (an oscillation: on every
 cycle's end, in time) and changes the flow there (Simulation.set_flow, set_oscillation), so that a protocol
 restarts exactly, mid-segment included.  An oscillation does not change the flow that the segments after it
 take up (a reversal after it reverses the flow before it).  ``segment_summaries``
@@ -204,7 +204,8 @@ def stages(segments: list, control: str, value: float) -> list:
 
 
 def stage_windows(st: list):
-    """(start, end) of each stage in accumulated strain."""
+    """(start, end) of each stage on the nominal scale: the sums of the stage lengths (accumulated strain, an
+    oscillation's nominal one)."""
     ends = np.cumsum([s["length"] for s in st])
     return list(zip(np.r_[0.0, ends[:-1]].tolist(), ends.tolist()))
 

@@ -153,11 +153,8 @@ class _Run:
         self.meta["stage_acc0"] = start
         try:
             if st["kind"] == "oscillation":
-                key = "strain_amplitude" if st["control"] == "rate" else "stress_amplitude"
-                self.sim.set_oscillation(**{key: st["value"]}, omega=st["omega"],
-                                         steps_per_cycle=st["steps_per_cycle"])
-                self.meta["cycle"], self.meta["osc_t0"] = 0, self.sim.time
-                self.rows.by_time(st["period"] / st["rows_per_cycle"], self.sim.time)
+                _set_oscillation(self.sim, st)
+                self.start_clock()
             else:
                 if st["control"] == "rate":
                     self.sim.set_flow(shear_rate=st["value"])
@@ -166,6 +163,14 @@ class _Run:
                 self.rows.by_time(None)
         except ConvergenceError as e:
             raise RunError(f"{e} (start of protocol stage {self.meta['stage']}, strain {self.sim.strain:.6g})") from None
+        except ValueError as e:
+            raise ConfigError(f"protocol[{st['segment']}]: {e}") from None
+
+    def start_clock(self):
+        """An oscillation's clock from now (its phase origin): cycles done, t0, and rows_per_cycle rows per cycle."""
+        st = self.stage()
+        self.meta["cycle"], self.meta["osc_t0"] = 0, self.sim.time
+        self.rows.by_time(st["period"] / st["rows_per_cycle"], self.sim.time)
 
     def _hit(self, key, done):
         every = self.o[key]
@@ -183,7 +188,7 @@ class _Run:
                                f"(largest overlap {h.max_overlap[k]:.3g}, residual {h.residual[k]:.3g}); "
                                f"reduce run.max_displacement or stiffen contact.kn")
             self.rows_pending += rows_text(self.rows.rows(h, int(new[0])), stage=self.meta["stage"])
-            # the progress line's mean (not of an oscillation, whose eta_r column is sigma_xy/(mu gamma_0 omega))
+            # the progress line's mean (not of an oscillation, whose eta_r column is no viscosity: docs/cli.md §5)
             steady = self.stage()["kind"] != "oscillation" and self.done() >= self.cfg["run"]["skip_strain"]
             sel = new if steady else new[:0]
             acc = self.meta.setdefault("eta_acc", [0.0, 0])
@@ -299,6 +304,12 @@ class _Run:
         return acc[0] / acc[1] if acc[1] else None
 
 
+def _set_oscillation(sim, st):
+    """The oscillation of stage st into force (Simulation.set_oscillation: re-solved and recorded)."""
+    key = "strain_amplitude" if st["control"] == "rate" else "stress_amplitude"
+    sim.set_oscillation(**{key: st["value"]}, omega=st["omega"], steps_per_cycle=st["steps_per_cycle"])
+
+
 def _prepare_dir(out):
     if os.path.exists(os.path.join(out, "checkpoint", "state.npz")) or os.path.exists(os.path.join(out, "rheology.csv")):
         raise ConfigError(f"{out}: already holds a run; continue it with 'polylub resume {out}' or choose another --out")
@@ -318,8 +329,11 @@ def start_run(config_path, overrides=(), out=None, quiet=False, log=None):
         kw.update(shear_rate=st[0]["value"] * st[0].get("omega", 1.0), stress=None)
     else:
         kw.update(stress=st[0]["value"])
-    try:
+    try:  # the first solve (an oscillation's, when the run starts with one) before anything is written
         sim = Simulation(susp, **kw, strain=strain0)
+        if st[0]["kind"] == "oscillation":
+            _set_oscillation(sim, st[0])
+        sim.compute_stress()
     except ConvergenceError as e:
         raise RunError(f"{e} (initial configuration, strain {strain0:g})") from None
     except ValueError as e:
@@ -331,11 +345,7 @@ def start_run(config_path, overrides=(), out=None, quiet=False, log=None):
                 rows=0, frames=0, last_step=-1, wall_s=0.0, n=susp.n, segments=1)
     r = _Run(cfg, out, sim, meta, quiet, log)
     if st[0]["kind"] == "oscillation":
-        r.begin_stage()  # the first solve is the oscillation's
-    try:
-        sim.compute_stress()
-    except ConvergenceError as e:
-        raise RunError(f"{e} (initial configuration, strain {strain0:g})") from None
+        r.start_clock()
     r.collect()
     r.frame()
     r.flush(0.0)
@@ -366,10 +376,6 @@ def resume_run(out, quiet=False, log=None, strain=None):
                           "version); start a new run")
     _trim(out, meta)
     cfg = meta["config"]
-    if "stages" not in meta:  # a checkpoint of a polylub before protocols: one stage
-        cfg.setdefault("protocol", None)
-        meta.update(stages=run_stages(cfg), stage=0, acc=abs(meta["strain"] - meta["strain0"]))
-    meta.setdefault("stage_acc0", protocol.stage_windows(meta["stages"])[meta["stage"]][0])
     if strain is not None:
         if not (strain > 0 and math.isfinite(strain)):
             raise ConfigError(f"--strain: must be > 0, got {strain!r}")
@@ -377,9 +383,14 @@ def resume_run(out, quiet=False, log=None, strain=None):
             raise ConfigError("--strain: the run ends in an oscillation, whose length is its cycles; add a "
                               "[[protocol]] segment in a new run instead")
         cfg["run"]["strain"] = float(strain)
-        # the last stage runs on to the new total (a protocol's last segment is extended)
+        # the last stage runs on to the new total (a protocol's last segment is extended): in accumulated strain
+        # from where it started when it has (the total that summary.json and the NOT STEADY hint give, after an
+        # oscillation too), on the nominal scale otherwise
         st = meta["stages"]
-        st[-1]["length"] = max(st[-1]["length"] + float(strain) - protocol.stage_windows(st)[-1][1], 0.0)
+        if meta["stage"] == len(st) - 1:
+            st[-1]["length"] = max(float(strain) - meta["stage_acc0"], 0.0)
+        else:
+            st[-1]["length"] = max(st[-1]["length"] + float(strain) - protocol.stage_windows(st)[-1][1], 0.0)
         write_text(os.path.join(out, "config.toml"), dump_toml(cfg))
     try:
         sim = Simulation.from_checkpoint(state)

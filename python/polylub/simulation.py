@@ -194,7 +194,9 @@ class Simulation:
 
     @property
     def params(self) -> dict:
-        return dict(self._params)
+        """The keywords that rebuild this run (Simulation(suspension, **params)); the oscillation in force is
+        :attr:`oscillation`."""
+        return {k: v for k, v in self._params.items() if k != "oscillation"}
 
     @property
     def threads(self) -> int:
@@ -222,6 +224,7 @@ class Simulation:
             raise ValueError(f"max_steps: expected an integer >= 1, got {max_steps!r}")
         if callback is not None and not callable(callback):
             raise ValueError("callback: must be callable")
+        self._no_oscillation("run")
         self._engine.evaluate()
         direction = math.copysign(1.0, self._engine.shear_rate if self._control == "rate" else self._stress_target)
         start = self.strain
@@ -242,6 +245,7 @@ class Simulation:
     def run_to(self, strain) -> "Simulation":
         """Advance until the accumulated strain reaches ``strain`` (rate
         control: exactly; stress control: the first step at or past it)."""
+        self._no_oscillation("run_to")
         self._engine.run_to(_number(strain, "strain"), -1)
         return self
 
@@ -333,7 +337,8 @@ class Simulation:
         ``steps_per_cycle`` steps per period.  Re-solved and recorded at once, as :meth:`set_flow`; the
         recorded stresses are then in units of μγ0ω (or σ0), the ``rate_unit`` of the records."""
         if (strain_amplitude is None) == (stress_amplitude is None):
-            raise ValueError("set_oscillation: give strain_amplitude or stress_amplitude, not both")
+            raise ValueError("set_oscillation: give one of strain_amplitude and stress_amplitude"
+                             + (", not both" if strain_amplitude is not None else ""))
         control = "rate" if strain_amplitude is not None else "stress"
         amp = _number(strain_amplitude if control == "rate" else stress_amplitude,
                       "strain_amplitude" if control == "rate" else "stress_amplitude", positive=True)
@@ -343,6 +348,8 @@ class Simulation:
             raise ValueError(f"steps_per_cycle: expected an integer >= 8, got {steps_per_cycle!r}")
         osc = dict(control=control, amplitude=amp, omega=omega, t0=self.time, strain0=self.strain,
                    steps_per_cycle=int(steps_per_cycle))
+        if not (_max_dt(osc) > 0.0 and math.isfinite(amp * omega)):
+            raise ValueError(f"omega: {omega:g} is too large (the step T/steps_per_cycle underflows)")
         self._engine.set_oscillation(control, amp, omega, osc["t0"], osc["strain0"], _max_dt(osc), True)
         self._control = control
         self._stress_target = amp if control == "stress" else 0.0
@@ -350,6 +357,11 @@ class Simulation:
         self._params.update(control=control, shear_rate=amp * omega if control == "rate" else self._params["shear_rate"],
                             stress=amp if control == "stress" else None, oscillation=osc)
         return self
+
+    def _no_oscillation(self, name):
+        if "oscillation" in self._params:  # the strain stays within gamma_c ± gamma_0: a strain target may never come
+            raise ValueError(f"{name}: the flow oscillates (set_oscillation); advance it with run_until(time) or "
+                             "run_accumulated(strain), or end it with set_flow")
 
     @property
     def oscillation(self):
@@ -376,7 +388,8 @@ class Simulation:
     # -- results ------------------------------------------------------------
     def compute_stress(self) -> Stress:
         """Solve the velocities of the current configuration (without moving it)
-        and return its instantaneous stress, in units of mu*gamma_dot."""
+        and return its instantaneous stress, in units of mu*gamma_dot (in an oscillation, of the fixed
+        mu*gamma_u: rate_unit, docs/cli.md §5)."""
         c = self._engine.current()
         return Stress.from_parts(c, c["shear_rate"], self._viscosity, c["residual"], c["contacts"], c["rate_unit"])
 

@@ -154,6 +154,8 @@ class Simulation {
   // Steps until the strain reaches `strain` (rate control: exactly), or
   // max_steps steps (< 0: no limit).  Returns the steps taken.
   std::int64_t run_to(double strain, std::int64_t max_steps = -1) {
+    if (osc_.active())  // the strain stays within γ_c ± γ0: a target outside would never come
+      throw std::invalid_argument("run_to: the flow oscillates; advance it with run_until(time)");
     current();
     std::int64_t k = 0;
     target_ = &strain;

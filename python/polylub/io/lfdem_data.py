@@ -80,8 +80,11 @@ def read_lfdem_data(path) -> dict:
                 header["units"] = body[len("data in "):-len(" units.")]
             else:
                 key, _, value = body.partition(" ")
-                if key in ("np",):
-                    header[key] = int(value)
+                if key == "np":
+                    try:
+                        header[key] = int(value)
+                    except ValueError:
+                        raise _fail(path, f"line {k + 1}: np is not an integer ({value!r})") from None
                 elif key in ("VF", "Lx", "Ly", "Lz"):
                     try:
                         header[key] = float(value)
