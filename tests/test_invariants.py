@@ -108,7 +108,8 @@ def _floor(c, out):
 ALL_FORM_ORDERS = [("full", o) for o in ("leading", "log", "full")] + \
                   [("simplified", o) for o in ("leading", "log", "full")] + \
                   [("ball_melrose", o) for o in ("leading", "log", "full")] + \
-                  [("lammps_poly", o) for o in ("leading", "log")]
+                  [("lammps_poly", o) for o in ("leading", "log")] + \
+                  [("lfdem", o) for o in ("leading", "log")]
 
 
 @pytest.mark.parametrize("form,order", ALL_FORM_ORDERS)
@@ -134,7 +135,8 @@ def test_rotation_covariance(form, order, data):
 SWAP_FORM_ORDERS = [("full", o) for o in ("leading", "log", "full")] + \
                    [("simplified", o) for o in ("leading", "log")] + \
                    [("ball_melrose", o) for o in ("leading", "log")] + \
-                   [("lammps_poly", o) for o in ("leading", "log")]
+                   [("lammps_poly", o) for o in ("leading", "log")] + \
+                   [("lfdem", o) for o in ("leading", "log")]
 
 
 @pytest.mark.parametrize("form,order", SWAP_FORM_ORDERS)

@@ -125,3 +125,73 @@ def test_reference_reproduces_lfdem():
     assert r["pairs"] == 2251
     for key, value in (("eta", 28.1306), ("N1", -2.46287), ("N2", 1.60687), ("pressure", -2.90441)):
         assert r[key] == pytest.approx(value, rel=5e-6, abs=0), key
+
+
+def test_engine_reproduces_lfdem_strain_zero():
+    """LF_DEM's model in the engine on its benchmark configuration: form "lfdem" (shift 1e-3, range 0.5,
+    lubrication off in overlap, no Einstein stresslet) and LF_DEM's contacts (springs kn ā δ, the dashpots of
+    the lubrication blocks with c_n = 4 kn t_n and c_t = ln(1/δ), spec §3.5), in polylub's units (forces of
+    LF_DEM's 6πη0a²γ̇: kn = 6π·1e4).  Its strain-zero stress is the reference's to 1e-9 and LF_DEM's own
+    (issue 15: η_r 28.1306, N1 −2.46287, N2 1.60687, Π −2.90441) to its six printed digits."""
+    from polylub.io import load
+    path = BENCH if os.path.exists(BENCH) else DATA
+    fr = load(path)
+    s = Suspension(fr.positions, fr.radii, fr.box)
+    kn, tn, delta = 1e4, 1e-3, 1e-3
+    sim = Simulation(s, friction=0.0, form="lfdem", h_min=delta, h_max=0.5, regularization="shift",
+                     lubrication_in_contact="off", einstein=False, contact_scheme="explicit", kn=SIX_PI * kn,
+                     kt=SIX_PI * 5e3, dashpot=SIX_PI * 4 * kn * tn, tangential_dashpot=SIX_PI * math.log(1 / delta),
+                     mean_radius_springs=True, lubrication_dashpot=True, tol=1e-12, strain=fr.strain)
+    st = sim.compute_stress()
+    assert sim.contacts()["i"].size == 0  # (its closest pair is 4.3e-5 apart: the contact model does not act)
+    x, a, box = ref_lfdem.read_config(path)
+    ref = ref_lfdem.lfdem_stress(x, a, box, dict(lub_max_gap=0.5, lub_reduce_parameter=delta, kn=kn,
+                                                 contact_relaxation_time=tn))
+    assert sim.pairs()["i"].size == ref["pairs"] == 2251
+    for got, key in ((st.eta_r, "eta"), (st.N1, "N1"), (st.N2, "N2"), (st.pressure, "pressure")):
+        assert got == pytest.approx(ref[key], rel=1e-9), key
+    for got, value in ((st.eta_r, 28.1306), (st.N1, -2.46287), (st.N2, 1.60687), (st.pressure, -2.90441)):
+        assert got == pytest.approx(value, rel=5e-6)
+    with pytest.raises(ValueError, match="lubrication_dashpot: LF_DEM's contact model needs contact_scheme"):
+        Simulation(s, form="lfdem", lubrication_dashpot=True)
+
+
+def test_engine_lfdem_contacts_against_the_reference():
+    """LF_DEM's contact model (mean-radius springs, the lubrication-shaped dashpots with their affine torques
+    a_i n×f) on a configuration with overlapping pairs: the engine's stress against the reference's dense
+    solve, which follows the spec's §3.5 and §4.2."""
+    s0 = Suspension.random(80, 0.45, 1.4, 0.5, 2)
+    x = np.array(s0.positions)
+    L = np.array(s0.box)
+    a = np.array(s0.radii)
+    moved = set()
+    for i in range(len(a)):  # bring the nearest partner of a few spheres into overlap by 2e-3 a
+        if len(moved) >= 8 or i in moved:
+            continue
+        d = x - x[i]
+        d -= L * np.round(d / L)
+        h = np.linalg.norm(d, axis=1) - a - a[i]
+        h[i] = np.inf
+        j = int(np.argmin(h))
+        if j in moved or h[j] > 0.2:
+            continue
+        n = d[j] / np.linalg.norm(d[j])
+        x[j] = x[j] - (h[j] + 2e-3) * n
+        moved.update((i, j))
+    s = Suspension(x % L, a, L)
+    kn, tn, delta = 1e4, 1e-3, 1e-3
+    sim = Simulation(s, friction=0.0, form="lfdem", h_min=delta, h_max=0.5, regularization="shift",
+                     lubrication_in_contact="off", einstein=False, contact_scheme="explicit", kn=SIX_PI * kn,
+                     kt=SIX_PI * 5e3, dashpot=SIX_PI * 4 * kn * tn, tangential_dashpot=SIX_PI * math.log(1 / delta),
+                     mean_radius_springs=True, lubrication_dashpot=True, tol=1e-12)
+    st = sim.compute_stress()
+    assert sim.contacts()["i"].size >= 4
+    ref = ref_lfdem.lfdem_stress(_lfdem_axes(s.positions), s.radii, _lfdem_axes(s.box),
+                                 dict(lub_max_gap=0.5, lub_reduce_parameter=delta, kn=kn, contact_relaxation_time=tn))
+    for got, key in ((st.eta_r, "eta"), (st.N1, "N1"), (st.N2, "N2"), (st.pressure, "pressure")):
+        assert got == pytest.approx(ref[key], rel=1e-8), key
+    # and the contacts matter here: polylub's own point dashpot gives another stress
+    other = Simulation(s, friction=0.0, form="lfdem", h_min=delta, h_max=0.5, regularization="shift",
+                       lubrication_in_contact="off", einstein=False, contact_scheme="explicit", kn=SIX_PI * kn,
+                       kt=SIX_PI * 5e3, dashpot=SIX_PI * 4 * kn * tn, tol=1e-12).compute_stress()
+    assert abs(other.pressure - st.pressure) > 1e-3 * abs(st.pressure)

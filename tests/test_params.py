@@ -76,7 +76,7 @@ def test_choices_travel_by_name():
     e = _engine({"form": "full", "order": "full", "control": "rate", "scheme": "predictor_corrector"})
     e.evaluate()
     with pytest.raises(ValueError, match=r"^form: unknown value 'simple'; expected one of full, simplified, "
-                                         r"ball_melrose, lammps_poly$"):
+                                         r"ball_melrose, lammps_poly, lfdem$"):
         _engine({"form": "simple"})
     with pytest.raises(ValueError, match=r"^order: expected a name$"):
         _engine({"order": 1})

@@ -55,6 +55,13 @@ struct ContactParams {
   // Multiply the repulsion amplitude by the Derjaguin factor a1 a2/(a1 + a2),
   // as LF_DEM does for unequal spheres (then F_R is LF_DEM's amplitude).
   bool repulsion_derjaguin = false;
+  // LF_DEM's contact model (../shared/spec/lfdem.md §1.3, §3.5, §4.2; explicit springs only):
+  //  - mean_radius_springs: F_n = kn ā δ, F_t = kt ā ξ_t, F_r = kr ā ξ_r with ā = (a1 + a2)/2;
+  //  - lubrication_dashpot: the dashpots are the lubrication blocks of form "lfdem" without their 1/ξ and
+  //    ln(1/ξ) factors (contact_implicit.hpp, lubrication_dashpot), times γ_n (X_A) and γ_t (Y_A, Y_B, Y_C),
+  //    on the lab velocities, with LF_DEM's torques a_i n×f of the affine motion (contact_term.hpp).
+  bool mean_radius_springs = false;
+  bool lubrication_dashpot = false;
 
   // Throws std::invalid_argument whose message starts with the field name.
   void validate() const {
@@ -78,6 +85,8 @@ struct ContactParams {
     if (mu_r > 0 && kr == 0) bad("kr", "must be > 0 when mu_r > 0 (rolling friction needs a rolling spring)", kr);
   }
   bool sliding_friction() const noexcept { return mu_s > 0 && kt > 0; }
+  // The factor of the springs of a pair: ā = (a1 + a2)/2 with mean_radius_springs, 1 otherwise.
+  double spring_scale(double a1, double a2) const noexcept { return mean_radius_springs ? 0.5 * (a1 + a2) : 1.0; }
   bool rolling_friction() const noexcept { return mu_r > 0 && kr > 0; }
 };
 
@@ -213,14 +222,15 @@ inline ContactForces contact_force(const ContactParams& p, const PairGeometry& g
   if (!(g.h < 0)) return out;
   out.in_contact = true;
   const double delta = -g.h;
-  out.Fn = p.kn * delta;
+  const double sc = p.spring_scale(g.a1, g.a2);
+  out.Fn = sc * p.kn * delta;
   out.Fn_dashpot = -p.gamma_n * v_n;
   Vec3 F1 = (-(out.Fn + out.Fn_dashpot)) * g.n;
   const double load = friction_load(p, out.Fn);
   out.frictional = load > 0 && (p.sliding_friction() || p.rolling_friction());
   if (load > 0 && p.sliding_friction()) {
     bool at_cap = false;
-    const Vec3 Ft1 = detail::capped(p.kt * tangential(g.n, hist.xi_t), p.mu_s * load, at_cap);
+    const Vec3 Ft1 = detail::capped((sc * p.kt) * tangential(g.n, hist.xi_t), p.mu_s * load, at_cap);
     out.sliding = at_cap;
     F1 += Ft1;
     out.T1 = cross(g.l1 * g.n, Ft1);
@@ -228,7 +238,7 @@ inline ContactForces contact_force(const ContactParams& p, const PairGeometry& g
   }
   if (load > 0 && p.rolling_friction()) {
     bool at_cap = false;
-    const Vec3 Fr = detail::capped((-p.kr) * tangential(g.n, hist.xi_r), p.mu_r * load, at_cap);
+    const Vec3 Fr = detail::capped((-sc * p.kr) * tangential(g.n, hist.xi_r), p.mu_r * load, at_cap);
     const Vec3 Tr = g.q * cross(g.n, Fr);
     out.T1 += Tr;
     out.T2 -= Tr;
@@ -292,10 +302,11 @@ inline bool update_history(const ContactParams& p, ContactHistory& hist, const P
   xt += dt * tangential(n, kin.v_slip);
   xr += dt * tangential(n, kin.v_roll);
 
-  const double load = friction_load(p, load_end >= 0.0 ? load_end : p.kn * g_new.delta());
+  const double sc = p.spring_scale(g_new.a1, g_new.a2);
+  const double load = friction_load(p, load_end >= 0.0 ? load_end : sc * p.kn * g_new.delta());
   hist.sliding = false;
   if (load > 0 && p.sliding_friction()) {
-    const double cap = p.mu_s * load / p.kt;
+    const double cap = p.mu_s * load / (sc * p.kt);
     const double m = norm(xt);
     if (m > cap || (slid == 1 && m > 0.0)) {
       xt = (cap / m) * xt;
@@ -305,7 +316,7 @@ inline bool update_history(const ContactParams& p, ContactHistory& hist, const P
     xt = Vec3{};
   }
   if (load > 0 && p.rolling_friction()) {
-    const double cap = p.mu_r * load / p.kr;
+    const double cap = p.mu_r * load / (sc * p.kr);
     const double m = norm(xr);
     if (m > cap) xr = (cap / m) * xr;
   } else {

@@ -48,6 +48,7 @@
 #include <cmath>
 
 #include "contact.hpp"
+#include "kernels/lfdem.hpp"
 #include "vec.hpp"
 
 namespace polylub::contact {
@@ -71,10 +72,38 @@ struct ContactCoefficients {
   double XA = 0, YA = 0, YB11 = 0, YB21 = 0, YC11 = 0, YC12 = 0, YC21 = 0, YC22 = 0;
 };
 
+// LF_DEM's contact dashpot (../shared/spec/lfdem.md §3.5; ContactParams::lubrication_dashpot): the blocks of
+// form "lfdem" (kernels/lfdem.hpp, the scalars of spec §3.3 without their 1/ξ and ln(1/ξ) factors) times
+// γ_n for X_A and γ_t for Y_A, Y_B, Y_C, in the compact scalars of the simplified form: the force on 1 of
+// lab velocities (ΔU = U2 − U1, ω1, ω2) is F1 = X_A (n·ΔU) n + Y_A P·ΔU + (Y_B^11 ω1 + Y_B^21 ω2)×n, the
+// torques T1 = Y_B^11 ΔU×n − P·(Y_C^11 ω1 + Y_C^12 ω2), T2 = Y_B^21 ΔU×n − P·(Y_C^21 ω1 + Y_C^22 ω2).
+inline ContactCoefficients lubrication_dashpot(const ContactParams& p, const PairGeometry& g) noexcept {
+  const kernels::detail_lfdem::Geometric s = kernels::detail_lfdem::geometric(g.a1, g.a2);
+  ContactCoefficients c;
+  c.XA = p.gamma_n * s.XA11;
+  c.YA = p.gamma_t * s.YA11;
+  c.YB11 = p.gamma_t * s.YB11;
+  c.YB21 = p.gamma_t * s.YB21;
+  c.YC11 = p.gamma_t * s.YC11;
+  c.YC12 = c.YC21 = p.gamma_t * s.YC12;
+  c.YC22 = p.gamma_t * s.YC22;
+  return c;
+}
+inline void lubrication_dashpot_force(const ContactParams& p, const PairGeometry& g, const Vec3& dU, const Vec3& w1,
+                                      const Vec3& w2, Vec3& F1, Vec3& T1, Vec3& T2) noexcept {
+  const ContactCoefficients c = lubrication_dashpot(p, g);
+  const Vec3 n = g.n;
+  F1 = (c.XA * dot(n, dU)) * n + c.YA * tangential(n, dU) + cross(c.YB11 * w1 + c.YB21 * w2, n);
+  const Vec3 dUxn = cross(dU, n);
+  T1 = c.YB11 * dUxn - tangential(n, c.YC11 * w1 + c.YC12 * w2);
+  T2 = c.YB21 * dUxn - tangential(n, c.YC21 * w1 + c.YC22 * w2);
+}
+
 inline ContactCoefficients implicit_coefficients(const ContactParams& p, const PairGeometry& g,
                                                  const ActiveState& s, double dt) noexcept {
   ContactCoefficients c;
   if (!(g.h < 0) || !s.normal) return c;
+  if (p.lubrication_dashpot) return lubrication_dashpot(p, g);  // explicit springs only (dt = 0)
   c.XA = p.kn * dt + p.gamma_n;  // (C1)
   const bool fr = s.frictional && p.sliding_friction(), ro = s.frictional && p.rolling_friction();
   const double ct = fr ? (s.stick ? p.kt * dt + p.gamma_t : s.cs) : 0.0;  // (C2), (C6)

@@ -138,6 +138,11 @@ PARAMS = [
     _e("contact.critical_load_shifted", "bool", "Coulomb bound mu_s (F_n - F_CL) instead of mu_s F_n"),
     _e("contact.repulsion", "float", "electrostatic-like repulsion amplitude F_R"),
     _e("contact.debye_length", "float", "repulsion decay length lambda"),
+    _e("contact.mean_radius_springs", "bool", "springs scaled by the mean radius: F_n = kn (a1+a2)/2 delta, and kt, kr "
+       "alike (LF_DEM's; explicit scheme only)"),
+    _e("contact.lubrication_dashpot", "bool", "LF_DEM's contact dashpots: form lfdem's blocks without their 1/xi, "
+       "ln terms, times dashpot (X_A) and tangential_dashpot (Y_A, Y_B, Y_C), on the lab velocities "
+       "(explicit scheme only)"),
     _e("contact.repulsion_derjaguin", "bool", "scale F_R by the reduced radius (Derjaguin)"),
     # [run]
     Param("run.strain", "float", "strain units to run", 5.0, lo=0.0, lo_open=True),
@@ -345,6 +350,9 @@ def cross_check(v, name=lambda kw: kw):
         raise ValueError(f"{n('shear_rate')}: must be non-zero under rate control")
     if v["control"] == "stress" and not v["stress"]:
         raise ValueError(f"{n('stress')}: control = 'stress' needs a non-zero target shear stress sigma_xy")
+    for key in ("lubrication_dashpot", "mean_radius_springs"):
+        if v[key] and v["contact_scheme"] != "explicit":
+            raise ValueError(f"{n(key)}: LF_DEM's contact model needs {n('contact_scheme')} = 'explicit'")
     kn, kt, kr = v["kn"], v["kt"], v["kr"]
     if kn is not None and v["overlap"] is not None:
         raise ValueError(f"{n('overlap')}: give either {n('kn')} (a fixed stiffness) or {n('overlap')} (kn set by "

@@ -222,6 +222,14 @@ class ContactTerm {
     }
     // the forces of the pair moving affinely at unit rate: U1 = 0, U2 = d_y e_x, ω = Ω∞
     const LinearFlow unit = unit_;
+    if (p_.lubrication_dashpot) {  // LF_DEM's: the exact force, its torques a_i n×f (spec §3.5)
+      Vec3 T1, T2;
+      contact::lubrication_dashpot_force(p_, r.g, unit.relative_velocity(r.R * r.n), unit.omega(), unit.omega(),
+                                         aff_[k].F1, T1, T2);
+      aff_[k].T1 = r.g.a1 * cross(r.n, aff_[k].F1);
+      aff_[k].T2 = r.g.a2 * cross(r.n, aff_[k].F1);
+      return;
+    }
     const contact::ContactKinematics ka =
         contact::contact_kinematics(r.g, Vec3{}, unit.omega(), unit.relative_velocity(r.R * r.n), unit.omega());
     contact::implicit_linear_force(p_, r.g, state(k), dt_, ka, aff_[k].F1, aff_[k].T1, aff_[k].T2);
@@ -386,7 +394,13 @@ class ContactTerm {
     const ContactRecord& r = rec_[k];
     F1 = T1 = T2 = Vec3{};
     if (!r.in_contact) return;
-    contact::implicit_linear_force(p_, r.g, state(k), dt_, pair_kinematics(k, near, U, w, flow), F1, T1, T2);
+    if (p_.lubrication_dashpot) {  // on the lab velocities
+      const NearPair& q = near[k];
+      contact::lubrication_dashpot_force(p_, r.g, U[q.j] + flow.relative_velocity(q.d) - U[q.i],
+                                         w[q.i] + flow.omega(), w[q.j] + flow.omega(), F1, T1, T2);
+    } else {
+      contact::implicit_linear_force(p_, r.g, state(k), dt_, pair_kinematics(k, near, U, w, flow), F1, T1, T2);
+    }
     if (springs) { F1 += r.F1; T1 += r.T1; T2 += r.T2; }
   }
 

@@ -109,6 +109,8 @@ inline std::vector<EngineOption> make_options() {
       POLYLUB_OPT("repulsion", number, contact.F_R, bound::nonneg),
       POLYLUB_OPT("debye_length", number, contact.lambda_R, bound::positive),
       POLYLUB_OPT("repulsion_derjaguin", flag, contact.repulsion_derjaguin, bound::any),
+      POLYLUB_OPT("mean_radius_springs", flag, contact.mean_radius_springs, bound::any),
+      POLYLUB_OPT("lubrication_dashpot", flag, contact.lubrication_dashpot, bound::any),
       POLYLUB_ENUM("contact_scheme", contact_solve.scheme, ContactScheme, "implicit", "explicit"),
       POLYLUB_OPT("set_tol", number, contact_solve.set_tol, bound::unit_open),
       POLYLUB_OPT("max_passes", integer, contact_solve.max_passes, bound::at_least(2)),

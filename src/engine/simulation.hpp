@@ -370,6 +370,10 @@ class Simulation {
   // The options within their bounds (options.hpp, the bounds' one home).
   static const SimulationParams& checked(const SimulationParams& p) {
     check_options(p);
+    if ((p.contact.mean_radius_springs || p.contact.lubrication_dashpot) &&
+        p.contact_solve.scheme != ContactScheme::explicit_springs)
+      throw std::invalid_argument(std::string(p.contact.lubrication_dashpot ? "lubrication_dashpot" : "mean_radius_springs") +
+                                  ": LF_DEM's contact model needs contact_scheme = 'explicit'");
     return p;
   }
   static NeighborParams neighbor_params(const SimulationParams& p, const State& s) {
