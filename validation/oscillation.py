@@ -19,7 +19,6 @@ when the steps and rows per cycle are doubled.
 
 from __future__ import annotations
 
-import argparse
 import json
 import os
 import sys
@@ -27,7 +26,7 @@ import sys
 import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from protocol_runs import HEAD, launch, run_all  # noqa: E402
+from protocol_runs import HEAD, cli, launch, run_all  # noqa: E402
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 RUNS = os.path.join(HERE, "runs", "oscillation")
@@ -167,13 +166,5 @@ def _plot(res):
     fig.savefig(PLOT, dpi=120)
 
 
-def main(argv=None):
-    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("what", choices=("run", "collect"))
-    ap.add_argument("--jobs", type=int, default=2)
-    a = ap.parse_args(argv)
-    return run(a.jobs) if a.what == "run" else collect()
-
-
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(cli(__doc__, run, collect))

@@ -4,6 +4,7 @@ skipped if it is done), one core per run."""
 
 from __future__ import annotations
 
+import argparse
 import os
 import subprocess
 import sys
@@ -49,3 +50,12 @@ def run_all(one, todo, jobs: int) -> int:
             print(f"{d}: {'ok' if code == 0 else f'exit {code}'}", flush=True)
             rc |= code
     return rc
+
+
+def cli(doc: str, run, collect, argv=None) -> int:
+    """``SCRIPT run [--jobs J]`` or ``SCRIPT collect``."""
+    ap = argparse.ArgumentParser(description=doc, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("what", choices=("run", "collect"))
+    ap.add_argument("--jobs", type=int, default=2)
+    a = ap.parse_args(argv)
+    return run(a.jobs) if a.what == "run" else collect()
