@@ -89,7 +89,6 @@ def plot_protocol(table: dict, stages: list, path=None):
     curve of the ramps (each level's average against its imposed rate or stress); the Lissajous curves of
     the oscillations (the last cycle of each, elastic σ_xy–γ and viscous σ_xy–γ̇, each normalised by its
     largest value) and, for an amplitude sweep, G' and G'' against the measured strain amplitude."""
-    from .oscillation import lissajous
     from .protocol import accumulated
     plt = _mpl()
     rev = [k for k, s in enumerate(stages) if s["kind"] == "reversal"]
@@ -143,41 +142,48 @@ def plot_protocol(table: dict, stages: list, path=None):
         ax.set_title("ramp flow curve (each level's average)", fontsize=9)
         ax.grid(alpha=0.3, which="both")
     if osc:
-        ax_e, ax_v = axes.pop(0), axes.pop(0)
-        for j, k in enumerate(osc):
-            s = stages[k]
-            sub = {c: v[table["stage"] == k] for c, v in table.items()}
-            d = lissajous(sub, s["omega"], s["oscillation"]["t0"], s["cycles"] - 1)
-            smax = np.max(np.abs(d["sigma_xy"])) or 1.0
-            lab = (r"$\gamma_0$" if s["control"] == "rate" else r"$\sigma_0$") + f" = {s['value']:.3g}"
-            ax_e.plot(d["strain"] / (np.max(np.abs(d["strain"])) or 1.0), d["sigma_xy"] / smax, lw=0.9,
-                      color=f"C{j}", label=lab)
-            ax_v.plot(d["shear_rate"] / (np.max(np.abs(d["shear_rate"])) or 1.0), d["sigma_xy"] / smax, lw=0.9,
-                      color=f"C{j}", label=lab)
-        ax_e.set_xlabel(r"$\gamma/\gamma_{max}$ (elastic Lissajous)")
-        ax_v.set_xlabel(r"$\dot\gamma/\dot\gamma_{max}$ (viscous Lissajous)")
-        for ax in (ax_e, ax_v):
-            ax.set_ylabel(r"$\sigma_{xy}/\sigma_{max}$")
-            ax.grid(alpha=0.3)
-            ax.legend(fontsize=7)
-        if len(osc) > 1:
-            ax = axes.pop(0)
-            o = [stages[k]["oscillation"] for k in osc]
-            x = [m["strain_amplitude"] for m in o]
-            for key, lab, c in (("G_storage", "G'", "C0"), ("G_loss", "G''", "C3")):
-                ax.errorbar(x, [abs(m[key]) for m in o], yerr=[m[f"{key}_err"] or 0.0 for m in o],
-                            fmt="o-", color=c, capsize=3, label=lab)
-            ax.set_xscale("log")
-            ax.set_yscale("log")
-            ax.set_xlabel(r"strain amplitude $\gamma_0$ (measured)")
-            ax.set_ylabel(r"$|G'|, G''$ ($\mu$/time)")
-            ax.set_title("amplitude sweep (|G'| where negative)", fontsize=9)
-            ax.grid(alpha=0.3, which="both")
-            ax.legend(fontsize=7)
+        _oscillation_panels(table, stages, osc, axes)
     fig.tight_layout()
     if path:
         _save(fig, path)
     return fig
+
+
+def _oscillation_panels(table, stages, osc, axes):
+    """The last cycle's elastic and viscous Lissajous curves of the oscillation stages osc (normalised), and
+    for an amplitude sweep |G'| and G'' against the measured amplitude, into the next axes."""
+    from .oscillation import lissajous
+    ax_e, ax_v = axes.pop(0), axes.pop(0)
+    for j, k in enumerate(osc):
+        s = stages[k]
+        sub = {c: v[table["stage"] == k] for c, v in table.items()}
+        d = lissajous(sub, s["omega"], s["oscillation"]["t0"], s["cycles"] - 1)
+        smax = np.max(np.abs(d["sigma_xy"])) or 1.0
+        lab = (r"$\gamma_0$" if s["control"] == "rate" else r"$\sigma_0$") + f" = {s['value']:.3g}"
+        ax_e.plot(d["strain"] / (np.max(np.abs(d["strain"])) or 1.0), d["sigma_xy"] / smax, lw=0.9,
+                  color=f"C{j}", label=lab)
+        ax_v.plot(d["shear_rate"] / (np.max(np.abs(d["shear_rate"])) or 1.0), d["sigma_xy"] / smax, lw=0.9,
+                  color=f"C{j}", label=lab)
+    ax_e.set_xlabel(r"$\gamma/\gamma_{max}$ (elastic Lissajous)")
+    ax_v.set_xlabel(r"$\dot\gamma/\dot\gamma_{max}$ (viscous Lissajous)")
+    for ax in (ax_e, ax_v):
+        ax.set_ylabel(r"$\sigma_{xy}/\sigma_{max}$")
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=7)
+    if len(osc) > 1:
+        ax = axes.pop(0)
+        o = [stages[k]["oscillation"] for k in osc]
+        x = [m["strain_amplitude"] for m in o]
+        for key, lab, c in (("G_storage", "G'", "C0"), ("G_loss", "G''", "C3")):
+            ax.errorbar(x, [abs(m[key]) for m in o], yerr=[m[f"{key}_err"] or 0.0 for m in o],
+                        fmt="o-", color=c, capsize=3, label=lab)
+        ax.set_xscale("log")
+        ax.set_yscale("log")
+        ax.set_xlabel(r"strain amplitude $\gamma_0$ (measured)")
+        ax.set_ylabel(r"$|G'|, G''$ ($\mu$/time)")
+        ax.set_title("amplitude sweep (|G'| where negative)", fontsize=9)
+        ax.grid(alpha=0.3, which="both")
+        ax.legend(fontsize=7)
 
 
 def plot_flow_curve(rows: list, fit: dict | None = None, key="system.phi", ax=None, path=None):

@@ -104,15 +104,13 @@ class Simulation {
     if (target_time_) left = *target_time_ - s_.time;
     else if (target_ && ev_.rate != 0.0 && p_.dynamics.control == Control::rate && !osc_.active())
       left = (*target_ - s_.strain()) / ev_.rate;
-    {
-      if (left > 0.0 && left < dt * (1.0 + 1e-9)) {
-        if (implicit && left < dt * (1.0 - 1e-9)) {  // the springs must be taken over the shorter step
-          fb_.evaluate(s_.box, s_.x, s_.a, nl_, committed_, nullptr, 0.0, s_.step, ev_, left, true);
-          dt_next_ = left;
-          if (!hist_.empty() && hist_.back().step == s_.step) hist_.back() = record(ev_, hist_.back().dt);
-        }
-        dt = left;
+    if (left > 0.0 && left < dt * (1.0 + 1e-9)) {
+      if (implicit && left < dt * (1.0 - 1e-9)) {  // the springs must be taken over the shorter step
+        fb_.evaluate(s_.box, s_.x, s_.a, nl_, committed_, nullptr, 0.0, s_.step, ev_, left, true);
+        dt_next_ = left;
+        if (!hist_.empty() && hist_.back().step == s_.step) hist_.back() = record(ev_, hist_.back().dt);
       }
+      dt = left;
     }
     const double g0 = s_.strain(), r0 = ev_.rate, t1 = s_.time + dt;
     // the box's strain after the step at the mean rate r: the trapezoid rule, or the oscillation's exact γ(t)
