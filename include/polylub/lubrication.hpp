@@ -82,4 +82,11 @@ POLYLUB_INLINE PairOutput pair_lubrication(Form form, const PairInput& in, const
   return FormTraits<Form::simplified>::eval(in, opt);
 }
 
+// The range rule of a form: a pair of radii a, b carries lubrication while ξ = 2h/(a+b) < range_gap.  Every
+// form but lfdem: h_max (pair.hpp, interaction_distance); lfdem: LF_DEM's rule for ratios ≥ 2
+// (kernels/lfdem.hpp).  range_gap ≤ h_max always, so interaction_distance bounds every form's range.
+inline double range_gap(Form form, double a, double b, double h_max) noexcept {
+  return form == Form::lfdem ? kernels::lfdem_range_gap(a, b, h_max) : h_max;
+}
+
 }  // namespace polylub

@@ -161,6 +161,7 @@ void PairPolylub::collect_share_t(Share &sh, long ii_begin, long ii_end)
   const int *const tj = tj_.data();
   const double cf = polylub::range_factor(h_max_);
   const double cf2 = cf * cf;
+  const bool lfdem = form_ == static_cast<int>(polylub::Form::lfdem);
 
   long m = 0;
   long cap = (long) std::min(sh.idx.size() / 2, sh.rec.size() / kIn);  // a multiple of kBlock
@@ -189,6 +190,10 @@ void PairPolylub::collect_share_t(Share &sh, long ii_begin, long ii_end)
       const double rj = radius[j], rs = ri + rj;
       const double r2 = dx * dx + dy * dy + dz * dz;
       if (!(r2 < cf2 * rs * rs)) continue;
+      if (lfdem) {  // the form's own range rule (lubrication.hpp range_gap; LF_DEM's for ratios >= 2)
+        const double c = rs * polylub::range_factor(polylub::range_gap(polylub::Form::lfdem, ri, rj, h_max_));
+        if (!(r2 < c * c)) continue;
+      }
       if (!polylub::carries_lubrication(r2 <= rs * rs, static_cast<polylub::ContactLubrication>(in_contact_)))
         continue;  // the in-contact rule (pair.hpp)
       // sw = −1 when j is sphere 1, else 0 (branch-free: the orientation is a

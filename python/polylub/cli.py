@@ -1,11 +1,13 @@
 """The ``polylub`` command (also ``python -m polylub``).
 
     polylub run CONFIG.toml [--set key=value ...] [--out DIR] [--quiet] [--log-level LEVEL]
+    polylub run LFDEM_PARAMS LFDEM_CONF.dat [--set ...]   (an LF_DEM run: lfdem.py, docs/lfdem.md)
     polylub resume DIR [--strain TOTAL]
     polylub sweep CONFIG.toml --set-range system.phi=0.45:0.60:0.01 [--jobs N] [--out DIR]
     polylub plot DIR
     polylub info FILE
     polylub convert SRC DST [--frame K]
+    polylub convert LFDEM_PARAMS RUN.toml [--conf LFDEM_CONF.dat]   (an LF_DEM parameter file as TOML)
     polylub config [CONFIG.toml] [--set ...]      (print the resolved config with every default)
 
 Exit codes: 0 success; 2 bad input (config, file, checkpoint: one line, no
@@ -41,8 +43,9 @@ def _parser():
         sp.add_argument("--quiet", action="store_true", help="no progress output")
         sp.add_argument("--log-level", default="INFO", help="DEBUG, INFO, WARNING or ERROR (default INFO)")
 
-    r = sub.add_parser("run", help="run the simulation a TOML config describes")
-    r.add_argument("config")
+    r = sub.add_parser("run", help="run the simulation a TOML config (or an LF_DEM parameter file) describes")
+    r.add_argument("config", help="a TOML config, or an LF_DEM parameter file (any other extension)")
+    r.add_argument("configuration", nargs="?", help="with an LF_DEM parameter file: the LF_DEM configuration")
     r.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", help="override a config key")
     r.add_argument("--out", help="output directory (default: <config name>_run)")
     common(r)
@@ -68,6 +71,7 @@ def _parser():
     c.add_argument("src")
     c.add_argument("dst")
     c.add_argument("--frame", type=int, default=-1, help="frame of a trajectory (default: the last)")
+    c.add_argument("--conf", help="SRC an LF_DEM parameter file, DST a .toml: the LF_DEM configuration to start from")
     common(c)
     g = sub.add_parser("config", help="print a resolved config (every key with its default)")
     g.add_argument("config", nargs="?")
@@ -145,10 +149,21 @@ def _report_contacts(summary):
 def _dispatch(a):
     from . import runner
     if a.command == "run":
-        s = runner.start_run(a.config, a.set, a.out, quiet=a.quiet)
-        _report(s, a.out or os.path.splitext(os.path.basename(a.config))[0] + "_run")
+        out = a.out or os.path.splitext(os.path.basename(a.config))[0] + "_run"
+        config = a.config
+        if not a.config.endswith(".toml"):  # an LF_DEM parameter file and its configuration (lfdem.py)
+            from .lfdem import lfdem_config
+            if not a.configuration:
+                raise _config_error(f"{a.config}: an LF_DEM parameter file runs with its configuration: "
+                                    f"polylub run {a.config} CONF.dat (a polylub config ends in .toml)")
+            config = lfdem_config(a.config, a.configuration)
+        elif a.configuration:
+            raise _config_error(f"{a.configuration}: a configuration argument goes with an LF_DEM parameter file; "
+                                "in a TOML config set system.distribution = 'file' and system.file")
+        s = runner.start_run(config, a.set, out, quiet=a.quiet)
+        _report(s, out)
         if not a.quiet:
-            print(f"outputs in {a.out or os.path.splitext(os.path.basename(a.config))[0] + '_run'}")
+            print(f"outputs in {out}")
     elif a.command == "resume":
         _report(runner.resume_run(a.dir, quiet=a.quiet, strain=a.strain), a.dir)
     elif a.command == "sweep":
@@ -179,8 +194,16 @@ def _dispatch(a):
         from .io import format_info, info
         print(format_info(info(a.file)))
     elif a.command == "convert":
-        from .io import convert
-        convert(a.src, a.dst, index=a.frame)
+        if a.dst.endswith(".toml"):  # an LF_DEM parameter file as a polylub config (lfdem.py)
+            from ._atomic import atomic_write_text
+            from .config import dump_toml, resolve
+            from .lfdem import lfdem_config
+            atomic_write_text(a.dst, dump_toml(resolve(lfdem_config(a.src, a.conf), source=a.src)))
+        elif a.conf:
+            raise _config_error("--conf: only when converting an LF_DEM parameter file to a .toml config")
+        else:
+            from .io import convert
+            convert(a.src, a.dst, index=a.frame)
         print(f"{a.src} -> {a.dst}")
     elif a.command == "config":
         from .config import dump_toml, load_config, parse_override, resolve

@@ -1,10 +1,11 @@
 """Run configurations: the TOML schema of ``polylub run``, its defaults and checks.
 
-A config has the sections ``[system]``, ``[flow]``, ``[lubrication]``,
+A config has the sections ``[model]``, ``[system]``, ``[flow]``, ``[lubrication]``,
 ``[contact]``, ``[run]`` and ``[output]``; every key has a default (the
 ``SCHEMA`` below, printed by ``polylub run --show-config``, documented in
 docs/cli.md).  ``load_config`` reads a file, applies ``--set key=value``
-overrides and returns the fully resolved config: a dict of sections.  Every
+overrides and returns the fully resolved config: a dict of sections.  ``[model] preset``
+(presets.py) sets the keys the user did not give.  Every
 problem raises :class:`ConfigError` with a one-line message that names the
 key (with a did-you-mean suggestion for an unknown key) or the file.
 """
@@ -20,7 +21,7 @@ if sys.version_info >= (3, 11):
 else:  # pragma: no cover
     import tomli as tomllib
 
-from . import params
+from . import params, presets
 from .params import PARAMS, schema
 
 __all__ = ["ConfigError", "SCHEMA", "load_config", "resolve", "parse_override", "simulation_kwargs", "dump_toml"]
@@ -95,8 +96,26 @@ def resolve(raw: dict, overrides=(), source="config") -> dict:
                 hint = f" (did you mean '{m[0]}'?)" if m else ""
             raise ConfigError(f"{section}.{key}: unknown key{hint}")
         cfg[section][key] = _check_value(section, key, value)
+    _apply_preset(cfg, {f"{s}.{k}" for s, k, _ in items})
     _cross_checks(cfg)
     return cfg
+
+
+def _apply_preset(cfg, given):
+    """The values of ``model.preset`` (presets.py) for the keys the user did not give (``given``: section.key)."""
+    name = cfg["model"]["preset"]
+    if name == "polylub":
+        return
+    fl = cfg["flow"]
+    named = {k: cfg[k.split(".")[0]][k.split(".")[1]] for k in given}
+    rate = fl["shear_rate"] if fl["control"] == "rate" else None
+    try:
+        vals = presets.preset_values(name, rate, fl["viscosity"], named)
+    except ValueError as e:
+        raise ConfigError(str(e)) from None
+    for k, v in vals.items():
+        section, key = k.split(".")
+        cfg[section][key] = _check_value(section, key, v)
 
 
 def _cross_checks(cfg):

@@ -79,6 +79,9 @@ def _e(name, kind, doc, engine=None, kw=None, **k):
 _OVERLAP_TARGET = 2e-4
 
 PARAMS = [
+    # [model]: a preset of the values below (presets.py; TOML only, Simulation takes presets.simulation_kwargs)
+    Param("model.preset", "str", "a named set of values for the keys of the other sections that the config does not "
+          "give: polylub (the defaults) or lfdem (reproduces LF_DEM: docs/lfdem.md)", "polylub", choices=("polylub", "lfdem")),
     # [system]: the packing (Python side)
     Param("system.n", "int", "number of spheres", 500, lo=2),
     Param("system.phi", "float", "volume fraction (the generator reaches 0.64)", 0.52, lo=0.0, hi=0.64, lo_open=True),
@@ -91,7 +94,7 @@ PARAMS = [
           lo=0.0),
     Param("system.seed", "int", "seed of the packing generator (and of the perturbation)", 0, kw="seed", lo=0),
     Param("system.aspect", "list3", "box edge ratios Lx:Ly:Lz", [1.0, 1.0, 1.0], lo=0.0, lo_open=True),
-    Param("system.file", "str", "distribution = 'file': start from this configuration (.gsd, .data, .xyz)", ""),
+    Param("system.file", "str", "distribution = 'file': start from this configuration (.gsd, .data, .xyz, LF_DEM .dat)", ""),
     # [flow]
     _e("flow.control", "str", "rate (shear_rate fixed) or stress (stress fixed)"),
     _e("flow.shear_rate", "float", "imposed shear rate (rate control; the initial guess otherwise)"),

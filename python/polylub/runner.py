@@ -35,7 +35,7 @@ from .checkpoint import load_checkpoint, save_checkpoint
 from . import protocol
 from .coarsen import Coarsener
 from .params import DEFAULT_OVERLAP
-from .config import ConfigError, dump_toml, load_config, simulation_kwargs
+from .config import ConfigError, dump_toml, load_config, parse_override, resolve, simulation_kwargs
 from .progress import Progress
 from .rheology import Rheology
 from .simulation import ConvergenceError, Simulation
@@ -317,8 +317,12 @@ def _prepare_dir(out):
 
 
 def start_run(config_path, overrides=(), out=None, quiet=False, log=None):
-    """Runs a config from scratch into ``out`` (default: the config's name beside it). Returns the summary."""
-    cfg = load_config(config_path, overrides)
+    """Runs a config from scratch into ``out`` (default: the config's name beside it). Returns the summary.
+    ``config_path`` may be a TOML dict instead (lfdem.py's), with ``out`` given."""
+    if isinstance(config_path, dict):
+        cfg = resolve(config_path, [parse_override(o) for o in overrides], source="LF_DEM parameters")
+    else:
+        cfg = load_config(config_path, overrides)
     if out is None:
         out = os.path.splitext(os.path.basename(str(config_path)))[0] + "_run"
     susp, strain0 = build_suspension(cfg)
@@ -475,12 +479,15 @@ def stage_summaries(t: dict, cfg: dict, n: int) -> list:
     return out
 
 
-def summarize(out, cfg=None, wall=None, completed=None) -> dict:
-    """Steady-state averages of DIR/rheology.csv (skipping run.skip_strain), as in summary.json."""
-    if cfg is None:
-        cfg = load_checkpoint(os.path.join(out, "checkpoint", "state.npz"))[1]["config"]
+def summarize(out, cfg=None, wall=None, completed=None, n=None) -> dict:
+    """Steady-state averages of DIR/rheology.csv (skipping run.skip_strain), as in summary.json.  ``n``: the
+    number of spheres (default: the checkpoint's, which a run from a file needs; system.n otherwise)."""
+    if cfg is None or (n is None and cfg["system"]["distribution"] == "file"):
+        meta = load_checkpoint(os.path.join(out, "checkpoint", "state.npz"))[1]
+        cfg = cfg or meta["config"]
+        n = n or meta.get("n")
     t = read_table(os.path.join(out, "rheology.csv"))
-    n = cfg["system"]["n"] if cfg["system"]["distribution"] != "file" else None
+    n = n or (cfg["system"]["n"] if cfg["system"]["distribution"] != "file" else None)
     h = history_from_table(t, n or 1, cfg["flow"]["viscosity"])
     summary = dict(version=__version__, completed=completed, strain=float(h.strain[-1]) if len(h) else 0.0,
                    steps=int(h.step[-1]) if len(h) else 0, config=cfg)
@@ -525,7 +532,7 @@ def summarize(out, cfg=None, wall=None, completed=None) -> dict:
 
 
 def _finish(r, wall):
-    summary = summarize(r.out, r.cfg, wall, completed=True)
+    summary = summarize(r.out, r.cfg, wall, completed=True, n=r.meta["n"])
     summary["timing"]["segments"] = r.meta.get("segments", 1)
     # the wall time of the outputs: writing (appending rows and frames, the checkpoint file), the checkpoints'
     # cold re-solve (Simulation.checkpoint) and building the trajectory frames (particle stresslets)

@@ -16,7 +16,7 @@
 //   shift:  ξ → ξ + h_min in every scalar, the 1/ξ and the ln(1/ξ) terms
 //           alike (LF_DEM's "lub_reduce_parameter"): the scalars are evaluated
 //           at ξ + h_min, the geometry (n, R, d) stays the true one;
-//   cut-off: no lubrication for ξ ≥ h_max;
+//   cut-off: no lubrication for ξ ≥ h_max (form lfdem: LF_DEM's range rule, lubrication.hpp range_gap);
 //   in contact (ξ ≤ 0): `frozen` evaluates the scalars at ξ = h_min (for the
 //           shift, the value at contact, which keeps it continuous), `off`
 //           drops the pair's lubrication, as LF_DEM can.
@@ -73,8 +73,9 @@ struct LubricationParams {
 
 // The ξ at which the scalars are evaluated, or −1 when the pair carries no
 // lubrication (cut off, switched off, or off in contact).
-inline double effective_gap(double xi, const LubricationParams& p) noexcept {
-  if (!p.enabled || !(xi < p.h_max) || !carries_lubrication(xi <= 0.0, p.in_contact)) return -1.0;  // pair.hpp
+inline double effective_gap(double xi, double a, double b, const LubricationParams& p) noexcept {
+  if (!p.enabled || !(xi < range_gap(p.form, a, b, p.h_max)) || !carries_lubrication(xi <= 0.0, p.in_contact))
+    return -1.0;  // lubrication.hpp, pair.hpp
   PairOptions o;
   o.h_min = p.h_min;
   o.regularization = p.regularization;
@@ -113,7 +114,7 @@ class LubricationTerm {
       r.d = q.d;
       r.h = q.h;
       const double ai = a[q.i], aj = a[q.j];
-      r.xi = effective_gap(2.0 * q.h / (ai + aj), p_);
+      r.xi = effective_gap(2.0 * q.h / (ai + aj), ai, aj, p_);
       if (r.xi < 0.0) return;
       if (closed_form()) {
         closed(r, ai, aj);

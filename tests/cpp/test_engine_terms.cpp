@@ -57,19 +57,40 @@ TEST(EngineLubrication, EffectiveGap) {
   LubricationParams p;
   p.h_min = 1e-3;
   p.h_max = 0.5;
-  EXPECT_EQ(effective_gap(0.1, p), 0.1);
-  EXPECT_EQ(effective_gap(1e-4, p), 1e-3);   // floor
-  EXPECT_EQ(effective_gap(-0.2, p), 1e-3);   // frozen in contact
-  EXPECT_LT(effective_gap(0.5, p), 0.0);     // cut off at h_max
+  EXPECT_EQ(effective_gap(0.1, 1.0, 1.4, p), 0.1);
+  EXPECT_EQ(effective_gap(1e-4, 1.0, 1.4, p), 1e-3);   // floor
+  EXPECT_EQ(effective_gap(-0.2, 1.0, 1.4, p), 1e-3);   // frozen in contact
+  EXPECT_LT(effective_gap(0.5, 1.0, 1.4, p), 0.0);     // cut off at h_max
   p.regularization = Regularization::shift;
-  EXPECT_DOUBLE_EQ(effective_gap(0.1, p), 0.101);
-  EXPECT_DOUBLE_EQ(effective_gap(1e-4, p), 1.1e-3);
-  EXPECT_EQ(effective_gap(-0.2, p), 1e-3);   // the shifted value at contact
+  EXPECT_DOUBLE_EQ(effective_gap(0.1, 1.0, 1.4, p), 0.101);
+  EXPECT_DOUBLE_EQ(effective_gap(1e-4, 1.0, 1.4, p), 1.1e-3);
+  EXPECT_EQ(effective_gap(-0.2, 1.0, 1.4, p), 1e-3);   // the shifted value at contact
   p.in_contact = ContactLubrication::off;
-  EXPECT_LT(effective_gap(-0.2, p), 0.0);
-  EXPECT_GT(effective_gap(1e-4, p), 0.0);
+  EXPECT_LT(effective_gap(-0.2, 1.0, 1.4, p), 0.0);
+  EXPECT_GT(effective_gap(1e-4, 1.0, 1.4, p), 0.0);
   p.enabled = false;
-  EXPECT_LT(effective_gap(0.1, p), 0.0);
+  EXPECT_LT(effective_gap(0.1, 1.0, 1.4, p), 0.0);
+}
+
+// Form lfdem's range rule (spec §3.2): xi < h_max while 1/2 < a/b < 2, h < h_max a_min beyond (ratio 2
+// included); every other form: xi < h_max at any ratio.
+TEST(EngineLubrication, LfdemRangeRule) {
+  LubricationParams p;
+  p.h_min = 1e-3;
+  p.h_max = 0.5;
+  p.form = Form::lfdem;
+  p.regularization = Regularization::shift;
+  EXPECT_GT(effective_gap(0.49, 1.0, 1.99, p), 0.0);  // ratio < 2: xi < h_max
+  // ratio 2 and 3: h < 0.5 a_min, xi < 2*0.5*1/(1+b)
+  EXPECT_GT(effective_gap(0.3333, 1.0, 2.0, p), 0.0);
+  EXPECT_LT(effective_gap(0.3334, 1.0, 2.0, p), 0.0);
+  EXPECT_LT(effective_gap(0.3334, 2.0, 1.0, p), 0.0);  // the same swapped
+  EXPECT_GT(effective_gap(0.2499, 3.0, 1.0, p), 0.0);
+  EXPECT_LT(effective_gap(0.2501, 3.0, 1.0, p), 0.0);
+  EXPECT_DOUBLE_EQ(range_gap(Form::lfdem, 1.0, 3.0, 0.5), 0.25);
+  p.form = Form::simplified;
+  EXPECT_GT(effective_gap(0.49, 1.0, 3.0, p), 0.0);
+  EXPECT_DOUBLE_EQ(range_gap(Form::simplified, 1.0, 3.0, 0.5), 0.5);
 }
 
 // The assembled pair forces (−R V + γ̇ s, fluctuation velocities) equal the

@@ -85,6 +85,14 @@ POLYLUB_INLINE Geometric geometric(double a, double b) noexcept {
 
 }  // namespace detail_lfdem
 
+// LF_DEM's range rule (spec §3.2): with ρ = a/b, a pair carries lubrication while ξ = 2h/(a+b) < h_max when
+// 1/2 < ρ < 2 (both strict), and while h < h_max·min(a, b), i.e. ξ < 2 h_max min(a, b)/(a + b), when the
+// ratio is 2 or more.  Returns the largest ξ of the range.
+POLYLUB_INLINE double lfdem_range_gap(double a, double b, double h_max) noexcept {
+  if (2.0 * a > b && 2.0 * b > a) return h_max;
+  return 2.0 * h_max * (a < b ? a : b) / (a + b);
+}
+
 POLYLUB_INLINE PairOutput lfdem(const PairInput& in, const PairOptions& opt) noexcept {
   using namespace detail_lfdem;
   const PairFrame f = make_frame(in, opt);

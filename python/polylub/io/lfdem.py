@@ -66,8 +66,8 @@ def read_lfdem(path) -> Frame:
         s = line.split()
         if not s or s[0].startswith("#"):
             continue
-        if len(s) < 4:
-            raise _fail(path, f"line {no}: expected 'x y z radius', got {line.strip()!r}")
+        if len(s) != 4:
+            raise _fail(path, f"line {no}: expected 4 columns 'x y z radius', got {len(s)}: {line.strip()!r}")
         try:
             rows.append([float(v) for v in s[:4]])
         except ValueError:
