@@ -377,20 +377,24 @@ class Engine {
       sim_->restore(time, step, to_vec3(angles, "angles"), std::move(h), dt_next);
       return;
     }
-    if (stiffness.size() != 9)
-      throw std::invalid_argument(
-          "stiffness: expected kn, kt, kr in force, the controller's kn, kt, kr, mean, started, and the step factor");
+    constexpr size_t kState = engine::StiffnessState::kFields;
+    if (stiffness.size() != 4 + kState)
+      throw std::invalid_argument("stiffness: expected kn, kt, kr in force, the controller's state (" +
+                                  std::to_string(kState) + " numbers, stiffness.hpp) and the step factor");
     const double* v = stiffness.data();
-    engine::StiffnessState st{v[3], v[4], v[5], v[6], v[7] != 0.0};
-    sim_->restore(time, step, to_vec3(angles, "angles"), std::move(h), dt_next, &st, v, v[8]);
+    const engine::StiffnessState st = engine::StiffnessState::from_array(v + 3);
+    sim_->restore(time, step, to_vec3(angles, "angles"), std::move(h), dt_next, &st, v, v[3 + kState]);
   }
   // The run's state beyond positions and histories: (dt_next, kn, kt, kr in
-  // force, the overlap controller's kn, kt, kr, mean overlap, started, the
+  // force, the stiffness controller's state (StiffnessState::to_array), the
   // contact set's step factor).
   std::vector<double> run_state() const {
-    const engine::StiffnessState& s = sim_->stiffness().state();
     const auto& c = sim_->balance().contacts().params();
-    return {sim_->next_dt(), c.kn, c.kt, c.kr, s.kn, s.kt, s.kr, s.mean, s.started ? 1.0 : 0.0, sim_->step_factor()};
+    std::vector<double> v = {sim_->next_dt(), c.kn, c.kt, c.kr};
+    v.resize(4 + engine::StiffnessState::kFields);
+    sim_->stiffness().state().to_array(v.data() + 4);
+    v.push_back(sim_->step_factor());
+    return v;
   }
   void clear_history() { sim_->clear_history(); }
   // Per-particle stresslets (Simulation::particle_stress), (n, 6) each: xx yy zz xy xz yz.
@@ -489,7 +493,7 @@ void bind_engine(nb::module_& m) {
       .def("synchronize", &Engine::synchronize, "Cold re-solve with a fresh neighbour list (checkpoints).")
       .def("restore", &Engine::restore, nb::arg("time"), nb::arg("step"), nb::arg("angles"), nb::arg("i"),
            nb::arg("j"), nb::arg("data"), nb::arg("dt_next"), nb::arg("stiffness"))
-      .def("run_state", &Engine::run_state, "(dt_next, kn, kt, kr in force, controller kn, kt, kr, mean overlap, started, step factor): checkpoints.")
+      .def("run_state", &Engine::run_state, "(dt_next, kn, kt, kr in force, the stiffness controller's state, step factor): checkpoints.")
       .def("clear_history", &Engine::clear_history)
       .def("particle_stress", &Engine::particle_stress, "Per-particle stresslets (n, 6) by contribution.")
       .def_prop_ro("strain", &Engine::strain)

@@ -229,6 +229,28 @@ def test_two_body_cutoff_and_strain_correction_without_flow():
         assert _rel(got["T"][2 * k + 1], ref.T2[k]) < 1e-12
 
 
+def test_lfdem_range_rule_for_ratios_from_two():
+    """form lfdem's range (spec §3.2, lubrication.hpp range_gap): xi < h_max below a radius ratio of 2, and
+    h < h_max a_min from ratio 2 on (here xi < 0.25 at 1:3, xi < 1/3 at 2:1); the other forms keep xi < h_max."""
+    rng = np.random.default_rng(3)
+    geo = [(1.0, 3.0, 0.24), (1.0, 3.0, 0.26), (1.0, 1.9, 0.45), (2.0, 1.0, 0.32), (2.0, 1.0, 0.34)]
+    pairs = []
+    for a, b, xi in geo:
+        nv = rng.normal(size=3)
+        nv /= np.linalg.norm(nv)
+        x1 = rng.uniform(-0.5, 0.5, 3)
+        U1, U2, w1, w2 = rng.normal(size=(4, 3))
+        pairs.append(dict(a=a, b=b, x1=x1, x2=x1 + (a + b + 0.5 * xi * (a + b)) * nv, U1=U1, U2=U2, w1=w1, w2=w2))
+    got = _run_pairs(pairs, "pair_style polylub 1.0 0.001 0.5 form lfdem")
+    acts = [bool(np.any(got["F"][2 * k] != 0)) for k in range(len(geo))]
+    assert acts == [True, False, True, True, False]
+    ref = _reference(got["pairs"], "log", 1e-3, form="lfdem")
+    for k in (0, 2, 3):
+        assert _rel(got["F"][2 * k], ref.F1[k]) < 1e-12, k
+    other = _run_pairs(pairs, "pair_style polylub 1.0 0.001 0.5")
+    assert all(np.any(other["F"][2 * k] != 0) for k in range(len(geo)))
+
+
 def test_newton_off_two_body_same():
     rng = np.random.default_rng(11)
     pairs = _random_pairs(rng, 6)

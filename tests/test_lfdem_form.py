@@ -195,3 +195,31 @@ def test_engine_lfdem_contacts_against_the_reference():
                        lubrication_in_contact="off", einstein=False, contact_scheme="explicit", kn=SIX_PI * kn,
                        kt=SIX_PI * 5e3, dashpot=SIX_PI * 4 * kn * tn, tol=1e-12).compute_stress()
     assert abs(other.pressure - st.pressure) > 1e-3 * abs(st.pressure)
+
+
+def test_textbook_corrections_turn_lfdem_into_the_full_form():
+    """physics.md §7's three differences, applied to the reference (written from the spec and the textbook
+    ln coefficients, tests/reference/ref_lfdem.py): with the ln terms of X_A, X_G, X_M, Y_H in the H(ω − Ω)
+    terms and traceless X_G, X_M terms, LF_DEM's model is polylub's form "full" at order "log" (the rest of the
+    preset kept), on the benchmark configuration at strain 0; the reference's ln coefficients are polylub's."""
+    lam, xi = 1.4, 0.01
+    r, lead = polylub.resistance(1.0, lam, xi, order="log"), polylub.resistance(1.0, lam, xi, order="leading")
+    ln = ref_lfdem.ln_scalars(1.0, lam)
+    for name in ("XA", "XG", "XM"):
+        for k, idx in enumerate(("11", "12", "21", "22")):
+            got = (r[name + idx] - lead[name + idx]) / math.log(1 / xi) / SIX_PI
+            assert got == pytest.approx(ln[name][k], rel=1e-12), name + idx
+    from polylub import presets
+    from polylub.io import load
+    path = BENCH if os.path.exists(BENCH) else DATA
+    fr = load(path)
+    s = Suspension(fr.positions, fr.radii, fr.box)
+    kw = presets.simulation_kwargs("lfdem", friction=0.0, kn=SIX_PI * 1e4, kt=SIX_PI * 5e3, tol=1e-12, form="full")
+    st = Simulation(s, **kw, strain=fr.strain).compute_stress()
+    x, a, box = ref_lfdem.read_config(path)
+    ref = ref_lfdem.lfdem_stress(x, a, box, dict(lub_max_gap=0.5, lub_reduce_parameter=1e-3, kn=1e4,
+                                                 contact_relaxation_time=1e-3, textbook={"ln", "yh", "traceless"}))
+    for got, key in ((st.eta_r, "eta"), (st.N1, "N1"), (st.N2, "N2")):
+        assert got == pytest.approx(ref[key], rel=1e-9), key
+    assert abs(st.pressure) < 1e-9 and abs(ref["pressure"]) < 1e-9  # traceless: no lubrication pressure
+    assert st.eta_r == pytest.approx(29.9648, rel=1e-5)

@@ -123,10 +123,29 @@ def test_units_suffixes_and_defaults(tmp_path):
     assert cfg["contact"]["dashpot"] == pytest.approx(SIX_PI / 1e-3)  # c_n = 1/delta
 
 
+def test_automatic_stiffness_maps_onto_the_lfdem_law(tmp_path):
+    """auto_determine_knkt (spec §4.5) is contact.stiffness_law = 'lfdem' from the file's kn, with LF_DEM's
+    targets, memories, interval (its output interval), start and bounds (6 pi times, its defaults where silent)."""
+    p = tmp_path / "p.txt"
+    p.write_text("auto_determine_knkt = true; overlap_target = 0.03; disp_tan_target = -1; memory_strain_k = 0.05;"
+                 "time_interval_output_data = 0.01h; kn = 5000h; max_kn_auto_det = 2e5h;")
+    c = resolve(lfdem_config(p))["contact"]
+    assert (c["stiffness_law"], c["overlap"], c["tangential_target"], c["overlap_memory"], c["overlap_relax"]) == (
+        "lfdem", 0.03, 0.0, 0.01, 0.05)
+    assert (c["stiffness_interval"], c["stiffness_start"]) == (0.01, 0.2) and c["kn"] == pytest.approx(SIX_PI * 5000)
+    for key, value in (("kn_min", 1e3), ("kn_max", 2e5), ("kt_min", 1e3), ("kt_max", 1e6)):
+        assert c[key] == pytest.approx(SIX_PI * value), key
+    with pytest.raises(ConfigError, match=r"contact.stiffness_law: 'lfdem' adjusts a given contact.kn"):
+        resolve({"contact": {"stiffness_law": "lfdem", "overlap": 0.01}})
+    p.write_text("auto_determine_knkt = true; fixed_dt = true; dt = 1e-4h;")
+    with pytest.raises(LfdemError, match=r"fixed_dt: with auto_determine_knkt"):
+        lfdem_config(p)
+
+
 @pytest.mark.parametrize("text, msg", [
     ("friction_model = 3;", r"friction_model: 3: polylub reproduces models 0"),
     ("sd_coeff = 2;", r"sd_coeff: only the Stokes drag"),
-    ("auto_determine_knkt = true;", r"auto_determine_knkt: LF_DEM's stiffness control is not reproduced"),
+    ("log_time_interval = true;", r"log_time_interval: logarithmic output clocks are not reproduced"),
     ("critical_load = 1b;", r"critical_load: the unit suffix 'b' cannot be converted"),
     ("kn = 2kt; kt = 0.5kn;", r"kt: .* \(a circular definition\)"),
     ("mu_dynamic = 0.5;", r"mu_dynamic: a dynamic coefficient other than mu_static"),

@@ -8,8 +8,10 @@ Configuration ``../shared/bench/lfdem/D3N500VF0.55Bidi1.4_0.5Cubic_1.dat`` (N = 
 5 strains at shear rate 1.  ``mu0`` is LF_DEM's own parameter file ``p_mu0.txt`` (frictionless), ``mu1`` the
 same with friction_model = 1, mu_static = 1 (validation/configs/lfdem_p_mu1.txt); both are the config of
 ``polylub run PARAMS CONF`` (lfdem.py).  The walk starts from mu0 and changes, cumulatively:
-``form`` (lfdem -> simplified: the ln terms of X_A, X_G, X_M, Y_H in the rotational stresslet, traceless
-stresslets), ``contacts`` (lubrication frozen across contacts, polylub's springs on kn delta and no dashpot),
+``full`` (lfdem -> full at order log: the ln terms of X_A, X_G, X_M, Y_H in the rotational stresslet, traceless
+stresslets; at strain 0 each of the three on its own, with the reference, tests/reference/ref_lfdem.py),
+``form`` (full -> simplified, polylub's default: the lab-frame pair operator, G·ΔU in place of the M terms),
+``contacts`` (lubrication frozen across contacts, polylub's springs on kn delta and no dashpot),
 ``floor`` (the regularisation max(xi, delta) instead of xi + delta), ``einstein`` (the one-body stresslet),
 and ``defaults`` (everything polylub's: implicit contacts at the overlap target, Euler, its step).
 """
@@ -33,6 +35,7 @@ OUT = os.path.join(HERE, "lfdem.json")
 
 #: the walk: (name, section.key changes), cumulative, from mu0
 WALK = [
+    ("full", {"lubrication.form": "full"}),
     ("form", {"lubrication.form": "simplified"}),
     ("contacts", {"lubrication.in_contact": "frozen", "contact.mean_radius_springs": False,
                   "contact.lubrication_dashpot": False, "contact.dashpot": 0.0, "contact.tangential_dashpot": 0.0}),
@@ -87,8 +90,22 @@ def strain_zero(raw) -> dict:
     return dict(eta_r=st.eta_r, N1=st.N1, N2=st.N2, pressure=st.pressure)
 
 
+def reference_steps() -> dict:
+    """The strain-0 stress of LF_DEM's model with physics.md §7's corrections one at a time (the reference)."""
+    sys.path.insert(0, os.path.join(os.path.dirname(HERE), "tests", "reference"))
+    import ref_lfdem
+    x, a, box = ref_lfdem.read_config(CONF)
+    out = {}
+    for name, tb in (("ref", ()), ("ref+ln", ("ln",)), ("ref+ln+yh", ("ln", "yh")),
+                     ("ref+ln+yh+traceless", ("ln", "yh", "traceless"))):
+        r = ref_lfdem.lfdem_stress(x, a, box, dict(lub_max_gap=0.5, lub_reduce_parameter=1e-3, kn=1e4,
+                                                   contact_relaxation_time=1e-3, textbook=tb))
+        out[name] = {"strain_zero": dict(eta_r=r["eta"], N1=r["N1"], N2=r["N2"], pressure=r["pressure"])}
+    return out
+
+
 def collect() -> int:
-    rows = {}
+    rows = reference_steps()
     for name, raw in raw_configs().items():
         row = {"strain_zero": strain_zero(raw)}
         p = os.path.join(RUNS, name, "summary.json")

@@ -40,11 +40,15 @@ DEFAULTS = dict(lubrication_model="tangential", lub_max_gap=LFDEM["lub_max_gap"]
                 contact_relaxation_time_tan=(-1.0, "h"), repulsive_length=0.05, interaction_range=-1.0,
                 integration_method=1, fixed_dt=False, dt=(1e-4, "h"), disp_max=LFDEM["disp_max"],
                 time_end=(10.0, "h"), time_interval_output_data=(1e-2, "h"),
-                time_interval_output_config=(1e-1, "h"), log_time_interval=False, auto_determine_knkt=False)
+                time_interval_output_config=(1e-1, "h"), log_time_interval=False, auto_determine_knkt=False,
+                overlap_target=0.05, disp_tan_target=0.05, memory_strain_avg=0.01, memory_strain_k=0.02,
+                start_adjust=0.2, min_kn_auto_det=(1e3, "h"), max_kn_auto_det=(1e6, "h"),
+                min_kt_auto_det=(1e3, "h"), max_kt_auto_det=(1e6, "h"))
 
 # Keys accepted with no effect on the physics: LF_DEM's own output files (origin_zero_flow, out_*), theta_shear
 # (none under rate control, spec §1.4), the stiffness control's settings while auto_determine_knkt is off,
-# initial_log_time without log_time_interval.
+# min/max_dt_auto_det (they act only with fixed_dt, which auto_determine_knkt refuses here), initial_log_time
+# without log_time_interval.
 
 _FORCE_SCALES = {"kn": "kn", "kt": "kt", "kr": "kr", "r": "repulsion", "cl": "critical_load"}
 _TIMES = ("contact_relaxation_time", "contact_relaxation_time_tan", "dt", "dt_min", "dt_max", "time_end",
@@ -121,9 +125,8 @@ def lfdem_config(path, configuration=None) -> dict:
         _fail_if(key in given and _num(given[key]) > 0, src, key, "not reproduced by polylub")
     _fail_if(p["interaction_range"] != -1.0, src, "interaction_range",
              "only the lubrication range (interaction_range = -1) is reproduced")
-    _fail_if(p["auto_determine_knkt"], src, "auto_determine_knkt",
-             "LF_DEM's stiffness control is not reproduced; polylub's overlap target is contact.overlap "
-             "(docs/lfdem.md §4)")
+    _fail_if(p["auto_determine_knkt"] and p["fixed_dt"], src, "fixed_dt",
+             "with auto_determine_knkt LF_DEM overrides the fixed dt (spec §4.5); not reproduced")
     _fail_if(p["log_time_interval"], src, "log_time_interval", "logarithmic output clocks are not reproduced")
 
     kn, kt = _hydro(p, "kn", src), _hydro(p, "kt", src)
@@ -146,6 +149,14 @@ def lfdem_config(path, configuration=None) -> dict:
         _fail_if(not tt > 0, src, "contact_relaxation_time_tan",
                  "must be > 0 for a frictional run without lubrication (as in LF_DEM)")
         contact["tangential_dashpot"] = _6PI * 6.0 * kt * tt
+    if p["auto_determine_knkt"]:  # LF_DEM's stiffness control (spec §4.5), from the file's kn and kt
+        tan = p["disp_tan_target"]
+        contact.update(stiffness_law="lfdem", overlap=p["overlap_target"], tangential_target=max(tan, 0.0),
+                       overlap_memory=p["memory_strain_avg"], overlap_relax=p["memory_strain_k"],
+                       stiffness_interval=_hydro(p, "time_interval_output_data", src),
+                       stiffness_start=p["start_adjust"])
+        for lf, ours in (("min_kn", "kn_min"), ("max_kn", "kn_max"), ("min_kt", "kt_min"), ("max_kt", "kt_max")):
+            contact[ours] = _6PI * _hydro(p, f"{lf}_auto_det", src)
     if "repulsion" in given:
         contact.update(repulsion=_6PI * _hydro(p, "repulsion", src), repulsion_derjaguin=True,
                        debye_length=p["repulsive_length"])

@@ -132,6 +132,17 @@ PARAMS = [
        "frozen and the step halved; docs/contact.md §5)"),
     _e("contact.overlap_memory", "float", "strain memory of the overlap average of the stiffness control"),
     _e("contact.overlap_relax", "float", "strain over which kn relaxes to the overlap target"),
+    _e("contact.stiffness_law", "str", "the stiffness control: overlap (polylub's, ln kn relaxed every step to the "
+       "largest overlap / smaller radius) or lfdem (LF_DEM's auto_determine_knkt: kn and kt relaxed every "
+       "stiffness_interval to the largest 2 delta/(a_i+a_j) and max |xi_t|, from contact.kn; docs/lfdem.md §4)"),
+    _e("contact.tangential_target", "float", "stiffness_law lfdem: target of the largest tangential stretch "
+       "(0: kt = kn)"),
+    _e("contact.stiffness_interval", "float", "stiffness_law lfdem: strain between adjustments"),
+    _e("contact.stiffness_start", "float", "stiffness_law lfdem: strain before the first adjustment"),
+    _e("contact.kn_min", "float", "smallest kn of the stiffness control"),
+    _e("contact.kn_max", "float", "largest kn of the stiffness control"),
+    _e("contact.kt_min", "float", "stiffness_law lfdem: smallest kt"),
+    _e("contact.kt_max", "float", "stiffness_law lfdem: largest kt"),
     _e("contact.friction", "float", "Coulomb sliding friction coefficient mu_s"),
     _e("contact.dashpot", "float", "normal dashpot gamma_n"),
     _e("contact.rolling", "float", "rolling friction coefficient mu_r"),
@@ -185,7 +196,9 @@ UNITS = {
     "lubrication.h_min": "gap 2h/(a+b)", "lubrication.h_max": "gap 2h/(a+b)",
     "contact.overlap": "a_min", "contact.kn": "mu a/time", "contact.kt": "mu a/time", "contact.kt_ratio": "-",
     "contact.tangential_dashpot": "mu a", "contact.set_tol": "-", "contact.overlap_memory": "strain",
-    "contact.overlap_relax": "strain", "contact.friction": "-", "contact.dashpot": "mu a", "contact.rolling": "-",
+    "contact.overlap_relax": "strain", "contact.friction": "-", "contact.tangential_target": "a",
+    "contact.stiffness_interval": "strain", "contact.stiffness_start": "strain", "contact.kn_min": "mu a/time",
+    "contact.kn_max": "mu a/time", "contact.kt_min": "mu a/time", "contact.kt_max": "mu a/time", "contact.dashpot": "mu a", "contact.rolling": "-",
     "contact.kr": "mu a/time", "contact.critical_load": "mu a^2/time", "contact.repulsion": "mu a^2/time",
     "contact.debye_length": "a",
     "run.strain": "strain", "run.max_displacement": "step_length a_min", "run.step_length": "a_min",
@@ -357,7 +370,13 @@ def cross_check(v, name=lambda kw: kw):
         if v[key] and v["contact_scheme"] != "explicit":
             raise ValueError(f"{n(key)}: LF_DEM's contact model needs {n('contact_scheme')} = 'explicit'")
     kn, kt, kr = v["kn"], v["kt"], v["kr"]
-    if kn is not None and v["overlap"] is not None:
+    if v["stiffness_law"] == "lfdem":
+        if kn is None or v["overlap"] is None:
+            raise ValueError(f"{n('stiffness_law')}: 'lfdem' adjusts a given {n('kn')} to a given {n('overlap')} "
+                             "(LF_DEM's kn and overlap_target); give both")
+        if v["kn_min"] > v["kn_max"] or v["kt_min"] > v["kt_max"]:
+            raise ValueError(f"{n('kn_max')}: the stiffness bounds must satisfy kn_min <= kn_max, kt_min <= kt_max")
+    elif kn is not None and v["overlap"] is not None:
         raise ValueError(f"{n('overlap')}: give either {n('kn')} (a fixed stiffness) or {n('overlap')} (kn set by "
                          "the overlap target), not both")
     if kn is None and kt is not None:

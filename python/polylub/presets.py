@@ -50,15 +50,17 @@ def _flow_scaled(name, shear_rate, viscosity, given):
     out = {}
     if "contact.tangential_dashpot" not in given:
         out["contact.tangential_dashpot"] = 6.0 * math.pi * viscosity * math.log(1.0 / LFDEM["lub_reduce_parameter"])
+    # an overlap target replaces kn, except under LF_DEM's own stiffness law, which starts from kn
+    target = "contact.overlap" in given and given.get("contact.stiffness_law", "overlap") == "overlap"
     need_rate = [k for k in ("contact.kn", "contact.dashpot") if k not in given and not
-                 (k == "contact.kn" and "contact.overlap" in given)]
+                 (k == "contact.kn" and target)]
     if need_rate and shear_rate is None:
         raise ValueError(f"model.preset: 'lfdem' sets {' and '.join(need_rate)} in LF_DEM's hydro units "
                          "(6 pi mu shear_rate a); under stress control give them")
     kn = given.get("contact.kn")
     if kn is None:
         kn = 6.0 * math.pi * viscosity * abs(shear_rate) * LFDEM["kn"]
-        if "contact.overlap" not in given:
+        if not target:
             out["contact.kn"] = kn
     if "contact.dashpot" not in given:
         out["contact.dashpot"] = 4.0 * kn * LFDEM["contact_relaxation_time"] / abs(shear_rate)

@@ -65,6 +65,7 @@ def _max_dt(osc) -> float:
 
 
 _D = kw_default  # every keyword default is the registry's (params.py)
+_RUN_STATE = 17  # dt_next, kn, kt, kr in force, the stiffness controller's 12 numbers, the step factor
 _KEYWORDS = {p.kw for p in PARAMS if p.kw}
 _ENGINE_OF = {p.kw: p.engine for p in PARAMS if p.kw and p.engine}
 
@@ -113,7 +114,10 @@ class Simulation:
                  threads=_D("threads"), skin=_D("skin"), perturbation=_D("perturbation"), strain=0.0, overlap=None,
                  kt_ratio=_D("kt_ratio"), contact_scheme=_D("contact_scheme"),
                  tangential_dashpot=_D("tangential_dashpot"), overlap_memory=_D("overlap_memory"),
-                 overlap_relax=_D("overlap_relax"), set_tol=_D("set_tol"), max_passes=_D("max_passes")):
+                 overlap_relax=_D("overlap_relax"), set_tol=_D("set_tol"), max_passes=_D("max_passes"),
+                 stiffness_law=_D("stiffness_law"), tangential_target=_D("tangential_target"),
+                 stiffness_interval=_D("stiffness_interval"), stiffness_start=_D("stiffness_start"),
+                 kn_min=_D("kn_min"), kn_max=_D("kn_max"), kt_min=_D("kt_min"), kt_max=_D("kt_max")):
         if not isinstance(suspension, Suspension):
             raise ValueError(f"suspension: expected a polylub.Suspension, got {type(suspension).__name__}")
         # every keyword against its registry row, then their relations (params.py: the checks of the TOML too)
@@ -130,7 +134,7 @@ class Simulation:
         overlap, control, seed = v["overlap"], v["control"], v["seed"]
         shear_rate, viscosity = v["shear_rate"], v["viscosity"]
         target = v["stress"] if control == "stress" else 0.0
-        if overlap is not None:
+        if overlap is not None and v["stiffness_law"] == "overlap":
             kn_now = initial_kn(overlap, float(np.min(suspension.radii)), viscosity, shear_rate,
                                 target if control == "stress" else None)
         else:
@@ -294,8 +298,10 @@ class Simulation:
         perturbation = params.pop("perturbation", 0.0)
         osc = params.pop("oscillation", None)
         run_state = np.asarray(data["run_state"], float).reshape(-1)
-        if run_state.shape != (10,) or not np.all(np.isfinite(run_state)):
-            raise ValueError("checkpoint: run_state must hold 10 finite numbers")
+        if run_state.shape == (10,):  # written before the lfdem stiffness law: its sums are zero
+            run_state = np.concatenate([run_state[:9], np.zeros(7), run_state[9:]])
+        if run_state.shape != (_RUN_STATE,) or not np.all(np.isfinite(run_state)):
+            raise ValueError(f"checkpoint: run_state must hold {_RUN_STATE} finite numbers")
         susp = Suspension(np.asarray(data["positions"], float), np.asarray(data["radii"], float),
                           np.asarray(data["box"], float))
         sim = cls(susp, **params, strain=float(np.asarray(data["strain"])))

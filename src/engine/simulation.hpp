@@ -55,7 +55,9 @@ class Simulation {
         s_(std::move(s)),
         nl_(neighbor_params(p, s_)),
         fb_(p.dynamics, p.lubrication, p.contact, p.contact_solve),
-        stiff_(p.stiffness, p.contact.kn, p.contact.kt, p.contact.kr) {
+        stiff_(p.stiffness, p.contact.kn, p.contact.kt, p.contact.kr),
+        kn0_(p.contact.kn),
+        gamma_n0_(p.contact.gamma_n) {
     if (p_.lubrication.form == Form::ball_melrose)
       for (double r : s_.a)
         if (r != s_.a[0]) throw std::invalid_argument("form: 'ball_melrose' is the equal-sphere form; the radii differ");
@@ -460,29 +462,43 @@ class Simulation {
   // dgamma; its stiffness takes force at the next step (apply_stiffness), so
   // that the current solve stays the one made with the stiffness in force.
   void adjust_stiffness(double dgamma) {
-    if (stiff_.active()) stiff_.observe(dgamma, ev_.contacts.max_overlap_a);
+    if (!stiff_.active()) return;
+    if (p_.stiffness.law == StiffnessLaw::overlap) {
+      stiff_.observe(dgamma, ev_.contacts.max_overlap_a);
+      return;
+    }
+    double d2 = 0.0;  // LF_DEM's D, the largest tangential stretch
+    for (const HistoryEntry& e : committed_) d2 = std::max(d2, dot(e.hist.xi_t, e.hist.xi_t));
+    stiff_.observe(dgamma, ev_.contacts.max_overlap, std::sqrt(d2));
   }
-  // The controller's stiffness into force; the committed stretches are
-  // rescaled with kt, kr so that the spring forces stay continuous.
+  // The controller's stiffness into force.  Law overlap: the committed
+  // stretches are rescaled with kt, kr so that the spring forces stay
+  // continuous; law lfdem: they are kept (LF_DEM's springs jump with kn, kt).
   void apply_stiffness() {
     if (!stiff_.active()) return;
     const StiffnessState& st = stiff_.state();
-    const double f = st.kn / fb_.contacts().params().kn;
-    if (f == 1.0) return;
+    const contact::ContactParams& c = fb_.contacts().params();
+    if (st.kn == c.kn && st.kt == c.kt && st.kr == c.kr) return;
+    const double f = st.kn / c.kn;
     set_stiffness(st.kn, st.kt, st.kr);
+    if (p_.stiffness.law == StiffnessLaw::lfdem) return;
     for (HistoryEntry& e : committed_) {
       e.hist.xi_t = (1.0 / f) * e.hist.xi_t;
       e.hist.xi_r = (1.0 / f) * e.hist.xi_r;
     }
   }
+  // Law lfdem: the normal dashpot keeps its ratio to kn (a fixed relaxation
+  // time, stiffness.hpp), from the values the run started with.
   void set_stiffness(double kn, double kt, double kr) {
     contact::ContactParams& c = fb_.contacts().params();
     c.kn = kn;
     c.kt = kt;
     c.kr = kr;
+    if (p_.stiffness.law == StiffnessLaw::lfdem && stiff_.active()) c.gamma_n = gamma_n0_ * (kn / kn0_);
     p_.contact.kn = kn;
     p_.contact.kt = kt;
     p_.contact.kr = kr;
+    p_.contact.gamma_n = c.gamma_n;
   }
 
   // Commits positions y (unwrapped) at the box's strain after a step dt.
@@ -511,6 +527,7 @@ class Simulation {
   HistoryList committed_;
   std::vector<StepRecord> hist_;
   StiffnessControl stiff_;
+  double kn0_, gamma_n0_;  // the stiffness and normal dashpot the run started with
   double dt_next_ = 0.0, dt_guess_ = 0.0;
   // The share of the displacement-limited step that the contact set's
   // convergence allows (implicit scheme), and its value before the last solve

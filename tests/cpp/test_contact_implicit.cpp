@@ -13,6 +13,7 @@
 //  * the overlap-target control relaxes kn to the target without overshoot.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 #include <vector>
@@ -208,6 +209,65 @@ TEST(ContactImplicit, HeadOnRelaxationIsBackwardEuler) {
   // explicit: δ1 = δ0 (1 − kn dt/ζ), already an overshoot by 2δ0 at kn dt/ζ = 3 (unstable beyond 2)
   const std::vector<double> e = head_on(1e6, 3.0 * zeta / 1e6, 1, engine::ContactScheme::explicit_springs);
   EXPECT_NEAR(e[1], -2e-3, 1e-12);
+}
+
+// LF_DEM's law (spec §4.5), against the spec's averages written as explicit sums over the samples:
+// <x> = Σ_i Δγ_i e^{−(γ−γ_i)/τ} x_i / Σ_i Δγ_i e^{−(γ−γ_i)/τ}, kn += (<kn><o>/target − kn) Δγ'/τ_k.
+TEST(StiffnessControl, LfdemLawFollowsTheSpec) {
+  engine::StiffnessParams p;
+  p.law = engine::StiffnessLaw::lfdem;
+  p.overlap = 0.05;
+  p.tangential = 0.04;
+  p.memory = 0.01;
+  p.relax = 0.5;
+  p.interval = 0.02;
+  p.start = 0.1025;  // off the grid of step ends
+  p.kn_min = p.kt_min = 1.0;
+  p.kn_max = p.kt_max = 1e9;
+  engine::StiffnessControl c(p, 1e4, 5e3, 2.5e3);
+  std::vector<double> g, dg, o, d, kn, kt;  // the samples: strain, interval, overlap, stretch, kn, kt
+  double gamma = 0.0, kn_ref = 1e4, kt_ref = 5e3, kr_ref = 2.5e3, last = 0.0;
+  bool first = true;
+  for (int k = 1; k <= 400; ++k) {  // steps of 0.005: an adjustment every 4 steps from strain 0.1
+    gamma += 0.005;
+    const double ok = 0.03 + 0.02 * std::sin(0.1 * k), dk = 0.02 + 0.01 * std::cos(0.07 * k);
+    const double f = c.observe(0.005, ok, dk);
+    const bool due = gamma > p.start && (gamma - last) >= p.interval - 1e-12;
+    if (!due) {
+      EXPECT_EQ(f, 1.0) << k;
+      continue;
+    }
+    g.push_back(gamma), dg.push_back(gamma - last), o.push_back(ok), d.push_back(dk), kn.push_back(kn_ref),
+        kt.push_back(kt_ref);
+    double w = 0, so = 0, sd = 0, skn = 0, skt = 0;
+    for (std::size_t i = 0; i < g.size(); ++i) {
+      const double wi = dg[i] * std::exp(-(gamma - g[i]) / p.memory);
+      w += wi, so += wi * o[i], sd += wi * d[i], skn += wi * kn[i], skt += wi * kt[i];
+    }
+    const double step = (first ? gamma : gamma - last) / p.relax;
+    const double kt0 = kt_ref;
+    kn_ref = std::clamp(kn_ref + ((skn / w) * (so / w) / p.overlap - kn_ref) * step, p.kn_min, p.kn_max);
+    kt_ref = std::clamp(kt_ref + ((skt / w) * (sd / w) / p.tangential - kt_ref) * step, p.kt_min, p.kt_max);
+    kr_ref *= kt_ref / kt0;
+    EXPECT_NEAR(c.state().kn, kn_ref, 1e-9 * kn_ref) << k;
+    EXPECT_NEAR(c.state().kt, kt_ref, 1e-9 * kt_ref) << k;
+    EXPECT_NEAR(c.state().kr, kr_ref, 1e-9 * kr_ref) << k;
+    first = false;
+    last = gamma;
+  }
+  EXPECT_EQ(g.size(), 95u);  // from strain 0.105 every 0.02
+  // the state survives its array form (checkpoints)
+  double v[engine::StiffnessState::kFields];
+  c.state().to_array(v);
+  const engine::StiffnessState back = engine::StiffnessState::from_array(v);
+  double u[engine::StiffnessState::kFields];
+  back.to_array(u);
+  for (int k = 0; k < engine::StiffnessState::kFields; ++k) EXPECT_EQ(u[k], v[k]);
+  // without a tangential target kt = kn
+  p.tangential = 0.0;
+  engine::StiffnessControl same(p, 1e4, 5e3, 0.0);
+  for (int k = 0; k < 100; ++k) same.observe(0.005, 0.03, 0.02);
+  EXPECT_EQ(same.state().kt, same.state().kn);
 }
 
 TEST(StiffnessControl, RelaxesKnToTheOverlapTargetWithoutOvershoot) {

@@ -68,11 +68,36 @@ def geometric(a1, a2):
 
 X_NAMES = ("XA", "XG", "XM")  # ∝ L1 = 1/(ξ+δ); the others ∝ L2 = ln L1
 
+# The ln(1/ξ) coefficients of X_A, X_G, X_M that LF_DEM drops (Jeffrey & Onishi 1984, Jeffrey 1992; λ = a2/a1;
+# the textbook walk of docs/validation.md §2.12 adds them back): per 6πμ, with the geometric prefactors of
+# geometric() (a1, (2/3)a1², (10/9)a1³).
+G_LN = {
+    "XA": lambda l: (1 / 5) * l * (1 + 7 * l + l**2) / (1 + l) ** 3,
+    "XG": lambda l: (3 / 10) * l * (1 + 12 * l - 4 * l**2) / (1 + l) ** 3,
+    "XM": lambda l: (3 / 25) * l * (1 + 17 * l - 9 * l**2) / (1 + l) ** 3,
+}
+K_LN = {"XM": lambda l: (3 / 25) * l**2 * (-4 + 17 * l - 4 * l**2) / (1 + l) ** 3}
 
-def lubrication_scalars(a1, a2, xi, delta):
+
+def ln_scalars(a1, a2):
+    """The ln(1/ξ) parts of X_A, X_G, X_M: {name: (11, 12, 21, 22)}, the structure of geometric()."""
+    l, il = a2 / a1, a1 / a2
+    xa = a1 * G_LN["XA"](l)
+    xg11, xg21 = (2 / 3) * a1**2 * G_LN["XG"](l), (2 / 3) * a2**2 * G_LN["XG"](il)
+    k12 = (10 / 9) * a1**3 * K_LN["XM"](l)
+    return {"XA": (xa, -xa, -xa, a2 * G_LN["XA"](il)), "XG": (xg11, -xg11, xg21, -xg21),
+            "XM": ((10 / 9) * a1**3 * G_LN["XM"](l), k12, k12, (10 / 9) * a2**3 * G_LN["XM"](il))}
+
+
+def lubrication_scalars(a1, a2, xi, delta, ln_terms=False):
+    """LF_DEM's scalars at ξ (spec §3.3); ln_terms: with the ln(1/(ξ+δ)) terms of X_A, X_G, X_M added."""
     L1 = 1.0 / (xi + delta)
     L2 = math.log(L1) if L1 > 1 else 0.0
-    return {k: tuple((L1 if k in X_NAMES else L2) * v for v in vals) for k, vals in geometric(a1, a2).items()}
+    s = {k: tuple((L1 if k in X_NAMES else L2) * v for v in vals) for k, vals in geometric(a1, a2).items()}
+    if ln_terms:
+        for k, vals in ln_scalars(a1, a2).items():
+            s[k] = tuple(x + L2 * v for x, v in zip(s[k], vals))
+    return s
 
 
 def cross(n):
@@ -148,7 +173,9 @@ def pair(x1, x2, a1, a2, U1, U2, w1, w2, E, Om, delta, tangential=True):
 def lfdem_stress(x, a, box, params):
     """x (N, 3) positions and a (N,) radii in LF_DEM's axes and box [lx, ly, lz] (strain 0: no Lees–Edwards
     shift); params: lub_max_gap, lub_reduce_parameter, kn, contact_relaxation_time (t_n > 0),
-    lubrication_model "tangential" (friction_model 0)."""
+    lubrication_model "tangential" (friction_model 0); and optionally "textbook", a set of the corrections of
+    physics.md §7 to apply: "ln" (the ln terms of X_A, X_G, X_M), "yh" (Y_H in place of Y_M in the H(ω − Ω)
+    stresslet terms, the transpose of the torques' Y_H), "traceless" (nn − I/3 in the X_G and X_M terms)."""
     x = np.asarray(x, float)
     a = np.asarray(a, float)
     L = np.asarray(box, float)
@@ -156,6 +183,7 @@ def lfdem_stress(x, a, box, params):
     delta = params["lub_reduce_parameter"]
     gap = params["lub_max_gap"]
     kn, tn = params["kn"], params["contact_relaxation_time"]
+    textbook = set(params.get("textbook", ()))
     E = np.zeros((3, 3))
     E[0, 2] = E[2, 0] = 0.5
     Om = np.array([0.0, 0.5, 0.0])
@@ -191,7 +219,7 @@ def lfdem_stress(x, a, box, params):
             xi = 2 * R_ / (a1 + a2) - 2
             ii = np.r_[6 * i:6 * i + 6, 6 * j:6 * j + 6]
             if R_ > a1 + a2:  # lubrication (strictly outside contact and inside the range)
-                s = lubrication_scalars(a1, a2, xi, delta)
+                s = lubrication_scalars(a1, a2, xi, delta, ln_terms="ln" in textbook)
                 R[np.ix_(ii, ii)] += pair_blocks(s, n)
                 en = E @ n
                 e = n @ en
@@ -229,14 +257,15 @@ def lfdem_stress(x, a, box, params):
         i, j, n, s = item
         u1, w1 = U[6 * i:6 * i + 3], U[6 * i + 3:6 * i + 6]
         u2, w2 = U[6 * j:6 * j + 3], U[6 * j + 3:6 * j + 6]
-        nn = np.outer(n, n)
+        nn = np.outer(n, n) - (np.eye(3) / 3 if "traceless" in textbook else 0.0)
         en = E @ n
         e = n @ en
         XG, YG, YM, XM = s["XG"], s["YG"], s["YM"], s["XM"]
+        YW = s["YH"] if "yh" in textbook else YM  # the scalars of the H(ω − Ω) terms
         S1 = (-(XG[0] * (n @ u1) + XG[1] * (n @ u2)) * nn - YG[0] * Q(n, u1) - YG[1] * Q(n, u2)
-              - YM[0] * H(n, w1) - YM[1] * H(n, w2) + 1.5 * (XM[0] + XM[1]) * e * nn + (YM[0] + YM[1]) * Q(n, en))
+              - YW[0] * H(n, w1) - YW[1] * H(n, w2) + 1.5 * (XM[0] + XM[1]) * e * nn + (YM[0] + YM[1]) * Q(n, en))
         S2 = (-(XG[2] * (n @ u1) + XG[3] * (n @ u2)) * nn - YG[2] * Q(n, u1) - YG[3] * Q(n, u2)
-              - YM[2] * H(n, w1) - YM[3] * H(n, w2) + 1.5 * (XM[2] + XM[3]) * e * nn + (YM[2] + YM[3]) * Q(n, en))
+              - YW[2] * H(n, w1) - YW[3] * H(n, w2) + 1.5 * (XM[2] + XM[3]) * e * nn + (YM[2] + YM[3]) * Q(n, en))
         sigma += S1 + S2
     V = float(np.prod(L))
     sigma = sigma / V + 2 * E / (6 * math.pi)  # the solvent 2η0E∞
