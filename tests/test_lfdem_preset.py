@@ -19,12 +19,21 @@ BENCH = os.path.join(HERE, "..", "..", "shared", "bench", "lfdem", "D3N500VF0.55
 DATA = os.path.join(HERE, "data", "lfdem", "D3N500VF0.55Bidi1.4_0.5Cubic_1.dat")
 CONF = BENCH if os.path.exists(BENCH) else DATA
 SIX_PI = 6 * math.pi
-#: ../shared/bench/lfdem/p_mu0.txt, as the issue gives it
-P_MU0 = ("lubrication_model = tangential;\nlub_max_gap = 0.5;\nlub_reduce_parameter = 1e-3;\nfriction_model = 0;\n"
-         "kn = 10000h;\nkt = 5000h;\ncontact_relaxation_time = 1e-3h;\ncontact_relaxation_time_tan = -1h;\n"
-         "integration_method = 1;\ndisp_max = 1e-3;\ntime_end = 5h;\ntime_interval_output_data = 2e-2h;\n")
+#: ../shared/bench/lfdem/p_mu0.txt, copied into examples/ (the README's LF_DEM run)
+with open(os.path.join(HERE, "..", "examples", "lfdem_p_mu0.txt"), encoding="utf-8") as _f:
+    P_MU0 = _f.read()
+
 #: LF_DEM's strain-zero stress of the benchmark (issue 15)
 LFDEM_ZERO = dict(eta_r=28.1306, N1=-2.46287, N2=1.60687, pressure=-2.90441)
+
+
+def test_the_example_is_the_benchmark_file():
+    """examples/lfdem_p_mu0.txt is ../shared/bench/lfdem/p_mu0.txt (where shared/ is there) and keeps its statements."""
+    bench = os.path.join(os.path.dirname(BENCH), "p_mu0.txt")
+    if os.path.exists(bench):
+        with open(bench, encoding="utf-8") as f:
+            assert f.read() == P_MU0
+    assert "friction_model = 0;" in P_MU0 and "kn = 10000h;" in P_MU0 and "time_end = 5h;" in P_MU0
 
 
 def _suspension():
