@@ -194,3 +194,37 @@ def test_resume_extends_a_finished_run_exactly(tmp_path):
                        env=_env(), timeout=600)
     assert p.returncode == 0, p.stderr
     assert (a / "rheology.csv").read_bytes() == (b / "rheology.csv").read_bytes()
+
+
+#: what polylub's checkpoints lacked before the LF_DEM stiffness law and the [model] section (issue 15)
+_NEW_CONTACT_KEYS = ("stiffness_law", "tangential_target", "stiffness_interval", "stiffness_start", "kn_min",
+                     "kn_max", "kt_min", "kt_max")
+
+
+def test_resume_a_checkpoint_of_an_older_version(tmp_path):
+    """A checkpoint written before keys were added (no [model] section, no contact.stiffness_law and its keys,
+    a run_state of 10 numbers) resumes with those keys at their defaults and continues exactly as a run of
+    today would: run to 0.4 (rewritten as the older checkpoint) then resume --strain 0.8 == run to 0.8."""
+    short, long_ = _config(tmp_path, 0.4), _config(tmp_path, 0.8)
+    a, b = tmp_path / "short", tmp_path / "long"
+    for cfg, out in ((short, a), (long_, b)):
+        p = subprocess.run(_cmd("run", str(cfg), "--out", str(out), "--quiet"), capture_output=True, text=True,
+                           env=_env(), timeout=600)
+        assert p.returncode == 0, p.stderr
+    path = a / "checkpoint" / "state.npz"
+    with np.load(path, allow_pickle=False) as z:
+        arrays = {k: np.array(z[k]) for k in z.files}
+    meta = json.loads(str(arrays.pop("meta")))
+    del meta["config"]["model"]
+    for k in _NEW_CONTACT_KEYS:
+        del meta["config"]["contact"][k]
+        del meta["params"][k]
+    rs = arrays["run_state"]
+    assert rs.shape == (17,) and not np.any(rs[9:16])  # the overlap law leaves the lfdem law's numbers at 0
+    arrays["run_state"] = np.r_[rs[:9], rs[16:]]
+    with open(path, "wb") as f:
+        np.savez(f, meta=np.array(json.dumps(meta)), **arrays)
+    p = subprocess.run(_cmd("resume", str(a), "--strain", "0.8", "--quiet"), capture_output=True, text=True,
+                       env=_env(), timeout=600)
+    assert p.returncode == 0, p.stderr
+    assert (a / "rheology.csv").read_bytes() == (b / "rheology.csv").read_bytes()

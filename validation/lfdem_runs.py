@@ -104,6 +104,18 @@ def reference_steps() -> dict:
     return out
 
 
+def fixed_window(d, skip=1.0) -> dict:
+    """The averages over strain [skip, end] of run d, the same window for every run (no transient detection)."""
+    from polylub.checkpoint import load_checkpoint
+    from polylub.rheology import Rheology
+    from polylub.table import history_from_table, read_table
+    meta = load_checkpoint(os.path.join(d, "checkpoint", "state.npz"))[1]
+    h = history_from_table(read_table(os.path.join(d, "rheology.csv")), meta["n"])
+    r = Rheology.from_history(h, skip, "rate", detect=False)
+    return {k: float(getattr(r, k)) for k in ("eta_r", "eta_r_err", "N1", "N1_err", "N2", "N2_err", "pressure",
+                                               "pressure_err")}
+
+
 def collect() -> int:
     rows = reference_steps()
     for name, raw in raw_configs().items():
@@ -114,6 +126,7 @@ def collect() -> int:
             with open(p, encoding="utf-8") as f:
                 s = json.load(f)
             st = summarize(os.path.join(RUNS, name))["steady"] or {}  # recomputed: the sphere count of the file
+            row["window_1_5"] = fixed_window(os.path.join(RUNS, name))
             s["wall_s"] = (s.get("timing") or {}).get("wall_s")
             row["steady"] = {k: st.get(k) for k in ("eta_r", "eta_r_err", "N1", "N1_err", "N2", "N2_err",
                                                     "pressure", "pressure_err", "stationary", "steady_from",
@@ -122,13 +135,16 @@ def collect() -> int:
         rows[name] = row
     with open(OUT, "w", encoding="utf-8") as f:
         json.dump(rows, f, indent=1)
-    print("| run | eta_r(0) | N1(0) | N2(0) | Pi(0) | eta_r | N1 | N2 | Pi |")
-    print("|---|---|---|---|---|---|---|---|---|")
+    print("| run | eta_r(0) | N1(0) | N2(0) | Pi(0) | steady from | eta_r | N1 | N2 | Pi | eta_r, strain 1-5 |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|")
     for name, r in rows.items():
-        z, s = r["strain_zero"], r.get("steady")
-        steady = (" | ".join(f"{s[k]:.4g} ± {s[k + '_err']:.2g}" for k in ("eta_r", "N1", "N2", "pressure"))
-                  if s and s["eta_r"] is not None else "– | – | – | –")
-        print(f"| {name} | {z['eta_r']:.6g} | {z['N1']:.6g} | {z['N2']:.6g} | {z['pressure']:.6g} | {steady} |")
+        z, s, w = r["strain_zero"], r.get("steady"), r.get("window_1_5")
+        steady = (f"{s['steady_from']:.2f} | " + " | ".join(f"{s[k]:.4g} ± {s[k + '_err']:.2g}"
+                                                          for k in ("eta_r", "N1", "N2", "pressure"))
+                  if s and s["eta_r"] is not None else "– | – | – | – | –")
+        fixed = f"{w['eta_r']:.4g} ± {w['eta_r_err']:.2g}" if w else "–"
+        print(f"| {name} | {z['eta_r']:.6g} | {z['N1']:.6g} | {z['N2']:.6g} | {z['pressure']:.3g} | {steady} | "
+              f"{fixed} |")
     return 0
 
 

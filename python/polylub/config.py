@@ -24,7 +24,8 @@ else:  # pragma: no cover
 from . import params, presets
 from .params import PARAMS, schema
 
-__all__ = ["ConfigError", "SCHEMA", "load_config", "resolve", "parse_override", "simulation_kwargs", "dump_toml"]
+__all__ = ["ConfigError", "SCHEMA", "load_config", "resolve", "parse_override", "simulation_kwargs", "dump_toml",
+           "with_new_keys"]
 
 
 class ConfigError(ValueError):
@@ -151,6 +152,20 @@ def load_config(path, overrides=()) -> dict:
     if f and not os.path.isabs(f):  # relative to the config file
         cfg["system"]["file"] = os.path.normpath(os.path.join(os.path.dirname(os.path.abspath(path)), f))
     return cfg
+
+
+def with_new_keys(cfg: dict) -> dict:
+    """A resolved config of an older polylub (a checkpoint's) with the keys added since at their defaults, the
+    values that reproduce what that version ran."""
+    out = {s: dict(t) if isinstance(t, dict) else t for s, t in cfg.items()}
+    for section, keys in SCHEMA.items():
+        table = out.setdefault(section, {})
+        for key, spec in keys.items():
+            if key not in table:
+                d = spec["default"]
+                table[key] = list(d) if isinstance(d, list) else d
+    out.setdefault("protocol", None)
+    return out
 
 
 def simulation_kwargs(cfg: dict) -> dict:

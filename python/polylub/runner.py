@@ -35,7 +35,7 @@ from .checkpoint import load_checkpoint, save_checkpoint
 from . import protocol
 from .coarsen import Coarsener
 from .params import DEFAULT_OVERLAP
-from .config import ConfigError, dump_toml, load_config, parse_override, resolve, simulation_kwargs
+from .config import ConfigError, dump_toml, load_config, parse_override, resolve, simulation_kwargs, with_new_keys
 from .progress import Progress
 from .rheology import Rheology
 from .simulation import ConvergenceError, Simulation
@@ -379,7 +379,7 @@ def resume_run(out, quiet=False, log=None, strain=None):
         raise ConfigError(f"{path}: its columns are not those of polylub {__version__} (written by another "
                           "version); start a new run")
     _trim(out, meta)
-    cfg = meta["config"]
+    cfg = meta["config"] = with_new_keys(meta["config"])  # a checkpoint of an older polylub: the keys added since
     if strain is not None:
         if not (strain > 0 and math.isfinite(strain)):
             raise ConfigError(f"--strain: must be > 0, got {strain!r}")
@@ -484,7 +484,7 @@ def summarize(out, cfg=None, wall=None, completed=None, n=None) -> dict:
     number of spheres (default: the checkpoint's, which a run from a file needs; system.n otherwise)."""
     if cfg is None or (n is None and cfg["system"]["distribution"] == "file"):
         meta = load_checkpoint(os.path.join(out, "checkpoint", "state.npz"))[1]
-        cfg = cfg or meta["config"]
+        cfg = cfg or with_new_keys(meta["config"])
         n = n or meta.get("n")
     t = read_table(os.path.join(out, "rheology.csv"))
     n = n or (cfg["system"]["n"] if cfg["system"]["distribution"] != "file" else None)
