@@ -2,6 +2,7 @@
 
     .venv/bin/python benchmarks/bench_lfdem.py                      # both integrators, 1 strain unit each
     .venv/bin/python benchmarks/bench_lfdem.py --strain 2 --integrators predictor_corrector
+    .venv/bin/python benchmarks/bench_lfdem.py --preset --integrators predictor_corrector   # LF_DEM's own model
 
 The system is LF_DEM's own configuration (tests/data/lfdem/D3N500VF0.55Bidi1.4_0.5Cubic_1.dat, a copy of
 ../shared/bench/lfdem/: N = 500, 1:1.4 bidisperse at equal volumes, phi = 0.55), frictionless, rate control,
@@ -33,13 +34,21 @@ CONF = os.path.join(HERE, "..", "tests", "data", "lfdem", "D3N500VF0.55Bidi1.4_0
 LFDEM = dict(ms_per_step=(85.0, 90.0), steps_per_strain=3170.0, s_per_strain=(271.0, 333.0))
 
 
-def run(integrator, strain, threads=1):
+def run(integrator, strain, threads=1, preset=False):
+    """preset: LF_DEM's whole model (`[model] preset = "lfdem"`: form lfdem, its contacts and dashpots), as
+    `polylub run p_mu0.txt conf.dat` runs it; otherwise polylub's form with LF_DEM's settings."""
     f = io.load(CONF)
     s = polylub.Suspension(f.positions, f.radii, f.box)
     kn = 6.0 * math.pi * 1e4
-    sim = polylub.Simulation(s, friction=0.0, kn=kn, kt=0.5 * kn, contact_scheme="explicit", h_min=1e-3,
-                             h_max=0.5, regularization="shift", einstein=False, integrator=integrator,
-                             step_length=1e-3, max_displacement=1.0, max_strain_step=1e-3, threads=threads)
+    if preset:
+        from polylub import presets
+        kw = presets.simulation_kwargs("lfdem", friction=0.0, kn=kn, kt=0.5 * kn, integrator=integrator,
+                                       threads=threads)
+    else:
+        kw = dict(friction=0.0, kn=kn, kt=0.5 * kn, contact_scheme="explicit", h_min=1e-3, h_max=0.5,
+                  regularization="shift", einstein=False, integrator=integrator, step_length=1e-3,
+                  max_displacement=1.0, max_strain_step=1e-3, threads=threads)
+    sim = polylub.Simulation(s, **kw)
     t0 = time.perf_counter()
     sim.run(strain)
     wall = time.perf_counter() - t0
@@ -58,11 +67,12 @@ def main(argv=None):
     ap.add_argument("--integrators", nargs="*", default=["euler", "predictor_corrector"],
                     choices=["euler", "predictor_corrector"])
     ap.add_argument("--json", default=None, help="write the results here")
+    ap.add_argument("--preset", action="store_true", help="LF_DEM's whole model (the lfdem preset)")
     a = ap.parse_args(argv)
     if not a.strain > 0:
         print("bench_lfdem.py: error: --strain: must be > 0", file=sys.stderr)
         return 2
-    rows = [run(i, a.strain) for i in a.integrators]
+    rows = [run(i, a.strain, preset=a.preset) for i in a.integrators]
     print("| integrator | ms/step | steps per strain | s per strain | CG it./step | ratio to LF_DEM (s per strain) "
           "| η_r | N1 | N2 |")
     print("|---|---|---|---|---|---|---|---|---|")

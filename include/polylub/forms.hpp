@@ -11,10 +11,15 @@
 //             (the batched loop skips those loads otherwise);
 //     full    whether it has order "full" (the others: "leading" and "log");
 //     scalars whether the form has the structure (P1) of pair_operator.hpp:
-//             then kernels::<kernel>_scalars(a, b, ξ, PairOptions) returns
+//             true: kernels::<kernel>_scalars(a, b, ξ, PairOptions) returns
 //             its scalars (a ResistanceT, the fields simplified.hpp's
 //             `structured` reads) and the engine assembles it in compact
-//             form; otherwise the engine probes the kernel.
+//             form; matrix: its pair matrix has the structure (the
+//             scalars function returns X_A, Y_A, Y_B, Y_C of the velocity
+//             blocks) but its source and stresslets are its kernel's (the
+//             engine assembles the matrix in compact form and calls the
+//             kernel once per pair for the source); false: the engine
+//             probes the kernel.
 // Everything else (the Form enum, the names, pair_lubrication, the batched
 // dispatch of src/batch.hpp, the engine's assembly) follows.
 #pragma once
@@ -36,9 +41,17 @@
   X(simplified, simplified, true, false, true, true)     \
   X(ball_melrose, ball_melrose, true, false, true, true) \
   X(lammps_poly, lammps_poly, false, true, false, false) \
-  X(lfdem, lfdem, false, true, false, false)             \
+  X(lfdem, lfdem, false, true, false, matrix)            \
   POLYLUB_EXTRA_FORMS(X)
 
-// POLYLUB_IF_<flag>(text): the text where a row's flag is true.
+// POLYLUB_IF_<flag>(text): the text where a row's flag is true (or, for `scalars`, matrix).
 #define POLYLUB_IF_true(...) __VA_ARGS__
 #define POLYLUB_IF_false(...)
+#define POLYLUB_IF_matrix(...) __VA_ARGS__
+// The `scalars` column as two flags: the closed form (true) and the structured matrix (true or matrix).
+#define POLYLUB_CLOSED_true true
+#define POLYLUB_CLOSED_false false
+#define POLYLUB_CLOSED_matrix false
+#define POLYLUB_MATRIX_true true
+#define POLYLUB_MATRIX_false false
+#define POLYLUB_MATRIX_matrix true

@@ -48,13 +48,19 @@ inline constexpr bool kFormHasFullOrder[] = {
 };
 // Whether each form has the structure (P1) and exports its scalars, index = the enum's value.
 inline constexpr bool kFormHasScalars[] = {
-#define POLYLUB_FORM_SCALARS(name, kernel, simd, flow, full, scalars) scalars,
+#define POLYLUB_FORM_SCALARS(name, kernel, simd, flow, full, scalars) POLYLUB_CLOSED_##scalars,
+    POLYLUB_FORMS(POLYLUB_FORM_SCALARS)
+#undef POLYLUB_FORM_SCALARS
+};
+// Whether each form's pair matrix has the structure (P1), its scalars exported (closed forms included).
+inline constexpr bool kFormMatrixScalars[] = {
+#define POLYLUB_FORM_SCALARS(name, kernel, simd, flow, full, scalars) POLYLUB_MATRIX_##scalars,
     POLYLUB_FORMS(POLYLUB_FORM_SCALARS)
 #undef POLYLUB_FORM_SCALARS
 };
 // The scalars of a form with the structure (P1) (kernels::<kernel>_scalars,
-// kFormHasScalars); zeros for the others, whose pair matrix is the kernel's,
-// probed.
+// kFormMatrixScalars: for a "matrix" form only those of the velocity blocks);
+// zeros for the others, whose pair matrix is the kernel's, probed.
 inline Resistance form_scalars(Form form, double a, double b, double xi, const PairOptions& opt) noexcept {
   switch (form) {
 #define POLYLUB_FORM_SCALARS(name, kernel, simd, flow, full, scalars) \

@@ -213,7 +213,7 @@ class ForceBalance {
                 bool keep) {
     const std::size_t n = a.size();
     if (fresh) {
-      A_.reset(n, near.size(), lub_.symmetric(), lub_.closed_form() && compact_);
+      A_.reset(n, near.size(), lub_.symmetric(), lub_.structured_matrix() && compact_);
       for (std::size_t k = 0; k < near.size(); ++k) {
         A_.set_pair(k, static_cast<std::uint32_t>(near[k].i), static_cast<std::uint32_t>(near[k].j));
         if (A_.compact()) A_.compact_pair(k).n = (1.0 / near[k].r) * near[k].d;

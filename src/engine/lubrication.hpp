@@ -96,6 +96,9 @@ class LubricationTerm {
   // The form exports the scalars of the structure (P1) (forms.hpp): compact
   // assembly; otherwise its kernel is probed.
   bool closed_form() const noexcept { return kFormHasScalars[static_cast<int>(p_.form)]; }
+  // The form's pair matrix has the structure (P1) (closed forms and the "matrix" ones of forms.hpp): compact
+  // blocks from its scalars; a "matrix" form's source and stresslets are its kernel's.
+  bool structured_matrix() const noexcept { return kFormMatrixScalars[static_cast<int>(p_.form)]; }
 
   // Evaluates every pair of `near` (the interacting pairs, in list order) in
   // the imposed flow of shape `flow` (flow.hpp, from the box).
@@ -103,7 +106,7 @@ class LubricationTerm {
     unit_ = flow.at(1.0);
     const std::size_t m = near.size();
     rec_.resize(m);
-    if (!closed_form()) gen_.resize(m);
+    if (!structured_matrix()) gen_.resize(m);
     symmetric_ = true;
     std::vector<unsigned char> asym(m, 0);
     par_for(m, threads, [&](std::size_t k) {
@@ -116,8 +119,9 @@ class LubricationTerm {
       const double ai = a[q.i], aj = a[q.j];
       r.xi = effective_gap(2.0 * q.h / (ai + aj), ai, aj, p_);
       if (r.xi < 0.0) return;
-      if (closed_form()) {
+      if (structured_matrix()) {
         closed(r, ai, aj);
+        if (!closed_form()) kernel_source(r, ai, aj);
         if (p_.order == Order::full && std::fabs(r.YC12 - r.YC21) > 1e-12 * (std::fabs(r.YC12) + std::fabs(r.YC21)))
           asym[k] = 1;
       } else {
@@ -141,7 +145,7 @@ class LubricationTerm {
       if (A.compact()) {
         CompactPair& c = A.compact_pair(k);
         c.XA += r.XA; c.YA += r.YA; c.YB11 += r.YB11; c.YB21 += r.YB21; c.YC12 += r.YC12; c.YC21 += r.YC21;
-      } else if (closed_form()) {
+      } else if (structured_matrix()) {
         upper_closed(r, A.upper(k));
         if (!A.symmetric()) lower_closed(r, A.lower(k));
       } else {
@@ -158,7 +162,7 @@ class LubricationTerm {
         const bool first = (code & 1u) == 0u;  // body b is i of pair k
         const Rec& r = rec_[k];
         if (r.xi < 0.0) continue;
-        if (closed_form()) {
+        if (structured_matrix()) {
           diag_closed(r, first, D);
         } else {
           const Block6& G = first ? gen_[k].dii : gen_[k].djj;
@@ -223,7 +227,7 @@ class LubricationTerm {
       if (r.xi < 0.0) continue;
       const NearPair& q = near[k];
       Block6 dii{}, djj{}, up{}, lo{};
-      if (closed_form()) {
+      if (structured_matrix()) {
         diag_closed(r, true, dii);
         diag_closed(r, false, djj);
         upper_closed(r, up);
@@ -292,6 +296,25 @@ class LubricationTerm {
     Vec3 F1 = f.F1;
     if (p_.strain_correction) F1 -= (r.XA * r.h * dot(n, unit.strain_rate() * n)) * n;
     const Vec3 out[4] = {F1, f.T1, -F1, f.T2};
+    for (int t = 0; t < 4; ++t) { r.src[3 * t] = out[t].x; r.src[3 * t + 1] = out[t].y; r.src[3 * t + 2] = out[t].z; }
+  }
+
+  // A "matrix" form's source per unit rate: its kernel's forces and torques at the affine motion (zero
+  // fluctuation velocities: U1 = 0 at x1 = 0, U2 = v∞(d), ω = Ω), the strain-driven terms of its own.
+  void kernel_source(Rec& r, double ai, double aj) const noexcept {
+    const LinearFlow unit = unit_;
+    PairInput in;
+    in.x1 = Vec3{};
+    in.x2 = r.d;
+    in.a = ai;
+    in.b = aj;
+    in.U2 = unit.relative_velocity(r.d);
+    in.w1 = in.w2 = unit.omega();
+    in.E = unit.strain_rate();
+    in.Omega = unit.omega();
+    in.mu = p_.mu;
+    const PairOutput o = pair_lubrication(p_.form, in, options(false, ai, aj));
+    const Vec3 out[4] = {o.F1, o.T1, o.F2, o.T2};
     for (int t = 0; t < 4; ++t) { r.src[3 * t] = out[t].x; r.src[3 * t + 1] = out[t].y; r.src[3 * t + 2] = out[t].z; }
   }
 

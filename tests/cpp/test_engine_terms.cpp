@@ -97,8 +97,10 @@ TEST(EngineLubrication, LfdemRangeRule) {
 // kernel with lab velocities, for the closed form and for probed forms.
 TEST(EngineLubrication, AssembledForcesEqualKernel) {
   std::mt19937_64 g(3);
-  for (Form form : {Form::simplified, Form::full, Form::ball_melrose}) {  // ball_melrose: compact, equal spheres
+  // ball_melrose: compact, equal spheres; lfdem: its matrix compact from its scalars, its source its kernel's
+  for (Form form : {Form::simplified, Form::full, Form::ball_melrose, Form::lfdem}) {
     for (Order order : {Order::leading, Order::log, Order::full}) {
+      if (!form_order_error(form, order).empty()) continue;
       for (double xi : {-0.01, 3e-4, 0.02, 0.3}) {
         LubricationParams p;
         p.form = form;
@@ -109,6 +111,7 @@ TEST(EngineLubrication, AssembledForcesEqualKernel) {
         n = (1.0 / norm(n)) * n;
         const Vec3 d = ((ai + aj) * (1.0 + 0.5 * xi)) * n;
         LubricationTerm lub(p);
+        EXPECT_EQ(lub.structured_matrix(), form != Form::full);
         const std::vector<NearPair> near = one_pair(d, ai, aj);
         const double a[2] = {ai, aj};
         lub.prepare(near, a, LeesEdwardsBox::flow(1.0), 1);
@@ -133,7 +136,7 @@ TEST(EngineLubrication, AssembledForcesEqualKernel) {
 TEST(EngineLubrication, AnyLinearFlowIsTheKernels) {
   std::mt19937_64 g(9);
   const LinearFlow shape{Sym3{1.0, -0.7, -0.3, 0.2, -0.1, 0.4}, Vec3{0.3, -0.2, 0.5}, 1.0};
-  for (Form form : {Form::simplified, Form::full}) {
+  for (Form form : {Form::simplified, Form::full, Form::lfdem}) {
     LubricationParams p;
     p.form = form;
     p.mu = 0.9;

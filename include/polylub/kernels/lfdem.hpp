@@ -93,6 +93,25 @@ POLYLUB_INLINE double lfdem_range_gap(double a, double b, double h_max) noexcept
   return 2.0 * h_max * (a < b ? a : b) / (a + b);
 }
 
+// The scalars of the velocity blocks (the structure (P1) of pair_operator.hpp, per μ, with 1 = a, 2 = b)
+// at the regularised gap ξ' = xi: X_A = 6π L1 X_A^11, Y_A, Y_B^11, Y_B^21, Y_C^{11,12,21,22} = 6π L2 (...),
+// Y_C^21 = Y_C^12; the other fields 0 (the source and the stresslets are lfdem()'s: forms.hpp, "matrix").
+POLYLUB_INLINE Resistance lfdem_scalars(double a, double b, double xi, const PairOptions& opt) noexcept {
+  const detail_lfdem::Geometric g = detail_lfdem::geometric(a, b);
+  const double L1 = 1.0 / xi;
+  const double L2 = (opt.order != Order::leading && L1 > 1.0) ? std::log(L1) : 0.0;
+  const double c = 6.0 * kPi;
+  Resistance r{};
+  r.XA11 = c * L1 * g.XA11;
+  r.YA11 = c * L2 * g.YA11;
+  r.YB11 = c * L2 * g.YB11;
+  r.YB21 = c * L2 * g.YB21;
+  r.YC11 = c * L2 * g.YC11;
+  r.YC12 = r.YC21 = c * L2 * g.YC12;
+  r.YC22 = c * L2 * g.YC22;
+  return r;
+}
+
 POLYLUB_INLINE PairOutput lfdem(const PairInput& in, const PairOptions& opt) noexcept {
   using namespace detail_lfdem;
   const PairFrame f = make_frame(in, opt);
