@@ -22,6 +22,8 @@ run: build
 # The suspension validation of docs/validation.md (hours; resumable; not in CI).
 validate: build
 	$(PY) validation/run_validation.py all --jobs $(or $(JOBS),2)
+	$(PY) validation/lfdem_runs.py run --jobs $(or $(JOBS),2)
+	$(PY) validation/lfdem_runs.py collect
 
 # The note's section IV table (the pair physics at a glance).
 demo: build

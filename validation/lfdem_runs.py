@@ -7,7 +7,8 @@ from the preset to polylub's defaults, one model change per step.
 Configuration ``../shared/bench/lfdem/D3N500VF0.55Bidi1.4_0.5Cubic_1.dat`` (N = 500, phi = 0.55, 1:1.4),
 5 strains at shear rate 1.  ``mu0`` is LF_DEM's own parameter file ``p_mu0.txt`` (frictionless), ``mu1`` the
 same with friction_model = 1, mu_static = 1 (validation/configs/lfdem_p_mu1.txt); both are the config of
-``polylub run PARAMS CONF`` (lfdem.py).  The walk starts from mu0 and changes, cumulatively:
+``polylub run PARAMS CONF`` (lfdem.py); mu1 is then continued to 8 strains (5 are not steady there), its first
+5 kept as a copy.  The walk starts from mu0 and changes, cumulatively:
 ``full`` (lfdem -> full at order log: the ln terms of X_A, X_G, X_M, Y_H in the rotational stresslet, traceless
 stresslets; at strain 0 each of the three on its own, with the reference, tests/reference/ref_lfdem.py),
 ``form`` (full -> simplified, polylub's default: the lab-frame pair operator, G·ΔU in place of the M terms),
@@ -32,6 +33,9 @@ CONF = os.path.join(SHARED, "D3N500VF0.55Bidi1.4_0.5Cubic_1.dat")
 PARAMS = {"mu0": os.path.join(SHARED, "p_mu0.txt"), "mu1": os.path.join(HERE, "configs", "lfdem_p_mu1.txt")}
 RUNS = os.path.join(HERE, "runs", "lfdem")
 OUT = os.path.join(HERE, "lfdem.json")
+#: runs kept at an earlier length: name -> (directory, the run they are a part of).  mu1 at 5 strains was not
+#: steady (6.5 independent samples) and was continued to 8: `polylub resume mu1 --strain 8` after copying it.
+EXTRA = {"mu1 (its first 5 strains)": ("mu1_5strain_backup", "mu1")}
 
 #: the walk: (name, section.key changes), cumulative, from mu0
 WALK = [
@@ -74,7 +78,15 @@ def _one(item):
 
 def run(jobs: int, only=None) -> int:
     todo = [(k, v) for k, v in raw_configs().items() if not only or k in only]
-    return run_all(_one, todo, jobs)
+    rc = run_all(_one, todo, jobs)
+    mu1, copy = os.path.join(RUNS, "mu1"), os.path.join(RUNS, EXTRA["mu1 (its first 5 strains)"][0])
+    if rc == 0 and (not only or "mu1" in only) and not os.path.exists(copy):  # keep the 5 strains, go on to 8
+        import shutil
+        import subprocess
+        shutil.copytree(mu1, copy)
+        rc = subprocess.call([sys.executable, "-m", "polylub", "resume", mu1, "--strain", "8", "--quiet"],
+                             env=dict(os.environ, OMP_NUM_THREADS="1"))
+    return rc
 
 
 def strain_zero(raw) -> dict:
@@ -133,6 +145,12 @@ def collect() -> int:
                                                     "contact_number", "eta_r_parts")}
             row["wall_s"], row["steps"] = s.get("wall_s"), s.get("steps")
         rows[name] = row
+    for name, (d, like) in EXTRA.items():  # a run kept at an earlier length (a copy before a resume)
+        if os.path.exists(os.path.join(RUNS, d, "summary.json")):
+            from polylub.runner import summarize
+            st = summarize(os.path.join(RUNS, d))["steady"] or {}
+            rows[name] = {"strain_zero": rows[like]["strain_zero"], "window_1_5": fixed_window(os.path.join(RUNS, d)),
+                          "steady": {k: st.get(k) for k in rows[like].get("steady", st)}}
     with open(OUT, "w", encoding="utf-8") as f:
         json.dump(rows, f, indent=1)
     print("| run | eta_r(0) | N1(0) | N2(0) | Pi(0) | steady from | eta_r | N1 | N2 | Pi | eta_r, strain 1-5 |")
