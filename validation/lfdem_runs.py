@@ -128,6 +128,22 @@ def fixed_window(d, skip=1.0) -> dict:
                                                "pressure_err")}
 
 
+def blocks(d, skip=1.0, length=1.0) -> dict:
+    """Block averages of run d: the span-weighted means of its rows over consecutive blocks of `length` strain
+    from `skip`, and the mean of the blocks ± their standard error."""
+    import numpy as np
+    from polylub.table import read_table
+    t = read_table(os.path.join(d, "rheology.csv"))
+    g, span = t["strain"], t["span"]
+    edges = np.arange(skip, g[-1] + 1e-9, length)
+    out = {"blocks": len(edges) - 1}
+    for k in ("eta_r", "N1", "N2", "pressure"):
+        m = [np.sum((t[k] * span)[sel]) / np.sum(span[sel])
+             for a, b in zip(edges[:-1], edges[1:]) for sel in [(g > a + 1e-12) & (g <= b + 1e-12) & (span > 0)]]
+        out[k], out[k + "_err"] = float(np.mean(m)), float(np.std(m, ddof=1) / np.sqrt(len(m)))
+    return out
+
+
 def collect() -> int:
     rows = reference_steps()
     for name, raw in raw_configs().items():
@@ -139,6 +155,7 @@ def collect() -> int:
                 s = json.load(f)
             st = summarize(os.path.join(RUNS, name))["steady"] or {}  # recomputed: the sphere count of the file
             row["window_1_5"] = fixed_window(os.path.join(RUNS, name))
+            row["blocks"] = blocks(os.path.join(RUNS, name))
             s["wall_s"] = (s.get("timing") or {}).get("wall_s")
             row["steady"] = {k: st.get(k) for k in ("eta_r", "eta_r_err", "N1", "N1_err", "N2", "N2_err",
                                                     "pressure", "pressure_err", "stationary", "steady_from",
@@ -150,6 +167,7 @@ def collect() -> int:
             from polylub.runner import summarize
             st = summarize(os.path.join(RUNS, d))["steady"] or {}
             rows[name] = {"strain_zero": rows[like]["strain_zero"], "window_1_5": fixed_window(os.path.join(RUNS, d)),
+                          "blocks": blocks(os.path.join(RUNS, d)),
                           "steady": {k: st.get(k) for k in rows[like].get("steady", st)}}
     with open(OUT, "w", encoding="utf-8") as f:
         json.dump(rows, f, indent=1)

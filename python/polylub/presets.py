@@ -13,7 +13,7 @@ lubrication off in overlap and the contact dashpots in its place (spec §3.5), s
 * dashpot = 4 kn t_n, t_n = 1e-3/|γ̇| (its ``contact_relaxation_time = 1e-3h``), following kn when kn is
   given; tangential_dashpot = 6π μ ln(1/δ) (its c_t with lubrication).
 
-What it gives up against polylub's defaults (docs/lfdem.md §3): the O(1) and ln terms that make the
+What it gives up against polylub's defaults (docs/lfdem.md §1, measured in §3): the O(1) and ln terms that make the
 near field exact for unequal spheres (physics.md §7), the traceless stresslets, the Einstein stresslet, the
 rigid limit of implicit contacts (the explicit springs of LF_DEM's stiffness: η_r depends on kn), and
 lubrication across contacts.  Values the user gives win over the preset's; the preset's over the defaults.
