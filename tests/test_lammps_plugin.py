@@ -33,6 +33,7 @@ REPO = os.path.dirname(HERE)
 sys.path.insert(0, os.path.join(REPO, "lammps", "python"))
 
 import polylub_lammps as pl  # noqa: E402
+from lammps_pairs import _f, _random_pairs, _reference, _rel, _run_pairs, _set_gaps, _sym6  # noqa: E402
 
 pytestmark = pytest.mark.skipif(pl.import_lammps() is None,
                                 reason="LAMMPS unavailable: " + pl.why_unavailable())
@@ -40,105 +41,10 @@ pytestmark = pytest.mark.skipif(pl.import_lammps() is None,
 import polylub  # noqa: E402
 
 
-def _f(x):
-    return repr(float(x))
-
-
 # --------------------------------------------------------------------------
-# many isolated pairs in one box
+# (a) many isolated pairs in one box (the harness: tests/lammps_pairs.py; the other forms:
+#     tests/test_lammps_plugin_forms.py)
 # --------------------------------------------------------------------------
-
-def _random_pairs(rng, n, gaps=None):
-    out = []
-    for k in range(n):
-        a = float(rng.uniform(0.5, 2.0))
-        b = float(a * np.exp(rng.uniform(np.log(0.25), np.log(4.0))))
-        nv = rng.normal(size=3); nv /= np.linalg.norm(nv)
-        xi = float(np.exp(rng.uniform(np.log(1e-4), np.log(0.95)))) if gaps is None else gaps[k]
-        h = 0.5 * xi * (a + b)
-        x1 = rng.uniform(-0.5, 0.5, 3)
-        x2 = x1 + (a + b + h) * nv
-        U1, U2, w1, w2 = rng.normal(size=(4, 3))
-        out.append(dict(a=a, b=b, x1=x1, x2=x2, U1=U1, U2=U2, w1=w1, w2=w2))
-    return out
-
-
-SPACING = 25.0
-
-
-def _run_pairs(pairs, style, newton="on", steps=0, extra=()):
-    """Place each pair k at offset (k*SPACING, 0, 0) in a periodic box, run,
-    and return per-atom F, T, S (stress/atom, virial only) in atom-ID order
-    (pair k = atoms 2k+1, 2k+2) and the global virial pressure tensor."""
-    n = len(pairs)
-    L = SPACING * max(n, 2)
-    lmp = pl.new_lammps()
-    try:
-        for c in ["units lj", "atom_style sphere", "atom_modify map array", f"newton {newton}",
-                  "comm_modify vel yes", "boundary p p p",
-                  f"region box block {-SPACING / 2} {L - SPACING / 2} -12 12 -12 12 units box",
-                  "create_box 1 box"]:
-            lmp.command(c)
-        X = np.zeros((2 * n, 3)); V = np.zeros((2 * n, 3)); W = np.zeros((2 * n, 3))
-        for k, p in enumerate(pairs):
-            off = np.array([k * SPACING, 0.0, 0.0])
-            X[2 * k] = p["x1"] + off; X[2 * k + 1] = p["x2"] + off
-            V[2 * k], V[2 * k + 1], W[2 * k], W[2 * k + 1] = p["U1"], p["U2"], p["w1"], p["w2"]
-            for q, r in ((0, p["a"]), (1, p["b"])):
-                x = X[2 * k + q]
-                lmp.command(f"create_atoms 1 single {_f(x[0])} {_f(x[1])} {_f(x[2])} units box")
-                lmp.command(f"set atom {2 * k + q + 1} diameter {_f(2 * r)}")
-        lmp.command("set type 1 density 1.0")
-        lmp.command(style)
-        lmp.command("pair_coeff * *")
-        lmp.command("neighbor 0.3 bin")
-        for c in extra:
-            lmp.command(c)
-        lmp.command("compute s all stress/atom NULL virial")
-        lmp.command("compute p all pressure NULL virial")
-        lmp.command("thermo_style custom step c_p[1] c_p[2] c_p[3] c_p[4] c_p[5] c_p[6]")
-        pl.set_state(lmp, x=X, v=V, omega=W)
-        lmp.command(f"run {steps} post no")
-        F = pl.gather(lmp, "f"); T = pl.gather(lmp, "torque"); Xu = pl.gather(lmp, "x")
-        nloc = lmp.extract_global("nlocal")
-        ids = np.array(lmp.numpy.extract_atom("id")[:nloc])
-        S = np.array(lmp.numpy.extract_compute("s", 1, 2)[:nloc])[np.argsort(ids)]
-        P = np.array([lmp.extract_compute("p", 0, 1)[c] for c in range(6)])
-        vol = lmp.get_thermo("vol")
-        # the reference must see the same x2 - x1 (the offsets round)
-        used = [dict(p, x1=Xu[2 * k], x2=Xu[2 * k + 1]) for k, p in enumerate(pairs)]
-        return dict(F=F, T=T, S=S, P=P, vol=vol, pairs=used)
-    finally:
-        lmp.close()
-
-
-def _sym6(M):
-    """(…, 3, 3) → (…, 6) in LAMMPS order xx yy zz xy xz yz."""
-    M = np.asarray(M)
-    return np.stack([M[..., 0, 0], M[..., 1, 1], M[..., 2, 2],
-                     M[..., 0, 1], M[..., 0, 2], M[..., 1, 2]], axis=-1)
-
-
-def _rel(got, want, floor=1e-300):
-    got = np.asarray(got, float); want = np.asarray(want, float)
-    return float(np.linalg.norm(got - want) / max(np.linalg.norm(want), floor))
-
-
-def _set_gaps(pairs, xis):
-    """Move x2 of the first pairs along their normals to the dimensionless gaps xis."""
-    for p, xi in zip(pairs, xis):
-        nv = (p["x2"] - p["x1"]) / np.linalg.norm(p["x2"] - p["x1"])
-        p["x2"] = p["x1"] + (p["a"] + p["b"]) * (1 + 0.5 * xi) * nv
-
-
-def _reference(pairs, order, h_min, mu=1.0, strain_correction=False, E=None, Omega=None, regularization="floor",
-               form="simplified", in_contact="frozen"):
-    key = lambda k: np.array([p[k] for p in pairs])  # noqa: E731
-    return polylub.pair_lubrication(key("x1"), key("x2"), key("a"), key("b"), key("U1"), key("U2"),
-                                    key("w1"), key("w2"), E=E, Omega=Omega, mu=mu, form=form,
-                                    order=order, strain_correction=strain_correction, h_min=h_min,
-                                    pair_only=True, regularization=regularization, in_contact=in_contact)
-
 
 @pytest.mark.parametrize("order", ["leading", "log", "full"])
 def test_two_body_matches_polylub(order):
@@ -198,24 +104,6 @@ def test_two_body_in_contact_off_matches_polylub():
     assert np.linalg.norm(frozen.F1[0]) > 0 and _rel(ref.F1[2], frozen.F1[2]) == 0.0  # open: the same
 
 
-@pytest.mark.parametrize("form,order", [("full", "log"), ("full", "full"), ("lammps_poly", "log"), ("lfdem", "log")])
-def test_two_body_other_forms_match_polylub(form, order):
-    """form FORM: the plugin runs any registered form (include/polylub/forms.hpp), pair by pair, and gives the
-    pair API's answer for it."""
-    rng = np.random.default_rng(17)
-    pairs = _random_pairs(rng, 10)
-    got = _run_pairs(pairs, f"pair_style polylub 0.9 0.001 1.0 order {order} form {form}")
-    ref = _reference(got["pairs"], order, 1e-3, mu=0.9, form=form)
-    simp = _reference(got["pairs"], order, 1e-3, mu=0.9)
-    for k in range(len(pairs)):
-        assert _rel(got["F"][2 * k], ref.F1[k]) < 1e-12, k
-        assert _rel(got["T"][2 * k], ref.T1[k]) < 1e-12 and _rel(got["T"][2 * k + 1], ref.T2[k]) < 1e-12, k
-    if (form, order) != ("full", "log"):  # without an ambient flow, full at order log is the simplified form
-        # (lfdem's torques are the simplified form's there: the same leading ln(1/ξ) Y_B, Y_C; its squeeze
-        # has no ln term)
-        assert max(max(_rel(ref.T1[k], simp.T1[k]), _rel(ref.F1[k], simp.F1[k])) for k in range(len(pairs))) > 1e-3
-
-
 def test_two_body_cutoff_and_strain_correction_without_flow():
     """Beyond h_max nothing acts; strain_correction without fix deform (E = 0)
     changes nothing."""
@@ -227,28 +115,6 @@ def test_two_body_cutoff_and_strain_correction_without_flow():
     for k in (0, 2, 3):
         assert _rel(got["F"][2 * k], ref.F1[k]) < 1e-12
         assert _rel(got["T"][2 * k + 1], ref.T2[k]) < 1e-12
-
-
-def test_lfdem_range_rule_for_ratios_from_two():
-    """form lfdem's range (spec §3.2, lubrication.hpp range_gap): xi < h_max below a radius ratio of 2, and
-    h < h_max a_min from ratio 2 on (here xi < 0.25 at 1:3, xi < 1/3 at 2:1); the other forms keep xi < h_max."""
-    rng = np.random.default_rng(3)
-    geo = [(1.0, 3.0, 0.24), (1.0, 3.0, 0.26), (1.0, 1.9, 0.45), (2.0, 1.0, 0.32), (2.0, 1.0, 0.34)]
-    pairs = []
-    for a, b, xi in geo:
-        nv = rng.normal(size=3)
-        nv /= np.linalg.norm(nv)
-        x1 = rng.uniform(-0.5, 0.5, 3)
-        U1, U2, w1, w2 = rng.normal(size=(4, 3))
-        pairs.append(dict(a=a, b=b, x1=x1, x2=x1 + (a + b + 0.5 * xi * (a + b)) * nv, U1=U1, U2=U2, w1=w1, w2=w2))
-    got = _run_pairs(pairs, "pair_style polylub 1.0 0.001 0.5 form lfdem")
-    acts = [bool(np.any(got["F"][2 * k] != 0)) for k in range(len(geo))]
-    assert acts == [True, False, True, True, False]
-    ref = _reference(got["pairs"], "log", 1e-3, form="lfdem")
-    for k in (0, 2, 3):
-        assert _rel(got["F"][2 * k], ref.F1[k]) < 1e-12, k
-    other = _run_pairs(pairs, "pair_style polylub 1.0 0.001 0.5")
-    assert all(np.any(other["F"][2 * k] != 0) for k in range(len(geo)))
 
 
 def test_newton_off_two_body_same():
