@@ -182,14 +182,19 @@ def test_kill9_at_random_moments_loses_at_most_one_interval(reference, tmp_path)
     assert_same_outputs(ref, out)
 
 
+def _short_and_long(tmp_path):
+    """Runs to 0.4 and to 0.8 strain: their directories."""
+    a, b = tmp_path / "short", tmp_path / "long"
+    for strain, out in ((0.4, a), (0.8, b)):
+        p = subprocess.run(_cmd("run", str(_config(tmp_path, strain)), "--out", str(out), "--quiet"),
+                           capture_output=True, text=True, env=_env(), timeout=600)
+        assert p.returncode == 0, p.stderr
+    return a, b
+
+
 def test_resume_extends_a_finished_run_exactly(tmp_path):
     """run to 0.4 then resume --strain 0.8 == run to 0.8 (the grid is the same)."""
-    short, long_ = _config(tmp_path, 0.4), _config(tmp_path, 0.8)
-    a, b = tmp_path / "short", tmp_path / "long"
-    for cfg, out in ((short, a), (long_, b)):
-        p = subprocess.run(_cmd("run", str(cfg), "--out", str(out), "--quiet"), capture_output=True, text=True,
-                           env=_env(), timeout=600)
-        assert p.returncode == 0, p.stderr
+    a, b = _short_and_long(tmp_path)
     p = subprocess.run(_cmd("resume", str(a), "--strain", "0.8", "--quiet"), capture_output=True, text=True,
                        env=_env(), timeout=600)
     assert p.returncode == 0, p.stderr
@@ -205,12 +210,7 @@ def test_resume_a_checkpoint_of_an_older_version(tmp_path):
     """A checkpoint written before keys were added (no [model] section, no contact.stiffness_law and its keys,
     a run_state of 10 numbers) resumes with those keys at their defaults and continues exactly as a run of
     today would: run to 0.4 (rewritten as the older checkpoint) then resume --strain 0.8 == run to 0.8."""
-    short, long_ = _config(tmp_path, 0.4), _config(tmp_path, 0.8)
-    a, b = tmp_path / "short", tmp_path / "long"
-    for cfg, out in ((short, a), (long_, b)):
-        p = subprocess.run(_cmd("run", str(cfg), "--out", str(out), "--quiet"), capture_output=True, text=True,
-                           env=_env(), timeout=600)
-        assert p.returncode == 0, p.stderr
+    a, b = _short_and_long(tmp_path)
     path = a / "checkpoint" / "state.npz"
     with np.load(path, allow_pickle=False) as z:
         arrays = {k: np.array(z[k]) for k in z.files}

@@ -136,11 +136,11 @@ def blocks(d, skip=1.0, length=1.0) -> dict:
     t = read_table(os.path.join(d, "rheology.csv"))
     g, span = t["strain"], t["span"]
     edges = np.arange(skip, g[-1] + 1e-9, length)
-    out = {"blocks": len(edges) - 1}
+    masks = [(g > a + 1e-12) & (g <= b + 1e-12) & (span > 0) for a, b in zip(edges[:-1], edges[1:])]
+    out = {"blocks": len(masks)}
     for k in ("eta_r", "N1", "N2", "pressure"):
-        m = [np.sum((t[k] * span)[sel]) / np.sum(span[sel])
-             for a, b in zip(edges[:-1], edges[1:]) for sel in [(g > a + 1e-12) & (g <= b + 1e-12) & (span > 0)]]
-        out[k], out[k + "_err"] = float(np.mean(m)), float(np.std(m, ddof=1) / np.sqrt(len(m)))
+        m = np.array([np.sum(t[k][sel] * span[sel]) / np.sum(span[sel]) for sel in masks])
+        out[k], out[k + "_err"] = float(m.mean()), float(m.std(ddof=1) / np.sqrt(m.size))
     return out
 
 

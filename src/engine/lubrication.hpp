@@ -121,7 +121,8 @@ class LubricationTerm {
       if (r.xi < 0.0) return;
       if (structured_matrix()) {
         closed(r, ai, aj);
-        if (!closed_form()) kernel_source(r, ai, aj);
+        if (closed_form()) closed_source(r);
+        else kernel_source(r, ai, aj);
         if (p_.order == Order::full && std::fabs(r.YC12 - r.YC21) > 1e-12 * (std::fabs(r.YC12) + std::fabs(r.YC21)))
           asym[k] = 1;
       } else {
@@ -189,18 +190,11 @@ class LubricationTerm {
     const NearPair& q = near[k];
     const LinearFlow flow = unit_.at(rate);
     if (!closed_form()) {
-      PairInput in;
-      in.x1 = Vec3{};
-      in.x2 = r.d;
-      in.a = a[q.i];
-      in.b = a[q.j];
+      PairInput in = pair_input(r, a[q.i], a[q.j], flow);
       in.U1 = U[q.i];
       in.U2 = U[q.j] + flow.relative_velocity(in.x2);
       in.w1 = w[q.i] + flow.omega();
       in.w2 = w[q.j] + flow.omega();
-      in.E = flow.strain_rate();
-      in.Omega = flow.omega();
-      in.mu = p_.mu;
       const PairOutput o = pair_lubrication(p_.form, in, options(true, a[q.i], a[q.j]));
       return o.S1 + o.S2;
     }
@@ -281,6 +275,7 @@ class LubricationTerm {
     return o;
   }
 
+  // The scalars of the structure (P1), ×μ, and the sums of the closed-form stresslet.
   void closed(Rec& r, double ai, double aj) const noexcept {
     const Resistance s = form_scalars(p_.form, ai, aj, r.xi, options(true, ai, aj));  // the form's scalars of (P1)
     const double mu = p_.mu;
@@ -288,34 +283,40 @@ class LubricationTerm {
     r.YC11 = mu * s.YC11; r.YC12 = mu * s.YC12; r.YC21 = mu * s.YC21; r.YC22 = mu * s.YC22;
     r.XGs = s.XG11 + s.XG21; r.YGs = s.YG11 + s.YG21;
     r.YH1s = s.YH11 + s.YH21; r.YH2s = s.YH12 + s.YH22;
-    // s = f0 − R·(0, Ω1, u2, Ω1), u2 = d_y e_x, Ω1 = −e_z/2 (unit rate): the
-    // core's pair operator (pair_operator.hpp, P1) and the strain correction.
-    const LinearFlow unit = unit_;
-    const Vec3 n = r.n, u2 = unit.relative_velocity(r.d), Om = unit.omega();
+  }
+  // The closed form's source per unit rate, s = f0 − R·(0, Ω1, u2, Ω1), u2 = d_y e_x, Ω1 = −e_z/2: the core's
+  // pair operator (pair_operator.hpp, P1) and the strain correction.
+  void closed_source(Rec& r) const noexcept {
+    const Vec3 n = r.n, u2 = unit_.relative_velocity(r.d), Om = unit_.omega();
     const PairForces f = apply(compact(r), r.YC11, r.YC22, Vec3{}, Om, u2, Om);
     Vec3 F1 = f.F1;
-    if (p_.strain_correction) F1 -= (r.XA * r.h * dot(n, unit.strain_rate() * n)) * n;
-    const Vec3 out[4] = {F1, f.T1, -F1, f.T2};
-    for (int t = 0; t < 4; ++t) { r.src[3 * t] = out[t].x; r.src[3 * t + 1] = out[t].y; r.src[3 * t + 2] = out[t].z; }
+    if (p_.strain_correction) F1 -= (r.XA * r.h * dot(n, unit_.strain_rate() * n)) * n;
+    set_source(r, F1, f.T1, -F1, f.T2);
   }
-
   // A "matrix" form's source per unit rate: its kernel's forces and torques at the affine motion (zero
   // fluctuation velocities: U1 = 0 at x1 = 0, U2 = v∞(d), ω = Ω), the strain-driven terms of its own.
   void kernel_source(Rec& r, double ai, double aj) const noexcept {
-    const LinearFlow unit = unit_;
+    PairInput in = pair_input(r, ai, aj, unit_);
+    in.U2 = unit_.relative_velocity(r.d);
+    in.w1 = in.w2 = unit_.omega();
+    const PairOutput o = pair_lubrication(p_.form, in, options(false, ai, aj));
+    set_source(r, o.F1, o.T1, o.F2, o.T2);
+  }
+  static void set_source(Rec& r, const Vec3& F1, const Vec3& T1, const Vec3& F2, const Vec3& T2) noexcept {
+    const Vec3 out[4] = {F1, T1, F2, T2};
+    for (int t = 0; t < 4; ++t) { r.src[3 * t] = out[t].x; r.src[3 * t + 1] = out[t].y; r.src[3 * t + 2] = out[t].z; }
+  }
+  // The kernel's input for pair r (sphere 1 at the origin) in `flow`, velocities zero.
+  PairInput pair_input(const Rec& r, double ai, double aj, const LinearFlow& flow) const noexcept {
     PairInput in;
     in.x1 = Vec3{};
     in.x2 = r.d;
     in.a = ai;
     in.b = aj;
-    in.U2 = unit.relative_velocity(r.d);
-    in.w1 = in.w2 = unit.omega();
-    in.E = unit.strain_rate();
-    in.Omega = unit.omega();
+    in.E = flow.strain_rate();
+    in.Omega = flow.omega();
     in.mu = p_.mu;
-    const PairOutput o = pair_lubrication(p_.form, in, options(false, ai, aj));
-    const Vec3 out[4] = {o.F1, o.T1, o.F2, o.T2};
-    for (int t = 0; t < 4; ++t) { r.src[3 * t] = out[t].x; r.src[3 * t + 1] = out[t].y; r.src[3 * t + 2] = out[t].z; }
+    return in;
   }
 
   // Closed-form blocks (kernels/pair_matrix.hpp, simplified_matrix):
@@ -343,14 +344,7 @@ class LubricationTerm {
   // Probed pair matrix of any form; returns whether it is symmetric.
   bool probe(Rec& r, General& g, double ai, double aj) const noexcept {
     const LinearFlow unit = unit_;
-    PairInput in;
-    in.x1 = Vec3{};
-    in.x2 = r.d;
-    in.a = ai;
-    in.b = aj;
-    in.E = unit.strain_rate();
-    in.Omega = unit.omega();
-    in.mu = p_.mu;
+    const PairInput in = pair_input(r, ai, aj, unit);
     const kernels::PairMatrix pm = kernels::probe_matrix(p_.form, in, options(false, ai, aj));
     g = General{};
     lub_detail::add_block(g.dii, pm.R, 0, 0);

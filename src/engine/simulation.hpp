@@ -467,8 +467,9 @@ class Simulation {
       stiff_.observe(dgamma, ev_.contacts.max_overlap_a);
       return;
     }
-    double d2 = 0.0;  // LF_DEM's D, the largest tangential stretch
-    for (const HistoryEntry& e : committed_) d2 = std::max(d2, dot(e.hist.xi_t, e.hist.xi_t));
+    double d2 = 0.0;  // LF_DEM's D, the largest tangential stretch, when an adjustment is due
+    if (stiff_.due(dgamma))
+      for (const HistoryEntry& e : committed_) d2 = std::max(d2, dot(e.hist.xi_t, e.hist.xi_t));
     stiff_.observe(dgamma, ev_.contacts.max_overlap, std::sqrt(d2));
   }
   // The controller's stiffness into force.  Law overlap: the committed

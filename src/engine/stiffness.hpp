@@ -100,6 +100,11 @@ class StiffnessControl {
     s_ = s;
   }
 
+  // Law lfdem: whether a step of strain dgamma ends in an adjustment (its samples are then needed).
+  bool due(double dgamma) const noexcept {
+    return p_.law == StiffnessLaw::lfdem && active() && s_.total + dgamma > p_.start &&
+           s_.since + dgamma >= p_.interval * (1.0 - 1e-9);
+  }
   // One step of strain dgamma ended at a configuration whose largest overlap
   // is o (law overlap: δ/min(a_i, a_j); law lfdem: 2δ/(a_i+a_j)) and largest
   // tangential stretch d.  Returns the factor by which kn changed.
@@ -124,9 +129,10 @@ class StiffnessControl {
 
  private:
   double observe_lfdem(double dgamma, double o, double d) noexcept {
+    const bool now = due(dgamma);
     s_.total += dgamma;
     s_.since += dgamma;
-    if (!(s_.total > p_.start) || s_.since < p_.interval * (1.0 - 1e-9)) return 1.0;
+    if (!now) return 1.0;
     const double dg = s_.since, decay = std::exp(-dg / p_.memory);
     s_.s_o = s_.s_o * decay + dg * o;
     s_.s_d = s_.s_d * decay + dg * d;
