@@ -18,8 +18,10 @@
 //             scalars function returns X_A, Y_A, Y_B, Y_C of the velocity
 //             blocks) but its source and stresslets are its kernel's (the
 //             engine assembles the matrix in compact form and calls the
-//             kernel once per pair for the source); false: the engine
-//             probes the kernel.
+//             kernel once per pair for the source); false: its kernel
+//             header exports kernels::<kernel>_matrix(PairInput, PairOptions),
+//             its 12×12 pair matrix (kernels/matrix_blocks.hpp), which the
+//             engine assembles in block form (no form is probed).
 // Everything else (the Form enum, the names, pair_lubrication, the batched
 // dispatch of src/batch.hpp, the engine's assembly) follows.
 #pragma once
@@ -48,6 +50,10 @@
 #define POLYLUB_IF_true(...) __VA_ARGS__
 #define POLYLUB_IF_false(...)
 #define POLYLUB_IF_matrix(...) __VA_ARGS__
+// POLYLUB_UNLESS_<scalars>(text): the text where a row has no structure (P1) (scalars false).
+#define POLYLUB_UNLESS_true(...)
+#define POLYLUB_UNLESS_false(...) __VA_ARGS__
+#define POLYLUB_UNLESS_matrix(...)
 // The `scalars` column as two flags: the closed form (true) and the structured matrix (true or matrix).
 #define POLYLUB_CLOSED_true true
 #define POLYLUB_CLOSED_false false

@@ -60,7 +60,7 @@ inline constexpr bool kFormMatrixScalars[] = {
 };
 // The scalars of a form with the structure (P1) (kernels::<kernel>_scalars,
 // kFormMatrixScalars: for a "matrix" form only those of the velocity blocks);
-// zeros for the others, whose pair matrix is the kernel's, probed.
+// zeros for the others, whose pair matrix is the kernel's (kernels::<kernel>_matrix).
 inline Resistance form_scalars(Form form, double a, double b, double xi, const PairOptions& opt) noexcept {
   switch (form) {
 #define POLYLUB_FORM_SCALARS(name, kernel, simd, flow, full, scalars) \

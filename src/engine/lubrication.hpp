@@ -20,11 +20,12 @@
 //   in contact (ξ ≤ 0): `frozen` evaluates the scalars at ξ = h_min (for the
 //           shift, the value at contact, which keeps it continuous), `off`
 //           drops the pair's lubrication, as LF_DEM can.
-// Form "simplified" uses the closed form of kernels/pair_matrix.hpp
-// (physics.md §3), written here per pair from the scalars at the regularised
-// gap; the other forms probe the kernel (probe_matrix) at the true geometry,
-// the kernel regularising the gap itself (pair.hpp, regularized_gap: the one
-// rule of floor and shift, which the pair API and the plugin share).
+// The forms with the structure (P1) (forms.hpp) are stored compactly from
+// their scalars at the regularised gap; the others take their kernel's pair
+// matrix (kernels::pair_matrix, one evaluation of the resistance and one of
+// the kernel at rest) at the true geometry, the kernel regularising the gap
+// itself (pair.hpp, regularized_gap: the one rule of floor and shift, which
+// the pair API and the plugin share).  No form is probed.
 // Order "full" always uses pair_only=True: the engine adds the Stokes drag.
 #pragma once
 
@@ -94,7 +95,7 @@ class LubricationTerm {
   explicit LubricationTerm(LubricationParams p = {}) : p_(p) { p_.validate(); }
   const LubricationParams& params() const noexcept { return p_; }
   // The form exports the scalars of the structure (P1) (forms.hpp): compact
-  // assembly; otherwise its kernel is probed.
+  // assembly; otherwise the kernel's pair matrix in blocks (kernels/pair_matrix.hpp).
   bool closed_form() const noexcept { return kFormHasScalars[static_cast<int>(p_.form)]; }
   // The form's pair matrix has the structure (P1) (closed forms and the "matrix" ones of forms.hpp): compact
   // blocks from its scalars; a "matrix" form's source and stresslets are its kernel's.
@@ -126,7 +127,7 @@ class LubricationTerm {
         if (p_.order == Order::full && std::fabs(r.YC12 - r.YC21) > 1e-12 * (std::fabs(r.YC12) + std::fabs(r.YC21)))
           asym[k] = 1;
       } else {
-        asym[k] = probe(r, gen_[k], ai, aj) ? 0 : 1;
+        asym[k] = general(r, gen_[k], ai, aj) ? 0 : 1;
       }
     });
     for (unsigned char v : asym) symmetric_ = symmetric_ && v == 0;
@@ -319,10 +320,7 @@ class LubricationTerm {
     return in;
   }
 
-  // Closed-form blocks (kernels/pair_matrix.hpp, simplified_matrix):
-  //   D_ii = [[A, B11], [−B11, Y_C^11 P]],  D_jj = [[A, −B21], [B21, Y_C^22 P]],
-  //   Up   = [[−A, B21], [B11, Y_C^12 P]],  Lo   = [[−A, −B11], [−B21, Y_C^21 P]],
-  // A = X_A nn + Y_A P, Bk = Y_B^k1 [n]×.
+  // The pair in the compact form of the core's pair operator (pair_operator.hpp, P1).
   static CompactPair compact(const Rec& r) noexcept {
     CompactPair c;
     c.n = r.n;
@@ -341,11 +339,11 @@ class LubricationTerm {
     for (int t = 0; t < 36; ++t) B[t] += E[t];
   }
 
-  // Probed pair matrix of any form; returns whether it is symmetric.
-  bool probe(Rec& r, General& g, double ai, double aj) const noexcept {
+  // The kernel's pair matrix (a form without the structure (P1)); returns whether it is symmetric.
+  bool general(Rec& r, General& g, double ai, double aj) const noexcept {
     const LinearFlow unit = unit_;
     const PairInput in = pair_input(r, ai, aj, unit);
-    const kernels::PairMatrix pm = kernels::probe_matrix(p_.form, in, options(false, ai, aj));
+    const kernels::PairMatrix pm = kernels::pair_matrix(p_.form, in, options(false, ai, aj));
     g = General{};
     lub_detail::add_block(g.dii, pm.R, 0, 0);
     lub_detail::add_block(g.djj, pm.R, 6, 6);

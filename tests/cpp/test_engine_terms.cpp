@@ -1,4 +1,4 @@
-// Engine terms (src/engine/): lubrication assembly (closed form and probed)
+// Engine terms (src/engine/): lubrication assembly (closed form and the kernels' pair matrices)
 // against the core kernels, gap regularisation, contact kinematics of a rigid
 // motion, the solver against a dense solve, and thread-count independence.
 #include <gtest/gtest.h>
@@ -94,7 +94,7 @@ TEST(EngineLubrication, LfdemRangeRule) {
 }
 
 // The assembled pair forces (−R V + γ̇ s, fluctuation velocities) equal the
-// kernel with lab velocities, for the closed form and for probed forms.
+// kernel with lab velocities, for the closed forms and for the forms that export their pair matrix.
 TEST(EngineLubrication, AssembledForcesEqualKernel) {
   std::mt19937_64 g(3);
   // ball_melrose: compact, equal spheres; lfdem: its matrix compact from its scalars, its source its kernel's

@@ -2,8 +2,12 @@
 // its kernel, one row of the registry (here through POLYLUB_EXTRA_FORMS instead
 // of a row in include/polylub/forms.hpp), and this test.  It then runs in the
 // pair API's batched loop (src/batch.hpp), in the engine's lubrication term
-// (probed), and the engine's options know its name (src/engine/options.hpp).
+// (from its pair matrix, kernels::doubled_matrix: a form without the structure
+// (P1) exports its own), and the engine's options know its name
+// (src/engine/options.hpp).
+#include "polylub/kernels/matrix_blocks.hpp"
 #include "polylub/kernels/simplified.hpp"
+#include "polylub/pair_operator.hpp"
 
 namespace polylub::kernels {
 // Twice the simplified form: a kernel whose answer is known.
@@ -14,6 +18,27 @@ POLYLUB_INLINE PairOutputT<T> doubled(const PairInputT<T>& in, const PairOptions
   o.F1 = two * o.F1; o.F2 = two * o.F2; o.T1 = two * o.T1; o.T2 = two * o.T2;
   if (opt.stresslet) { o.S1 = two * o.S1; o.S2 = two * o.S2; }
   return o;
+}
+// Its pair matrix: twice the simplified form's blocks (pair_operator.hpp, P1); at rest it exerts nothing
+// (no strain correction here).
+inline PairMatrix doubled_matrix(const PairInput& in, const PairOptions& opt) noexcept {
+  const PairFrameT<double> f = make_frame(in, opt);
+  const Resistance r = simplified_scalars(in.a, in.b, f.xi, opt);
+  const double s = 2.0 * in.mu;
+  CompactPair c;
+  c.n = f.n;
+  c.XA = s * r.XA11; c.YA = s * r.YA11; c.YB11 = s * r.YB11; c.YB21 = s * r.YB21; c.YC12 = s * r.YC12;
+  c.YC21 = s * r.YC21;
+  Block6 D1{}, D2{};
+  add_diagonal_block(D1, c, s * r.YC11, s * r.YC22, true);
+  add_diagonal_block(D2, c, s * r.YC11, s * r.YC22, false);
+  const Block6 B[2][2] = {{D1, coupling_block(c, false)}, {coupling_block(c, true), D2}};
+  PairMatrix m{};
+  for (int p = 0; p < 2; ++p)
+    for (int q = 0; q < 2; ++q)
+      for (int i = 0; i < 6; ++i)
+        for (int j = 0; j < 6; ++j) m.R[6 * p + i][6 * q + j] = B[p][q][6 * i + j];
+  return m;
 }
 }  // namespace polylub::kernels
 #define POLYLUB_EXTRA_FORMS(X) X(doubled, doubled, true, false, true, false)
@@ -87,7 +112,7 @@ TEST(FormRegistry, PairApiAndBatchedLoopRunIt) {
   EXPECT_EQ(d.S1.xy, 2.0 * s.S1.xy);
 }
 
-TEST(FormRegistry, TheEngineProbesIt) {
+TEST(FormRegistry, TheEngineAssemblesItsPairMatrix) {
   std::mt19937_64 g(5);
   const double ai = 1.0, aj = 1.6, rate = 0.7;
   Vec3 n = rnd(g);
@@ -103,7 +128,7 @@ TEST(FormRegistry, TheEngineProbesIt) {
     engine::LubricationParams lp;
     lp.form = forms[f];
     engine::LubricationTerm lub(lp);
-    EXPECT_EQ(lub.closed_form(), f == 0);  // the new form is probed
+    EXPECT_EQ(lub.closed_form(), f == 0);  // the new form: its kernel's pair matrix
     lub.prepare(near, a, engine::LeesEdwardsBox::flow(1.0), 1);
     lub.forces(near, U, w, rate, F[f], T[f]);
   }

@@ -1,11 +1,14 @@
-// The closed-form simplified pair matrix against probing the kernel, and its
-// symmetry and positive semi-definiteness (the lubrication dissipates).
+// Every form's pair matrix (kernels/pair_matrix.hpp: the (P1) forms from their
+// scalars, full and lammps_poly from their own _matrix) against probing its
+// kernel, and the simplified form's symmetry and positive semi-definiteness
+// (the lubrication dissipates).
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <random>
 
 #include "polylub/kernels/pair_matrix.hpp"
+#include "probe_matrix.hpp"
 
 using namespace polylub;
 
@@ -34,8 +37,8 @@ TEST(PairMatrix, ClosedFormEqualsProbe) {
       const PairInput in = draw(g, std::pow(10.0, -4 + 3.5 * (k % 10) / 10.0));
       PairOptions opt;
       opt.strain_correction = sc;
-      const kernels::PairMatrix c = kernels::simplified_matrix(in, opt);
-      const kernels::PairMatrix p = kernels::probe_matrix(Form::simplified, in, opt);
+      const kernels::PairMatrix c = kernels::structured_matrix(Form::simplified, in, opt);
+      const kernels::PairMatrix p = reference::probe_matrix(Form::simplified, in, opt);
       double scale = 0;
       for (auto& row : p.R) for (double v : row) scale = std::max(scale, std::abs(v));
       for (int i = 0; i < 12; ++i) {
@@ -46,12 +49,49 @@ TEST(PairMatrix, ClosedFormEqualsProbe) {
   }
 }
 
+// Every form, every order it has, both regularisations, with and without the
+// strain correction, in a general linear flow: pair_matrix = the probe.
+TEST(PairMatrix, EveryFormEqualsItsProbe) {
+  std::mt19937_64 g(17);
+  int checked = 0;
+  for (int fi = 0; fi < kForms; ++fi) {
+    const Form form = static_cast<Form>(fi);
+    for (Order order : {Order::leading, Order::log, Order::full}) {
+      if (!form_order_error(form, order).empty()) continue;
+      for (Regularization reg : {Regularization::floor, Regularization::shift}) {
+        for (int k = 0; k < 30; ++k) {
+          const PairInput in = draw(g, std::pow(10.0, -4 + 3.5 * (k % 10) / 10.0));
+          PairOptions opt;
+          opt.order = order;
+          opt.regularization = reg;
+          opt.h_min = 1e-3;
+          opt.pair_only = true;
+          opt.strain_correction = (k % 2) == 1;
+          const kernels::PairMatrix c = kernels::pair_matrix(form, in, opt);
+          const kernels::PairMatrix p = reference::probe_matrix(form, in, opt);
+          double scale = 0;
+          for (auto& row : p.R) for (double v : row) scale = std::max(scale, std::abs(v));
+          for (double v : p.f0) scale = std::max(scale, std::abs(v));
+          ASSERT_GT(scale, 0.0) << kFormNames[fi];
+          for (int i = 0; i < 12; ++i) {
+            for (int j = 0; j < 12; ++j)
+              ASSERT_NEAR(c.R[i][j], p.R[i][j], 1e-11 * scale) << kFormNames[fi] << " R " << i << "," << j;
+            ASSERT_NEAR(c.f0[i], p.f0[i], 1e-11 * scale) << kFormNames[fi] << " f0 " << i;
+          }
+          ++checked;
+        }
+      }
+    }
+  }
+  EXPECT_GE(checked, 5 * 2 * 2 * 30);  // five forms, at least two orders each
+}
+
 TEST(PairMatrix, SymmetricAndPositiveSemidefinite) {
   std::mt19937_64 g(11);
   std::normal_distribution<double> N;
   for (int k = 0; k < 200; ++k) {
     const PairInput in = draw(g, std::pow(10.0, -4 + 3.5 * (k % 10) / 10.0));
-    const kernels::PairMatrix m = kernels::simplified_matrix(in, PairOptions{});
+    const kernels::PairMatrix m = kernels::structured_matrix(Form::simplified, in, PairOptions{});
     double scale = 0;
     for (auto& row : m.R) for (double v : row) scale = std::max(scale, std::abs(v));
     for (int i = 0; i < 12; ++i)

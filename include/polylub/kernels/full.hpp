@@ -11,6 +11,7 @@
 #pragma once
 
 #include "../pair.hpp"
+#include "matrix_blocks.hpp"
 
 namespace polylub::kernels {
 
@@ -77,6 +78,34 @@ POLYLUB_INLINE PairOutputT<T> full(const PairInputT<T>& in, const PairOptions& o
                    + m_dot(r.XM21 + r.XM22, r.YM21 + r.YM22, r.ZM21 + r.ZM22, n, in.E, En, nEn));
   }
   return out;
+}
+
+// The pair matrix of the full form (matrix_blocks.hpp): with d_p = v∞(x_p) − U_p and o_p = Ω∞ − ω_p in
+// note Eqs. 3, 4 above, the velocity blocks are, ×μ,
+//   R_F1U1 = A^11, R_F1U2 = A^12, R_F1ω1 = Y_B^11 [n]×, R_F1ω2 = Y_B^21 [n]×,
+//   R_T1U1 = −Y_B^11 [n]×, R_T1U2 = −Y_B^12 [n]×, R_T1ω1 = C^11, R_T1ω2 = C^12,
+// and for sphere 2 the same with the indices 2·; A^pq = X_A nn + Y_A P, C^pq = X_C nn + Y_C P.
+// f0 is the kernel at rest in the imposed flow (one evaluation).
+inline PairMatrix full_matrix(const PairInput& in, const PairOptions& opt) noexcept {
+  using namespace matrix_blocks;
+  const PairFrameT<double> f = make_frame(in, opt);
+  const Resistance r = resistance(in.a, in.b, f.xi, opt.order, opt.pair_only, kGroupABC);
+  const Vec3 n = f.n;
+  const double mu = in.mu;
+  PairMatrix m{};
+  put(m, 0, 0, axial(r.XA11, r.YA11, n), mu);  put(m, 0, 2, axial(r.XA12, r.YA12, n), mu);
+  put(m, 0, 1, skew(r.YB11, n), mu);           put(m, 0, 3, skew(r.YB21, n), mu);
+  put(m, 1, 0, skew(r.YB11, n), -mu);          put(m, 1, 2, skew(r.YB12, n), -mu);
+  put(m, 1, 1, axial(r.XC11, r.YC11, n), mu);  put(m, 1, 3, axial(r.XC12, r.YC12, n), mu);
+  put(m, 2, 0, axial(r.XA21, r.YA21, n), mu);  put(m, 2, 2, axial(r.XA22, r.YA22, n), mu);
+  put(m, 2, 1, skew(r.YB12, n), mu);           put(m, 2, 3, skew(r.YB22, n), mu);
+  put(m, 3, 0, skew(r.YB21, n), -mu);          put(m, 3, 2, skew(r.YB22, n), -mu);
+  put(m, 3, 1, axial(r.XC21, r.YC21, n), mu);  put(m, 3, 3, axial(r.XC22, r.YC22, n), mu);
+  PairOptions o = opt;
+  o.stresslet = false;
+  const PairOutput z = full(at_rest(in), o);
+  put_f0(m, z.F1, z.T1, z.F2, z.T2);
+  return m;
 }
 
 }  // namespace polylub::kernels

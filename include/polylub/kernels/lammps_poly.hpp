@@ -24,6 +24,7 @@
 #include <cmath>
 
 #include "../pair.hpp"
+#include "matrix_blocks.hpp"
 
 namespace polylub::kernels {
 
@@ -83,6 +84,46 @@ POLYLUB_INLINE PairOutput lammps_poly(const PairInput& in, const PairOptions& op
     out.S2 = 0.25 * sym_dyad2(-r12, s2.F);
   }
   return out;
+}
+
+// The pair matrix of lammps_poly (matrix_blocks.hpp), side by side.  Side i (partner j, n_i, K = a_sq nn
+// + a_sh P): V_i − V_j = U_i − U_j − a_i [n_i]× ω_i − a_j [n_i]× ω_j + (flow terms), so
+//   R_FiUi = K, R_FiUj = −K, R_Fiωi = −a_i K [n_i]×, R_Fiωj = −a_j K [n_i]×,
+//   R_Ti· = a_i [n_i]× R_Fi· + a_pu P (ω_i), − a_pu P (ω_j).
+// Not symmetric (each side has its own scalars).  f0 is the kernel at rest (one evaluation).
+inline PairMatrix lammps_poly_matrix(const PairInput& in, const PairOptions& opt) noexcept {
+  using namespace matrix_blocks;
+  using namespace detail_lammps;
+  const PairFrameT<double> f = make_frame(in, opt);
+  const double h = 0.5 * f.xi * (in.a + in.b);  // floored gap, as the kernel
+  const bool with_log = opt.order != Order::leading;
+  PairMatrix m{};
+  // side: rows (2 si, 2 si + 1), its own columns (U 2 si, ω 2 si + 1), the partner's (2 sj, 2 sj + 1)
+  auto side_blocks = [&](int si, double ai, double aj, const Vec3& ni) {
+    const int sj = 1 - si;
+    const SideScalars s = side_scalars(ai, aj, h, with_log, in.mu);
+    const M3 K = axial(s.sq, s.sh, ni), X = skew(1.0, ni), P = axial(0.0, 1.0, ni);
+    const M3 Fw_i = scaled(-ai, mul(K, X)), Fw_j = scaled(-aj, mul(K, X));
+    put(m, 2 * si, 2 * si, K);
+    put(m, 2 * si, 2 * sj, K, -1.0);
+    put(m, 2 * si, 2 * si + 1, Fw_i);
+    put(m, 2 * si, 2 * sj + 1, Fw_j);
+    const M3 Tw_i = mul(X, Fw_i), Tw_j = mul(X, Fw_j), TK = mul(X, K);
+    put(m, 2 * si + 1, 2 * si, TK, ai);
+    put(m, 2 * si + 1, 2 * sj, TK, -ai);
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 3; ++c) {
+        m.R[6 * si + 3 + r][6 * si + 3 + c] = ai * Tw_i.m[r][c] + s.pu * P.m[r][c];
+        m.R[6 * si + 3 + r][6 * sj + 3 + c] = ai * Tw_j.m[r][c] - s.pu * P.m[r][c];
+      }
+  };
+  side_blocks(0, in.a, in.b, f.n);
+  side_blocks(1, in.b, in.a, -1.0 * f.n);
+  PairOptions o = opt;
+  o.stresslet = false;
+  const PairOutput z = lammps_poly(at_rest(in), o);
+  put_f0(m, z.F1, z.T1, z.F2, z.T2);
+  return m;
 }
 
 }  // namespace polylub::kernels
