@@ -116,6 +116,7 @@ class ContactTerm {
     const std::size_t m = near.size();
     rec_.resize(m);
     hist_.resize(m);
+    switches_.assign(m, 0);
     par_for(m, threads, [&](std::size_t k) {
       const NearPair& q = near[k];
       ContactRecord& r = rec_[k];
@@ -356,6 +357,13 @@ class ContactTerm {
       ContactRecord& r = rec_[k];
       if (!r.in_contact) continue;
       contact::ActiveState nx = next_[k];
+      // The critical load's switch (friction on while F_n > F_CL) is a relay: a closed contact whose load
+      // straddles F_CL turns friction on, which lowers its load below F_CL, turns it off, and so on, and the
+      // set has no fixed point.  A contact whose friction has switched twice at this configuration is
+      // held frictionless, as the freeze would hold it (docs/contact.md §5).
+      if (r.st.normal && nx.normal && r.st.frictional != nx.frictional && ++switches_[k] >= 2) {
+        nx.frictional = false;
+      }
       if (freeze) {
         if (!r.st.normal && nx.normal) {
           nx = r.st;  // once open, it stays open
@@ -371,8 +379,9 @@ class ContactTerm {
       // its slip (one whose slip reversed sticks), so it dissipates, and a
       // sticking one's spring is capped on the cone when the history is
       // carried (update_history).
-      const bool moved = freeze ? (nx.normal != r.st.normal || nx.stick != r.st.stick ||
-                                   nx.roll_stick != r.st.roll_stick || nx.frictional != r.st.frictional)
+      // (the sticking flags count only where friction is on: a frictionless contact has no tangential spring)
+      const bool moved = freeze ? (nx.normal != r.st.normal || nx.frictional != r.st.frictional ||
+                                   (nx.frictional && (nx.stick != r.st.stick || nx.roll_stick != r.st.roll_stick)))
                                 : contact::state_changed(r.st, nx, p_, s_.set_tol, scale);
       if (moved) {
         ++count;
@@ -528,6 +537,7 @@ class ContactTerm {
   mutable std::vector<contact::ContactCoefficients> coef_;
   mutable std::vector<Affine> aff_;
   std::vector<std::size_t> changed_;  // contacts the last update_states changed
+  std::vector<unsigned char> switches_;  // per pair: critical-load switches of its friction at this configuration
 };
 
 }  // namespace polylub::engine

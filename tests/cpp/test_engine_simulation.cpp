@@ -167,3 +167,33 @@ TEST(EngineOptions, DefaultsLieWithinTheirBoundsAndBadValuesNameTheOption) {
     EXPECT_STREQ(e.what(), "tol: must be < 1, got 1");
   }
 }
+
+// The critical load's relay (contact_term.hpp, update_states): near shear thickening, closed contacts whose
+// load straddles F_CL switch their friction on and off at every pass of the set.  Such a contact is held
+// frictionless from its second switch, so the set holds without the freeze and the step factor stays whole;
+// before, most configurations of this system ended frozen and the step shrank towards 1/64.
+TEST(EngineSimulation, CriticalLoadRelayDoesNotFreezeTheSet) {
+  SimulationParams p;
+  p.contact.kn = 3e4;
+  p.contact.kt = 1.5e4;
+  p.contact.mu_s = 1.0;
+  p.contact.F_CL = 1.0;
+  p.contact.F_R = 0.5;
+  p.contact.lambda_R = 0.05;
+  p.dynamics.threads = 1;
+  p.dynamics.control = Control::stress;
+  p.dynamics.stress = 0.1;
+  Simulation sim(packed(100, 0.54, 4, 1.0), p);
+  sim.run_to(0.1);
+  const int frozen_at = p.contact_solve.frozen_from();
+  std::size_t frozen = 0, frictional = 0;
+  for (const StepRecord& r : sim.history()) {
+    frozen += r.contacts.passes >= frozen_at;
+    frictional += r.contacts.frictional;
+  }
+  const std::size_t steps = sim.history().size();
+  EXPECT_GT(frictional, 0u);  // the critical load is crossed: some contacts carry friction
+  EXPECT_LE(frozen, steps / 50) << frozen << " of " << steps << " configurations ended frozen";
+  EXPECT_DOUBLE_EQ(sim.step_factor(), 1.0);
+  EXPECT_LE(sim.balance_residual(), 1e-5);
+}
