@@ -111,11 +111,12 @@ def plot_stiffness(extra, path):
     plt.close(fig)
 
 
-def plot_thickening(rows, path, refs=None):
+def plot_thickening(rows, path, refs=None, phis=(0.50, 0.54), ref_names=(r"$\mu_s$ = 0", r"$\mu_s$ = 1, $k_n$ = 1e5"),
+                    title=None):
     """eta_r and the frictional fraction against stress; refs: {phi: (eta_frictionless, eta_frictional)}."""
     plt = _plt()
     fig, (ax, cx, bx) = plt.subplots(1, 3, figsize=(15, 4))
-    for phi, color in ((0.50, "C0"), (0.54, "C3")):
+    for phi, color in zip(phis, ("C0", "C3", "C2")):
         r = [x for x in rows if abs(x["phi"] - phi) < 1e-9]
         if not r:
             continue
@@ -127,7 +128,7 @@ def plot_thickening(rows, path, refs=None):
         for k, ls in enumerate((":", "--")):
             ref = (refs or {}).get(round(phi, 4))
             if ref and ref[k]:
-                name = r"$\mu_s$ = 0" if k == 0 else r"$\mu_s$ = 1, $k_n$ = 1e5"
+                name = ref_names[k]
                 ax.axhline(ref[k], color=color, ls=ls, lw=0.8, label=rf"rate control, {name}, $\phi$ = {phi:.2f}")
     for a, lab in ((ax, r"$\eta_r$"), (bx, "fraction of contacts that are frictional")):
         a.set_xscale("log")
@@ -143,7 +144,8 @@ def plot_thickening(rows, path, refs=None):
     cx.set_title("flow curve: a negative slope is discontinuous thickening", fontsize=8)
     cx.grid(alpha=0.3, which="both")
     cx.legend(fontsize=8)
-    fig.suptitle(r"critical load $F_{CL}$ + repulsion $0.5F_{CL}e^{-h/0.05a}$, $\mu_s$ = 1, stress control", fontsize=9)
+    fig.suptitle(title or r"critical load $F_{CL}$ + repulsion $0.5F_{CL}e^{-h/0.05a}$, $\mu_s$ = 1, stress control",
+                 fontsize=9)
     fig.tight_layout()
     fig.savefig(path, dpi=120, bbox_inches="tight")
     plt.close(fig)
