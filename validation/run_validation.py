@@ -7,7 +7,7 @@
     python validation/run_validation.py stiffness [--jobs 2]   # kn = 1e4, 1e6, 1e7 (1e5: flow) at phi = 0.50, 0.56 (+ dense)
     python validation/run_validation.py dtcheck [--jobs 2]     # stiffness-check runs repeated with 4x shorter steps
     python validation/run_validation.py thickening [--jobs 2]  # critical load + repulsion, stress control
-    python validation/run_validation.py thickening_rigid [--jobs 2]  # the same in the rigid limit (N = 200, bounds)
+    python validation/run_validation.py thickening_rigid [--jobs 2] [--phi 0.50 0.54 0.56]  # the rigid limit (N = 200, bounds)
     python validation/run_validation.py collect                # -> validation/flow_curves.csv, docs/img/*.png
     python validation/run_validation.py smoke --out DIR        # N = 200, 2 phi, both frictions (make test)
 
@@ -179,8 +179,9 @@ def run_thickening(jobs, phis=(0.50, 0.54), tag="thickening", stresses=STRESSES)
     return rc
 
 
-#: the rigid-limit sweep: its stresses (the low end, deep in the repulsive regime, is the costliest)
-RIGID_STRESSES = [0.1, 0.3, 1.0, 3.0, 10.0]
+#: the rigid-limit sweep: its stresses (from the repulsive plateau to the frictional one; the low end was the
+#: costliest until the critical load's relay was held, docs/contact.md §5)
+RIGID_STRESSES = [0.01, 0.03, 0.1, 0.3, 1.0, 3.0, 10.0]
 
 
 def thickening_table(tag="thickening"):
