@@ -74,3 +74,18 @@ def test_verdict_stationary_drifting_short():
     t[1000:1600] += np.linspace(6.0, 0.0, 600)  # a transient that outlasts skip_strain = 1
     v = steady.verdict(c, t, 1.0, 3.0, width)
     assert v.stationary and 1.3 < v.steady_from < 2.0
+
+
+def test_short_window_note_never_rounds_up_to_the_threshold(monkeypatch):
+    """The note's count of independent samples is rounded down: a window just short of MIN_NEFF must not read
+    as holding it (the rigid thickening sweep printed "10.0 independent samples (at least 10 needed)")."""
+    import re
+    width = 1e-3
+    c = (np.arange(200) + 0.5) * width
+    y = ar1(200, 0.99, 51)
+    neff = steady.verdict(c, y, 0.0, 0.2, width).n_effective
+    monkeypatch.setattr(steady, "MIN_NEFF", neff + 1e-6)
+    v = steady.verdict(c, y, 0.0, 0.2, width)
+    shown = float(re.search(r"holds only ([0-9.]+) independent samples", v.note).group(1))
+    assert not v.stationary
+    assert shown <= v.n_effective < steady.MIN_NEFF

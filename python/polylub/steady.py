@@ -170,7 +170,8 @@ def verdict(centres, y, skip: float, end: float, width: float, name: str = "eta_
         reasons.append(f"the window from strain {start:.3g} spans {length:.2g} strain, less than the {MIN_WINDOW:g} "
                        "that shows the correlation time of the microstructure")
     if neff < MIN_NEFF:
-        reasons.append(f"the window from strain {start:.3g} holds only {neff:.1f} independent samples "
+        shown = math.floor(neff * 100.0) / 100.0  # rounded down: 9.996 must not read as the 10 it falls short of
+        reasons.append(f"the window from strain {start:.3g} holds only {shown:.2f} independent samples "
                        f"(at least {MIN_NEFF:.0f} needed)")
     # what to add: enough for MIN_NEFF samples at this correlation strain, and at least the run again if drifting
     more = max(MIN_NEFF * g * width - length, MIN_WINDOW - length, 0.0)
