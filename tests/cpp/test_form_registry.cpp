@@ -7,7 +7,6 @@
 // (src/engine/options.hpp).
 #include "polylub/kernels/matrix_blocks.hpp"
 #include "polylub/kernels/simplified.hpp"
-#include "polylub/pair_operator.hpp"
 
 namespace polylub::kernels {
 // Twice the simplified form: a kernel whose answer is known.
@@ -23,22 +22,7 @@ POLYLUB_INLINE PairOutputT<T> doubled(const PairInputT<T>& in, const PairOptions
 // (no strain correction here).
 inline PairMatrix doubled_matrix(const PairInput& in, const PairOptions& opt) noexcept {
   const PairFrameT<double> f = make_frame(in, opt);
-  const Resistance r = simplified_scalars(in.a, in.b, f.xi, opt);
-  const double s = 2.0 * in.mu;
-  CompactPair c;
-  c.n = f.n;
-  c.XA = s * r.XA11; c.YA = s * r.YA11; c.YB11 = s * r.YB11; c.YB21 = s * r.YB21; c.YC12 = s * r.YC12;
-  c.YC21 = s * r.YC21;
-  Block6 D1{}, D2{};
-  add_diagonal_block(D1, c, s * r.YC11, s * r.YC22, true);
-  add_diagonal_block(D2, c, s * r.YC11, s * r.YC22, false);
-  const Block6 B[2][2] = {{D1, coupling_block(c, false)}, {coupling_block(c, true), D2}};
-  PairMatrix m{};
-  for (int p = 0; p < 2; ++p)
-    for (int q = 0; q < 2; ++q)
-      for (int i = 0; i < 6; ++i)
-        for (int j = 0; j < 6; ++j) m.R[6 * p + i][6 * q + j] = B[p][q][6 * i + j];
-  return m;
+  return pair_operator_matrix(f.n, simplified_scalars(in.a, in.b, f.xi, opt), 2.0 * in.mu);
 }
 }  // namespace polylub::kernels
 #define POLYLUB_EXTRA_FORMS(X) X(doubled, doubled, true, false, true, false)

@@ -10,6 +10,7 @@
 #pragma once
 
 #include "../pair.hpp"
+#include "../pair_operator.hpp"
 
 namespace polylub::kernels {
 
@@ -62,6 +63,25 @@ inline void put_f0(PairMatrix& pm, const Vec3& F1, const Vec3& T1, const Vec3& F
   for (int k = 0; k < 4; ++k) { pm.f0[3 * k] = v[k].x; pm.f0[3 * k + 1] = v[k].y; pm.f0[3 * k + 2] = v[k].z; }
 }
 }  // namespace matrix_blocks
+
+// R of a pair with the structure (P1) of pair_operator.hpp: its blocks for the scalars r × s along n
+// (s: μ, or any scale a form applies).  f0 is left zero.
+inline PairMatrix pair_operator_matrix(const Vec3& n, const Resistance& r, double s) noexcept {
+  CompactPair c;
+  c.n = n;
+  c.XA = s * r.XA11; c.YA = s * r.YA11; c.YB11 = s * r.YB11; c.YB21 = s * r.YB21;
+  c.YC12 = s * r.YC12; c.YC21 = s * r.YC21;
+  Block6 D1{}, D2{};
+  add_diagonal_block(D1, c, s * r.YC11, s * r.YC22, true);
+  add_diagonal_block(D2, c, s * r.YC11, s * r.YC22, false);
+  const Block6 blocks[2][2] = {{D1, coupling_block(c, false)}, {coupling_block(c, true), D2}};
+  PairMatrix m{};
+  for (int al = 0; al < 2; ++al)
+    for (int be = 0; be < 2; ++be)
+      for (int i = 0; i < 6; ++i)
+        for (int j = 0; j < 6; ++j) m.R[6 * al + i][6 * be + j] = blocks[al][be][6 * i + j];
+  return m;
+}
 
 // The input with its four velocities zeroed: the kernel there is f0.
 inline PairInput at_rest(PairInput in) noexcept {

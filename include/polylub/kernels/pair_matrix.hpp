@@ -10,7 +10,6 @@
 #pragma once
 
 #include "../lubrication.hpp"
-#include "../pair_operator.hpp"
 #include "matrix_blocks.hpp"
 
 namespace polylub::kernels {
@@ -18,21 +17,7 @@ namespace polylub::kernels {
 // R of a form with the structure (P1), from its scalars (×μ) at the regularised gap, and f0.
 inline PairMatrix structured_matrix(Form form, const PairInput& in, const PairOptions& opt) noexcept {
   const PairFrameT<double> f = make_frame(in, opt);
-  const Resistance r = form_scalars(form, in.a, in.b, f.xi, opt);
-  const double mu = in.mu;
-  CompactPair c;
-  c.n = f.n;
-  c.XA = mu * r.XA11; c.YA = mu * r.YA11; c.YB11 = mu * r.YB11; c.YB21 = mu * r.YB21;
-  c.YC12 = mu * r.YC12; c.YC21 = mu * r.YC21;
-  Block6 D1{}, D2{};
-  add_diagonal_block(D1, c, mu * r.YC11, mu * r.YC22, true);
-  add_diagonal_block(D2, c, mu * r.YC11, mu * r.YC22, false);
-  const Block6 blocks[2][2] = {{D1, coupling_block(c, false)}, {coupling_block(c, true), D2}};
-  PairMatrix m{};
-  for (int al = 0; al < 2; ++al)
-    for (int be = 0; be < 2; ++be)
-      for (int i = 0; i < 6; ++i)
-        for (int j = 0; j < 6; ++j) m.R[6 * al + i][6 * be + j] = blocks[al][be][6 * i + j];
+  PairMatrix m = pair_operator_matrix(f.n, form_scalars(form, in.a, in.b, f.xi, opt), in.mu);
   PairOptions o = opt;
   o.stresslet = false;
   const PairOutput z = pair_lubrication(form, at_rest(in), o);
