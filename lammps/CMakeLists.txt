@@ -22,6 +22,9 @@ set(LAMMPS_HEADER_DIR "" CACHE PATH
     "Directory with LAMMPS's pair.h (a LAMMPS src/ tree or an installed include/lammps); empty: the PyPI wheel")
 set(MPI_HEADER_DIR "" CACHE PATH
     "Directory with the mpi.h that LAMMPS was built with (src/STUBS for a serial LAMMPS); empty: detect")
+set(POLYLUB_EXTRA_FORMS_HEADER "" CACHE FILEPATH
+    "A header with lubrication forms beyond include/polylub/forms.hpp (their kernels and POLYLUB_EXTRA_FORMS), \
+included first in every source (the tests' form: tests/cpp/doubled_form.hpp)")
 set(LAMMPS_SMALLBIG_DEFINE "LAMMPS_SMALLBIG" CACHE STRING
     "Integer size setting LAMMPS was built with (LAMMPS_SMALLBIG, LAMMPS_BIGBIG or LAMMPS_SMALLSMALL)")
 
@@ -83,9 +86,15 @@ set_target_properties(polylubplugin PROPERTIES PREFIX "" SUFFIX ".so"
 target_include_directories(polylubplugin BEFORE PRIVATE ${MPI_HEADER_DIR})
 target_include_directories(polylubplugin PRIVATE ${LAMMPS_HEADER_DIR} ${POLYLUB_CORE_INCLUDE} src)
 target_compile_definitions(polylubplugin PRIVATE ${LAMMPS_SMALLBIG_DEFINE})
-target_compile_options(polylubplugin PRIVATE -O3 -fno-math-errno -Wall)
+target_compile_options(polylubplugin PRIVATE -fno-math-errno -Wall)  # -O3: CMAKE_BUILD_TYPE Release
 if(POLYLUB_NATIVE)
   target_compile_options(polylubplugin PRIVATE -march=native)
+endif()
+if(POLYLUB_EXTRA_FORMS_HEADER)
+  if(NOT EXISTS ${POLYLUB_EXTRA_FORMS_HEADER})
+    message(FATAL_ERROR "POLYLUB_EXTRA_FORMS_HEADER=${POLYLUB_EXTRA_FORMS_HEADER} does not exist")
+  endif()
+  target_compile_options(polylubplugin PRIVATE -include ${POLYLUB_EXTRA_FORMS_HEADER})
 endif()
 
 if(POLYLUB_OPENMP)

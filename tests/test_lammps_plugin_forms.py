@@ -57,3 +57,45 @@ def test_lfdem_range_rule_for_ratios_from_two():
         assert _rel(got["F"][2 * k], ref.F1[k]) < 1e-12, k
     other = _run_pairs(pairs, "pair_style polylub 1.0 0.001 0.5")
     assert all(np.any(other["F"][2 * k] != 0) for k in range(len(geo)))
+
+
+_DOUBLED_RUN = """
+import json, sys
+import numpy as np
+sys.path.insert(0, {tests!r})
+from lammps_pairs import _random_pairs, _run_pairs
+pairs = _random_pairs(np.random.default_rng(5), 8)
+got = _run_pairs(pairs, "pair_style polylub 0.9 0.001 1.0 form doubled")
+json.dump(dict(F=got["F"].tolist(), T=got["T"].tolist(),
+               pairs=[{{k: np.asarray(v).tolist() for k, v in p.items()}} for p in got["pairs"]]), sys.stdout)
+"""
+
+
+def test_a_form_added_for_a_test_runs_in_the_plugin(tmp_path):
+    """A new form is its kernel, one registration and its test: tests/cpp/doubled_form.hpp (twice the
+    simplified form), compiled into a test build of the plugin (-DPOLYLUB_EXTRA_FORMS_HEADER, no other file
+    changed), runs as `form doubled` and gives twice the pair API's simplified answer.  The build is loaded
+    in a process of its own (one polylub plugin per process)."""
+    import json
+    import subprocess
+
+    header = os.path.join(HERE, "cpp", "doubled_form.hpp")
+    so = pl.build_plugin(build_dir=str(tmp_path / "build"), defines={"POLYLUB_EXTRA_FORMS_HEADER": header,
+                                                                  # a quick build: its answer is what is tested
+                                                                  "CMAKE_BUILD_TYPE": "Debug", "CMAKE_CXX_FLAGS_DEBUG": "-O0",
+                                                                  "POLYLUB_NATIVE": "OFF",
+                                                                  "POLYLUB_OPENMP": "OFF"})
+    env = dict(os.environ, POLYLUB_LAMMPS_PLUGIN=so)
+    out = subprocess.run([sys.executable, "-c", _DOUBLED_RUN.format(tests=HERE)], env=env, check=True,
+                         capture_output=True, text=True).stdout
+    got = json.loads(out)
+    F, T = np.array(got["F"]), np.array(got["T"])
+    pairs = [{k: np.array(v) if isinstance(v, list) else v for k, v in p.items()} for p in got["pairs"]]
+    ref = _reference(pairs, "log", 1e-3, mu=0.9)
+    for k in range(len(pairs)):
+        assert _rel(F[2 * k], 2.0 * ref.F1[k]) < 1e-12, k
+        assert _rel(F[2 * k + 1], 2.0 * ref.F2[k]) < 1e-12, k
+        assert _rel(T[2 * k], 2.0 * ref.T1[k]) < 1e-12 and _rel(T[2 * k + 1], 2.0 * ref.T2[k]) < 1e-12, k
+    # the plugin of `make lammps` does not know the form: a one-line error that names it
+    with pytest.raises(Exception, match="doubled"):
+        _run_pairs(pairs[:1], "pair_style polylub 0.9 0.001 1.0 form doubled")

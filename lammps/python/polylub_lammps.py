@@ -133,24 +133,26 @@ def plugin_is_stale() -> bool:
     return any(os.path.getmtime(f) > t for f in _sources())
 
 
-def build_plugin(quiet: bool = True) -> str:
-    """Configure and build lammps/build/polylubplugin.so with CMake (what
-    ``make lammps`` does); returns its path."""
+def build_plugin(quiet: bool = True, build_dir: str = BUILD_DIR, defines: dict | None = None) -> str:
+    """Configure and build polylubplugin.so in `build_dir` (lammps/build: what
+    ``make lammps`` does) with CMake, with the cache entries `defines`
+    (for example POLYLUB_EXTRA_FORMS_HEADER); returns its path."""
     cmake = os.path.join(sys.prefix, "bin", "cmake")
     if not os.path.exists(cmake):
         cmake = shutil.which("cmake") or "cmake"
     gen = []
     ninja = os.path.join(sys.prefix, "bin", "ninja")
-    if os.path.exists(ninja) and not os.path.exists(os.path.join(BUILD_DIR, "CMakeCache.txt")):
+    if os.path.exists(ninja) and not os.path.exists(os.path.join(build_dir, "CMakeCache.txt")):
         gen = ["-G", "Ninja", f"-DCMAKE_MAKE_PROGRAM={ninja}"]
     kw = dict(check=True, capture_output=quiet, text=True)
+    extra = [f"-D{k}={v}" for k, v in (defines or {}).items()]
     try:
-        subprocess.run([cmake, "-S", LAMMPS_DIR, "-B", BUILD_DIR, *gen,
-                        f"-DPython3_EXECUTABLE={sys.executable}"], **kw)
-        subprocess.run([cmake, "--build", BUILD_DIR], **kw)
+        subprocess.run([cmake, "-S", LAMMPS_DIR, "-B", build_dir, *gen,
+                        f"-DPython3_EXECUTABLE={sys.executable}", *extra], **kw)
+        subprocess.run([cmake, "--build", build_dir], **kw)
     except subprocess.CalledProcessError as exc:
         raise RuntimeError(f"building the polylub LAMMPS plugin failed:\n{exc.stdout}\n{exc.stderr}") from exc
-    return PLUGIN
+    return os.path.join(build_dir, "polylubplugin.so")
 
 
 def ensure_plugin() -> str:
@@ -160,12 +162,14 @@ def ensure_plugin() -> str:
 
 
 def new_lammps(extra=()):
-    """A LAMMPS instance (silent) with the plugin loaded."""
+    """A LAMMPS instance (silent) with the plugin loaded: lammps/build's, or the
+    one that the environment variable POLYLUB_LAMMPS_PLUGIN names (a test build;
+    one plugin per process)."""
     lammps = import_lammps()
     if lammps is None:
         raise RuntimeError(why_unavailable())
     lmp = lammps.lammps(cmdargs=["-log", "none", "-screen", "none", "-nocite", *extra])
-    lmp.command(f"plugin load {ensure_plugin()}")
+    lmp.command(f"plugin load {os.environ.get('POLYLUB_LAMMPS_PLUGIN') or ensure_plugin()}")
     return lmp
 
 

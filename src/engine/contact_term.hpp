@@ -101,15 +101,21 @@ class ContactTerm {
   contact::ContactParams& params() noexcept { return p_; }
   const ContactSolveParams& solve_params() const noexcept { return s_; }
   bool implicit() const noexcept { return s_.scheme == ContactScheme::implicit; }
-  // The step the implicit springs are taken over (0 with the explicit scheme).
+  // The step the implicit springs are taken over (0 with the explicit scheme);
+  // set before prepare, whose initial guess of the set is linearised over it.
   void set_step(double dt) noexcept { dt_ = implicit() ? dt : 0.0; }
   double step() const noexcept { return dt_; }
+  // The initial guess of a contact that slid in the last solve is linearised
+  // about its slip (contact::initial_state); false: without the tangent, as
+  // before (the A/B of tests and benchmarks).
+  bool warm_tangent_ = true;
 
   // Geometry, histories and forces of the pairs of `near` at the current
   // positions.  base: the histories at the configuration the step started
   // from; kin: the kinematics to carry them over dt (null: keep them, the
   // configuration is the one they were set at).  flow: the imposed flow's
-  // shape (flow.hpp, from the box), kept for the configuration.
+  // shape (flow.hpp, from the box), kept for the configuration.  The step of
+  // the implicit springs (set_step) must be set first.
   void prepare(const std::vector<NearPair>& near, const double* a, const HistoryList& base,
                const KinematicsList* kin, double dt, const LinearFlow& flow, int threads) {
     unit_ = flow.at(1.0);
@@ -129,6 +135,7 @@ class ContactTerm {
       r.g = contact::pair_geometry(a[q.i], a[q.j], r.n, q.h);
       const std::uint64_t key = pair_key(r.i, r.j);
       contact::ContactHistory h{};
+      const Vec3* slip = nullptr;  // the slip of a contact that slid in the last solve (initial_state)
       if (q.h < 0.0) {
         auto it = std::lower_bound(base.begin(), base.end(), key,
                                    [](const HistoryEntry& e, std::uint64_t v) { return e.key < v; });
@@ -137,13 +144,16 @@ class ContactTerm {
         if (kin && was_in_contact) {
           auto kt = std::lower_bound(kin->begin(), kin->end(), key,
                                      [](const KinematicsEntry& e, std::uint64_t v) { return e.key < v; });
-          if (kt != kin->end() && kt->key == key) contact::update_history(p_, h, r.g, kt->kin, dt, kt->load, kt->slid);
+          if (kt != kin->end() && kt->key == key) {
+            contact::update_history(p_, h, r.g, kt->kin, dt, kt->load, kt->slid);
+            if (kt->slid == 1 && warm_tangent_) slip = &kt->kin.v_slip;
+          }
         }
       }
       hist_[k] = h;
       r.in_contact = q.h < 0.0;
       r.Frep1 = contact::repulsive_force(p_, r.g);
-      if (implicit()) r.st = contact::initial_state(p_, r.g, h);
+      if (implicit()) r.st = contact::initial_state(p_, r.g, h, dt_, slip);
       source(k);
     });
   }

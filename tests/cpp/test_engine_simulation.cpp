@@ -197,3 +197,41 @@ TEST(EngineSimulation, CriticalLoadRelayDoesNotFreezeTheSet) {
   EXPECT_DOUBLE_EQ(sim.step_factor(), 1.0);
   EXPECT_LE(sim.balance_residual(), 1e-5);
 }
+
+// A contact that slid in the last solve starts the next configuration's set
+// linearised about its slip (contact::initial_state, C6), not without a
+// tangent: rigid frictional contacts (kn = 1e8, N = 100, phi = 0.54, mu_s = 1)
+// need fewer passes per configuration (3.4 against 5.1 over strain
+// 0.12-0.16; docs/benchmarks.md), and the stress is that of the same iteration
+// started without the tangent, within the set's tolerance.
+TEST(EngineSimulation, SlidingGuessLinearisedAboutTheLastSlipSavesPasses) {
+  SimulationParams p;
+  p.contact.kn = 1e8;
+  p.contact.kt = 5e7;
+  p.contact.mu_s = 1.0;
+  p.dynamics.threads = 1;
+  double passes[2], sxy[2], residual = 0.0;
+  std::size_t sliding = 0;
+  for (int warm = 0; warm < 2; ++warm) {
+    Simulation sim(packed(100, 0.54, 1, 1.0), p);
+    sim.balance().contacts().warm_tangent_ = warm == 1;
+    sim.run_to(0.12);
+    const std::size_t h0 = sim.history().size();
+    sim.run_to(0.16);
+    const std::vector<StepRecord>& H = sim.history();
+    double np = 0.0, s = 0.0, t = 0.0;
+    for (std::size_t k = h0; k < H.size(); ++k) {
+      np += H[k].contacts.passes;
+      s += H[k].stress.total().xy * H[k].dt;
+      t += H[k].dt;
+      if (warm) sliding += H[k].contacts.sliding;
+    }
+    passes[warm] = np / static_cast<double>(H.size() - h0);
+    sxy[warm] = s / t;
+    if (warm) residual = sim.balance_residual();
+  }
+  EXPECT_GT(sliding, 0u);  // the guess is used: contacts slide
+  EXPECT_LE(passes[1], 0.85 * passes[0]) << "warm " << passes[1] << ", cold " << passes[0];
+  EXPECT_NEAR(sxy[1], sxy[0], 0.01 * std::fabs(sxy[0]));
+  EXPECT_LE(residual, 1e-5);
+}
