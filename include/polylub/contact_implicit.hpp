@@ -277,16 +277,22 @@ inline bool state_changed(const ActiveState& a, const ActiveState& b, const Cont
 // The initial guess of the set at a configuration, from the carried history:
 // a contact that slid at the last update slides along its stored stretch with
 // the load that stretch encodes (ξ = μ_s F_load ŝ/kt, Cundall–Strack), and the
-// rolling starts sticking; a fresh contact sticks.  `slip`: the slip velocity
-// v_t that the last solve gave a contact that slid (null: none).  The sliding
-// guess is then linearised (C6) about it over the step dt, as a later pass is
-// about the slip of the pass before, instead of starting without a tangent
-// (c⊥ = 0: the first solve lets the contact slide freely across ŝ, and the next
-// pass has to correct that; docs/contact.md §5).  The guess depends only on the
-// stored history and the last solve, so a restored run, whose first solve is the
-// cold one that synchronize() made (no slip), iterates exactly as the original.
+// rolling starts sticking; a fresh contact sticks.  `last`: the kinematics that
+// the last solve gave the contact (null: none), `slid`: whether it slid there.
+// A contact that slid is then guessed at the end of the step that those
+// kinematics give over dt, as a later pass is guessed from the pass before:
+// its load is the end-of-step load (C1) at the last normal velocity (where that
+// carries friction), and it is linearised (C6) about the last slip.  Without
+// them (the stretch's load, c⊥ = 0) the first solve let every sliding contact
+// slip freely across its friction with the load of the step before, and the
+// passes that followed had to correct both, which in a rigid cluster moves its
+// neighbours' loads and flags (docs/contact.md §5, "The first pass").  The guess
+// depends only on the stored history and the last solve, so a restored run,
+// whose first solve is the cold one that synchronize() made (no kinematics),
+// iterates exactly as the original.
 inline ActiveState initial_state(const ContactParams& p, const PairGeometry& g, const ContactHistory& hist,
-                                 double dt = 0.0, const Vec3* slip = nullptr) noexcept {
+                                 double dt = 0.0, const ContactKinematics* last = nullptr,
+                                 bool slid = false) noexcept {
   ActiveState s;
   if (!(g.h < 0)) return s;
   s.normal = true;
@@ -301,12 +307,14 @@ inline ActiveState initial_state(const ContactParams& p, const PairGeometry& g, 
       s.s = (1.0 / m) * xt;
       s.load = p.kt * m / p.mu_s;
       s.frictional = true;
-      if (slip) {  // (C6) about v0 = the last slip, carried into the tangent plane; trial force (C2)
-        const Vec3 v0 = tangential(g.n, *slip);
-        const double mt = norm(p.kt * (xt + dt * v0) + p.gamma_t * v0);
+      if (last && slid) {
+        const double load = friction_load(p, p.kn * (g.delta() - dt * last->v_n));  // (C1)
+        if (load > 0.0) s.load = load;
+        const Vec3 v0 = tangential(g.n, last->v_slip);  // the last slip, in the tangent plane
+        const double mt = norm(p.kt * (xt + dt * v0) + p.gamma_t * v0);  // its trial force (C2)
         if (mt > 0.0) {
           s.v0 = v0;
-          s.cs = p.mu_s * s.load * (p.kt * dt + p.gamma_t) / mt;
+          s.cs = p.mu_s * s.load * (p.kt * dt + p.gamma_t) / mt;  // (C6)
         }
       }
     }

@@ -105,10 +105,10 @@ class ContactTerm {
   // set before prepare, whose initial guess of the set is linearised over it.
   void set_step(double dt) noexcept { dt_ = implicit() ? dt : 0.0; }
   double step() const noexcept { return dt_; }
-  // The initial guess of a contact that slid in the last solve is linearised
-  // about its slip (contact::initial_state); false: without the tangent, as
-  // before (the A/B of tests and benchmarks).
-  bool warm_tangent_ = true;
+  // The initial guess of a contact that slid in the last solve is the end of
+  // the step at its last kinematics (contact::initial_state); false: the
+  // stretch's load without the tangent, as before (the A/B of tests and benchmarks).
+  bool warm_guess_ = true;
 
   // Geometry, histories and forces of the pairs of `near` at the current
   // positions.  base: the histories at the configuration the step started
@@ -135,7 +135,8 @@ class ContactTerm {
       r.g = contact::pair_geometry(a[q.i], a[q.j], r.n, q.h);
       const std::uint64_t key = pair_key(r.i, r.j);
       contact::ContactHistory h{};
-      const Vec3* slip = nullptr;  // the slip of a contact that slid in the last solve (initial_state)
+      const contact::ContactKinematics* last = nullptr;  // of the last solve (initial_state)
+      bool slid = false;
       if (q.h < 0.0) {
         auto it = std::lower_bound(base.begin(), base.end(), key,
                                    [](const HistoryEntry& e, std::uint64_t v) { return e.key < v; });
@@ -146,14 +147,14 @@ class ContactTerm {
                                      [](const KinematicsEntry& e, std::uint64_t v) { return e.key < v; });
           if (kt != kin->end() && kt->key == key) {
             contact::update_history(p_, h, r.g, kt->kin, dt, kt->load, kt->slid);
-            if (kt->slid == 1 && warm_tangent_) slip = &kt->kin.v_slip;
+            if (warm_guess_) { last = &kt->kin; slid = kt->slid == 1; }
           }
         }
       }
       hist_[k] = h;
       r.in_contact = q.h < 0.0;
       r.Frep1 = contact::repulsive_force(p_, r.g);
-      if (implicit()) r.st = contact::initial_state(p_, r.g, h, dt_, slip);
+      if (implicit()) r.st = contact::initial_state(p_, r.g, h, dt_, last, slid);
       source(k);
     });
   }

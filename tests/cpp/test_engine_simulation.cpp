@@ -198,13 +198,14 @@ TEST(EngineSimulation, CriticalLoadRelayDoesNotFreezeTheSet) {
   EXPECT_LE(sim.balance_residual(), 1e-5);
 }
 
-// A contact that slid in the last solve starts the next configuration's set
-// linearised about its slip (contact::initial_state, C6), not without a
-// tangent: rigid frictional contacts (kn = 1e8, N = 100, phi = 0.54, mu_s = 1)
-// need fewer passes per configuration (3.4 against 5.1 over strain
-// 0.12-0.16; docs/benchmarks.md), and the stress is that of the same iteration
-// started without the tangent, within the set's tolerance.
-TEST(EngineSimulation, SlidingGuessLinearisedAboutTheLastSlipSavesPasses) {
+// A contact that slid in the last solve starts the next configuration's set at
+// the end of the step of its last kinematics (contact::initial_state: the load
+// at the last normal velocity, C1, and the tangent about the last slip, C6), not
+// at its stretch's load without a tangent: rigid frictional contacts (kn = 1e8,
+// N = 100, phi = 0.54, mu_s = 1) need fewer passes per configuration (3.0
+// against 5.1 over strain 0.12-0.16; docs/benchmarks.md), and the stress is that
+// of the same iteration from the former guess, within the set's tolerance.
+TEST(EngineSimulation, SlidingGuessFromTheLastSolveSavesPasses) {
   SimulationParams p;
   p.contact.kn = 1e8;
   p.contact.kt = 5e7;
@@ -214,7 +215,7 @@ TEST(EngineSimulation, SlidingGuessLinearisedAboutTheLastSlipSavesPasses) {
   std::size_t sliding = 0;
   for (int warm = 0; warm < 2; ++warm) {
     Simulation sim(packed(100, 0.54, 1, 1.0), p);
-    sim.balance().contacts().warm_tangent_ = warm == 1;
+    sim.balance().contacts().warm_guess_ = warm == 1;
     sim.run_to(0.12);
     const std::size_t h0 = sim.history().size();
     sim.run_to(0.16);
