@@ -135,7 +135,9 @@ def plot_thickening(rows, path, refs=None, phis=(0.50, 0.54), ref_names=(r"$\mu_
         a.set_xlabel(r"$\sigma a^2 / F_{CL}$")
         a.set_ylabel(lab)
         a.grid(alpha=0.3, which="both")
-        a.legend(fontsize=8)
+    # the reference lines' legend outside the axes: it covered the data
+    fig.legend(*ax.get_legend_handles_labels(), fontsize=7, loc="upper left", bbox_to_anchor=(0.04, 0.0), ncol=3)
+    bx.legend(fontsize=8)
     ax.set_yscale("log")
     cx.set_xscale("log")
     cx.set_yscale("log")
