@@ -3,7 +3,9 @@ API's answer; form lfdem's range rule (tests/lammps_pairs.py: the isolated-pair 
 
 from __future__ import annotations
 
+import json
 import os
+import subprocess
 import sys
 
 import numpy as np
@@ -76,15 +78,10 @@ def test_a_form_added_for_a_test_runs_in_the_plugin(tmp_path):
     simplified form), compiled into a test build of the plugin (-DPOLYLUB_EXTRA_FORMS_HEADER, no other file
     changed), runs as `form doubled` and gives twice the pair API's simplified answer.  The build is loaded
     in a process of its own (one polylub plugin per process)."""
-    import json
-    import subprocess
-
     header = os.path.join(HERE, "cpp", "doubled_form.hpp")
-    so = pl.build_plugin(build_dir=str(tmp_path / "build"), defines={"POLYLUB_EXTRA_FORMS_HEADER": header,
-                                                                  # a quick build: its answer is what is tested
-                                                                  "CMAKE_BUILD_TYPE": "Debug", "CMAKE_CXX_FLAGS_DEBUG": "-O0",
-                                                                  "POLYLUB_NATIVE": "OFF",
-                                                                  "POLYLUB_OPENMP": "OFF"})
+    quick = {"CMAKE_BUILD_TYPE": "Debug", "CMAKE_CXX_FLAGS_DEBUG": "-O0", "POLYLUB_NATIVE": "OFF",
+             "POLYLUB_OPENMP": "OFF"}  # a quick build: its answer is what is tested
+    so = pl.build_plugin(build_dir=str(tmp_path / "build"), defines={"POLYLUB_EXTRA_FORMS_HEADER": header, **quick})
     env = dict(os.environ, POLYLUB_LAMMPS_PLUGIN=so)
     out = subprocess.run([sys.executable, "-c", _DOUBLED_RUN.format(tests=HERE)], env=env, check=True,
                          capture_output=True, text=True).stdout

@@ -101,9 +101,8 @@ class ContactTerm {
   contact::ContactParams& params() noexcept { return p_; }
   const ContactSolveParams& solve_params() const noexcept { return s_; }
   bool implicit() const noexcept { return s_.scheme == ContactScheme::implicit; }
-  // The step the implicit springs are taken over (0 with the explicit scheme);
-  // set before prepare, whose initial guess of the set is linearised over it.
-  void set_step(double dt) noexcept { dt_ = implicit() ? dt : 0.0; }
+  // The step the implicit springs are taken over (0 with the explicit scheme;
+  // set by prepare).
   double step() const noexcept { return dt_; }
   // The initial guess of a contact that slid in the last solve is the end of
   // the step at its last kinematics (contact::initial_state); false: the
@@ -114,10 +113,12 @@ class ContactTerm {
   // positions.  base: the histories at the configuration the step started
   // from; kin: the kinematics to carry them over dt (null: keep them, the
   // configuration is the one they were set at).  flow: the imposed flow's
-  // shape (flow.hpp, from the box), kept for the configuration.  The step of
-  // the implicit springs (set_step) must be set first.
+  // shape (flow.hpp, from the box), kept for the configuration.  step: the
+  // step the implicit springs are taken over (the one that follows; the set's
+  // initial guess is linearised over it).
   void prepare(const std::vector<NearPair>& near, const double* a, const HistoryList& base,
-               const KinematicsList* kin, double dt, const LinearFlow& flow, int threads) {
+               const KinematicsList* kin, double dt, const LinearFlow& flow, int threads, double step = 0.0) {
+    dt_ = implicit() ? step : 0.0;
     unit_ = flow.at(1.0);
     const std::size_t m = near.size();
     rec_.resize(m);

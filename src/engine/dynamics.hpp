@@ -118,8 +118,7 @@ class ForceBalance {
     const std::vector<NearPair>& near = ev.near;
     unit_ = box.flow(1.0);
     lub_.prepare(near, a.data(), unit_, threads_);
-    contact_.set_step(dt_next);
-    contact_.prepare(near, a.data(), base, kin, dt, unit_, threads_);
+    contact_.prepare(near, a.data(), base, kin, dt, unit_, threads_, dt_next);
     morton_keys(box, x, keys_);
 
     const double mu = lub_.params().mu;

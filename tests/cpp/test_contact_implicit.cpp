@@ -316,8 +316,7 @@ engine::ContactTerm one_contact(std::vector<engine::NearPair>& near) {
   const double a[2] = {1.0, 1.4};
   const Vec3 d{0, 0, 2.4 - 1e-3};
   near = {engine::NearPair{0, 1, 0, norm(d), norm(d) - 2.4, d}};
-  ct.set_step(1e-3);
-  ct.prepare(near, a, engine::HistoryList{}, nullptr, 0.0, engine::LeesEdwardsBox::flow(1.0), 1);
+  ct.prepare(near, a, engine::HistoryList{}, nullptr, 0.0, engine::LeesEdwardsBox::flow(1.0), 1, 1e-3);
   return ct;
 }
 // Sphere 2 slides along x at speed v relative to sphere 1 (no rate, no spin).

@@ -27,6 +27,15 @@ SimulationParams frictional() {
   p.dynamics.solver.tol = 1e-10;  // the balance is checked to 1e-8
   return p;
 }
+// Default contacts (implicit) with fixed springs kn, kt = kn/2 and mu_s = 1, one thread.
+SimulationParams fixed_springs(double kn) {
+  SimulationParams p;
+  p.contact.kn = kn;
+  p.contact.kt = kn / 2;
+  p.contact.mu_s = 1.0;
+  p.dynamics.threads = 1;
+  return p;
+}
 }  // namespace
 
 TEST(EngineSimulation, BalanceAtEveryStepAndRunToLandsOnTheStrain) {
@@ -173,14 +182,10 @@ TEST(EngineOptions, DefaultsLieWithinTheirBoundsAndBadValuesNameTheOption) {
 // frictionless from its second switch, so the set holds without the freeze and the step factor stays whole;
 // before, most configurations of this system ended frozen and the step shrank towards 1/64.
 TEST(EngineSimulation, CriticalLoadRelayDoesNotFreezeTheSet) {
-  SimulationParams p;
-  p.contact.kn = 3e4;
-  p.contact.kt = 1.5e4;
-  p.contact.mu_s = 1.0;
+  SimulationParams p = fixed_springs(3e4);
   p.contact.F_CL = 1.0;
   p.contact.F_R = 0.5;
   p.contact.lambda_R = 0.05;
-  p.dynamics.threads = 1;
   p.dynamics.control = Control::stress;
   p.dynamics.stress = 0.1;
   Simulation sim(packed(100, 0.54, 4, 1.0), p);
@@ -206,11 +211,7 @@ TEST(EngineSimulation, CriticalLoadRelayDoesNotFreezeTheSet) {
 // against 5.1 over strain 0.12-0.16; docs/benchmarks.md), and the stress is that
 // of the same iteration from the former guess, within the set's tolerance.
 TEST(EngineSimulation, SlidingGuessFromTheLastSolveSavesPasses) {
-  SimulationParams p;
-  p.contact.kn = 1e8;
-  p.contact.kt = 5e7;
-  p.contact.mu_s = 1.0;
-  p.dynamics.threads = 1;
+  const SimulationParams p = fixed_springs(1e8);
   double passes[2], sxy[2], residual = 0.0;
   std::size_t sliding = 0;
   for (int warm = 0; warm < 2; ++warm) {
