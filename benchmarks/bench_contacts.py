@@ -13,6 +13,7 @@ fraction of the frictional contacts and the largest overlap, averaged after
 --skip strain.  One thread.
 
     .venv/bin/python benchmarks/bench_contacts.py --n 200 --phi 0.52 --strain 3 --seeds 0 1
+    .venv/bin/python benchmarks/bench_contacts.py --seeds 1 --kn 1e6 1e8 --overlap --tols 1e-6 1e-5
 """
 
 from __future__ import annotations
@@ -51,13 +52,19 @@ def main():
     ap.add_argument("--seeds", type=int, nargs="+", default=[0])
     ap.add_argument("--kn", type=float, nargs="*", default=[1e6, 1e7, 1e8])
     ap.add_argument("--overlap", type=float, nargs="*", default=[1e-3], help="overlap targets besides the default")
+    ap.add_argument("--tols", type=float, nargs="*", default=[],
+                    help="run each implicit case at these solver tolerances (default: the engine's default only)")
     ap.add_argument("--json", help="write the results here")
     a = ap.parse_args()
+    if any(not 0 < t < 1 for t in a.tols):
+        ap.error("--tols: each must be in (0, 1)")
     # the former default: soft explicit springs, solved to 1e-10
     cases = [("explicit kn=1e4 tol=1e-10 (former default)", dict(kn=1e4, kt=5e3, contact_scheme="explicit", tol=1e-10))]
     cases += [(f"implicit kn={kn:g}", dict(kn=kn)) for kn in a.kn]
     cases += [(f"implicit overlap={o:g}", dict(overlap=o)) for o in a.overlap]
     cases += [(f"implicit default (overlap={DEFAULT_OVERLAP:g})", {})]
+    if a.tols:  # the implicit cases at each tolerance, interleaved (an A/B in one run)
+        cases = cases[:1] + [(f"{name} tol={t:g}", dict(kw, tol=t)) for name, kw in cases[1:] for t in a.tols]
     out = []
     for seed in a.seeds:
         susp = polylub.Suspension.random(a.n, a.phi, size_ratio=1.4, large_fraction=0.5, seed=seed)
@@ -65,7 +72,7 @@ def main():
             r = run(susp, a.strain, a.skip, **kw)
             r.update(case=name, seed=seed)
             out.append(r)
-            print(f"seed {seed} {name:44s} {r['wall_per_strain']:7.1f} s/strain {r['steps_per_strain']:6.0f} "
+            print(f"seed {seed} {name:52s} {r['wall_per_strain']:7.1f} s/strain {r['steps_per_strain']:6.0f} "
                   f"steps/strain {r['it_per_step']:5.0f} it/step {r['passes']:4.2f} passes  "
                   f"eta_r {r['eta_r']:7.2f} ± {r['eta_r_err']:5.2f}  N1 {r['N1']:7.2f} N2 {r['N2']:7.2f} "
                   f"Pi {r['Pi']:7.2f}  sliding {r['sliding']:.3f}  overlap {r['overlap_max']:.2e}  "

@@ -34,7 +34,7 @@ def test_engine_defaults_are_the_engines():
         if p.kind == "str" and p.engine:
             assert p.choices == tuple(params.ENGINE[p.engine]["choices"]), p.name
     # the defaults the docs promise
-    assert params.default("run.tol") == 1e-6 and params.default("contact.debye_length") == 0.02
+    assert params.default("run.tol") == 1e-5 and params.default("contact.debye_length") == 0.02
     assert params.default("run.threads") == 0 and params.default("run.skin") == 0.2
 
 

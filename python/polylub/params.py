@@ -166,7 +166,7 @@ PARAMS = [
        "the smallest radius (LF_DEM's disp_max)"),
     _e("run.max_strain_step", "float", "largest strain per step"),
     _e("run.dt", "float", "fixed time step (0: adaptive)"),
-    _e("run.tol", "float", "relative residual of the force balance (converged: docs/engine.md §5)"),
+    _e("run.tol", "float", "relative residual of the force balance (its error budget: η_r, N1, N2 within 1e-4; docs/engine.md §5)"),
     _e("run.max_iter", "int", "solver iterations per solve"),
     _e("run.threads", "int", "OpenMP threads (0: by size, one per 2,000 spheres up to all cores); results do not "
        "depend on it"),
