@@ -5,6 +5,7 @@
 //
 //   F = −6πμa (U − v∞(x)),     T = −8πμa³ (ω − Ω∞),                    (S1)
 //   S = (20/3)πμa³ E∞   (its stresslet: the Einstein term; independent of U, ω)   (S2)
+//   V = (4/3)πa³        (its volume: the volume fraction)                        (S3)
 //
 // The coefficients below are the ones the engine, the plugin and the tests
 // use; nothing else writes them.
@@ -22,5 +23,7 @@ inline constexpr double rotational_drag(double mu, double a) noexcept { return 8
 inline constexpr double einstein_stresslet(double mu, double a) noexcept {
   return (20.0 / 3.0) * kPi * mu * a * a * a;
 }
+// (4/3)π Σa³: the volume of spheres whose cubed radii sum to sum_a3       (S3)
+inline constexpr double spheres_volume(double sum_a3) noexcept { return (4.0 * kPi / 3.0) * sum_a3; }
 
 }  // namespace polylub::single

@@ -32,6 +32,7 @@
 #include <utility>
 #include <vector>
 
+#include "polylub/single.hpp"
 #include "polylub/vec.hpp"
 
 namespace polylub::engine {
@@ -91,8 +92,7 @@ inline std::string num(double x) {
 inline double sphere_volume(const std::vector<double>& a) {
   double v = 0;
   for (double r : a) v += r * r * r;
-  constexpr double pi = 3.141592653589793238462643383279502884;
-  return (4.0 * pi / 3.0) * v;
+  return single::spheres_volume(v);
 }
 
 enum class Relax { clear, jammed, budget };

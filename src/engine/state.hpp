@@ -21,7 +21,7 @@
 #include <vector>
 
 #include "engine/box.hpp"
-#include "polylub/resistance.hpp"
+#include "polylub/single.hpp"
 #include "polylub/vec.hpp"
 
 namespace polylub::engine {
@@ -42,7 +42,7 @@ struct State {
   double volume_fraction() const noexcept {
     double v = 0.0;
     for (double r : a) v += r * r * r;
-    return (4.0 * kPi / 3.0) * v / box.volume();
+    return single::spheres_volume(v) / box.volume();
   }
   Vec3 lab_velocity(std::size_t i) const noexcept { return U[i] + box.flow(shear_rate).velocity(x[i]); }
   Vec3 lab_omega(std::size_t i) const noexcept { return w[i] + box.flow(shear_rate).omega(); }

@@ -77,6 +77,12 @@ double large_volume_fraction(const std::vector<double>& r, double large) {
 
 }  // namespace
 
+// (S3) against the tabulated volume of the unit sphere, 4.18879020478639098...
+TEST(SphereVolume, UnitSphereAndSums) {
+  EXPECT_NEAR(polylub::single::spheres_volume(1.0), 4.18879020478639098, 1e-14);
+  EXPECT_NEAR(polylub::engine::packing_detail::sphere_volume({1.0, 2.0}), 9.0 * 4.18879020478639098, 1e-13);
+}
+
 TEST(PackingRadii, BidisperseCountsMatchVolumeFraction) {
   for (std::size_t n : {10u, 101u, 500u, 4000u})
     for (double f : {0.0, 0.1, 0.5, 0.8, 1.0}) {
