@@ -20,6 +20,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import sys
 import time
 
 import numpy as np
@@ -57,7 +58,8 @@ def main():
     ap.add_argument("--json", help="write the results here")
     a = ap.parse_args()
     if any(not 0 < t < 1 for t in a.tols):
-        ap.error("--tols: each must be in (0, 1)")
+        print("bench_contacts.py: error: --tols: each must be in (0, 1)", file=sys.stderr)
+        return 2
     # the former default: soft explicit springs, solved to 1e-10
     cases = [("explicit kn=1e4 tol=1e-10 (former default)", dict(kn=1e4, kt=5e3, contact_scheme="explicit", tol=1e-10))]
     cases += [(f"implicit kn={kn:g}", dict(kn=kn)) for kn in a.kn]
@@ -83,4 +85,4 @@ def main():
 
 
 if __name__ == "__main__":
-    main()
+    sys.exit(main())

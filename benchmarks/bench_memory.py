@@ -38,12 +38,11 @@ def main(argv=None):
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--json", default=None, help="also write the figures here")
     a = ap.parse_args(argv)
-    if a.n < 2:
-        ap.error("--n: must be >= 2")
-    if a.steps < 1:
-        ap.error("--steps: must be >= 1")
-    if not 0 < a.phi < 0.74:
-        ap.error("--phi: must be in (0, 0.74)")
+    for bad, msg in ((a.n < 2, "--n: must be >= 2"), (a.steps < 1, "--steps: must be >= 1"),
+                     (not 0 < a.phi < 0.74, "--phi: must be in (0, 0.74)")):
+        if bad:
+            print(f"bench_memory.py: error: {msg}", file=sys.stderr)
+            return 2
     out = dict(n=a.n, phi=a.phi, friction=a.friction, threads=a.threads)
     t0 = time.perf_counter()
     susp = polylub.Suspension.random(a.n, a.phi, size_ratio=1.4, large_fraction=0.5, seed=a.seed)

@@ -92,3 +92,17 @@ def test_rigid_branches_collector(tmp_path, monkeypatch):
     fit = rb.fits(rows)["1"]
     assert fit["phi_J"] == pytest.approx(phi_j, abs=2e-4)
     assert fit["phi_range"] == [0.48, 0.54]  # the bound is not fitted
+
+
+def test_tolerance_budget_smoke():
+    """validation/tolerance_budget.py: the error of a solve falls with its tolerance, and the default's is
+    within the budget (the figures at N = 200 and 500: docs/engine.md §5)."""
+    import tolerance_budget as tb
+    from polylub.simulation import DEFAULT_TOL
+
+    rows, eta = tb.measure("phi052", n=40, warm=0.05, configurations=2, spacing=0.01, tols=(DEFAULT_TOL, 1e-2))
+    assert eta > 1.0 and [r["tol"] for r in rows] == [DEFAULT_TOL, 1e-2]
+    tight, loose = rows
+    assert max(tight["max"]) < tb.BUDGET
+    assert max(loose["max"]) > max(tight["max"])
+    assert tb.main(["--n", "1"]) == 2
