@@ -42,7 +42,7 @@ struct SolverParams {
   // relative residual ‖b − A V‖/‖b‖.  The default is the error budget's: on
   // every configuration measured (frictional and frictionless, soft and rigid
   // contacts, N = 200 and 500) a solve to it gives η_r, N1 and N2 within 1e-4
-  // of η_r of a 1e-10 solve (1.4e-5 at most, 2e-6 in the median; docs/engine.md
+  // of η_r of a 1e-10 solve (1.2e-5 at most, 3e-6 in the median; docs/engine.md
   // §5, validation/tolerance_budget.py, test_engine_tolerance.py).
   double tol = 1e-5;
   int max_iter = 5000;  // iterations per solve
