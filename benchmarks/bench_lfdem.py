@@ -35,20 +35,28 @@ CONF = os.path.join(HERE, "..", "tests", "data", "lfdem", "D3N500VF0.55Bidi1.4_0
 LFDEM = dict(ms_per_step=(85.0, 90.0), steps_per_strain=3170.0, s_per_strain=(271.0, 333.0))
 
 
+# the settings the issue gave both codes (the docstring), as Simulation keywords
+SETTINGS = dict(friction=0.0, kn=6.0 * math.pi * 1e4, kt=3.0 * math.pi * 1e4, contact_scheme="explicit", h_min=1e-3,
+                h_max=0.5, regularization="shift", einstein=False, step_length=1e-3, max_displacement=1.0,
+                max_strain_step=1e-3)
+
+
+def configuration() -> polylub.Suspension:
+    """LF_DEM's configuration file, read with polylub.io."""
+    f = io.load(CONF)
+    return polylub.Suspension(f.positions, f.radii, f.box)
+
+
 def run(integrator, strain, threads=1, preset=False, tol=None):
     """preset: LF_DEM's whole model (`[model] preset = "lfdem"`: form lfdem, its contacts and dashpots), as
     `polylub run p_mu0.txt conf.dat` runs it; otherwise polylub's form with LF_DEM's settings."""
-    f = io.load(CONF)
-    s = polylub.Suspension(f.positions, f.radii, f.box)
-    kn = 6.0 * math.pi * 1e4
+    s = configuration()
     if preset:
         from polylub import presets
-        kw = presets.simulation_kwargs("lfdem", friction=0.0, kn=kn, kt=0.5 * kn, integrator=integrator,
-                                       threads=threads)
+        kw = presets.simulation_kwargs("lfdem", friction=0.0, kn=SETTINGS["kn"], kt=SETTINGS["kt"],
+                                       integrator=integrator, threads=threads)
     else:
-        kw = dict(friction=0.0, kn=kn, kt=0.5 * kn, contact_scheme="explicit", h_min=1e-3, h_max=0.5,
-                  regularization="shift", einstein=False, integrator=integrator, step_length=1e-3,
-                  max_displacement=1.0, max_strain_step=1e-3, threads=threads)
+        kw = dict(SETTINGS, integrator=integrator, threads=threads)
     if tol is not None:
         kw["tol"] = tol
     sim = polylub.Simulation(s, **kw)

@@ -17,17 +17,17 @@ from __future__ import annotations
 
 import argparse
 import json
-import math
 import os
 import sys
 
 import numpy as np
 
 import polylub
-from polylub import io
 
 HERE = os.path.dirname(os.path.abspath(__file__))
-LFDEM_CONF = os.path.join(HERE, "..", "tests", "data", "lfdem", "D3N500VF0.55Bidi1.4_0.5Cubic_1.dat")
+sys.path.insert(0, os.path.join(HERE, "..", "benchmarks"))
+import bench_lfdem  # noqa: E402  (LF_DEM's configuration and settings, written once there)
+
 TOLS = (1e-6, 1e-5, 3e-5, 1e-4, 3e-4)
 REFERENCE = 1e-10
 BUDGET = 1e-4
@@ -37,17 +37,14 @@ SYSTEMS = {
     "phi052_kn1e8": (0.52, 1.0, dict(kn=1e8)),
     "phi054": (0.54, 1.0, {}),
     "phi062_frictionless": (0.62, 0.0, {}),
-    "lfdem": (0.55, 0.0, dict(kn=6 * math.pi * 1e4, kt=3 * math.pi * 1e4, contact_scheme="explicit", h_min=1e-3,
-                              h_max=0.5, regularization="shift", einstein=False, step_length=1e-3,
-                              max_displacement=1.0, max_strain_step=1e-3)),
+    "lfdem": (0.55, 0.0, {k: v for k, v in bench_lfdem.SETTINGS.items() if k != "friction"}),
 }
 
 
 def _start(name, n, seed):
     phi, friction, kw = SYSTEMS[name]
     if name == "lfdem":
-        f = io.load(LFDEM_CONF)
-        susp = polylub.Suspension(f.positions, f.radii, f.box)
+        susp = bench_lfdem.configuration()
     else:
         susp = polylub.Suspension.random(n, phi, size_ratio=1.4, large_fraction=0.5, seed=seed)
     return polylub.Simulation(susp, friction=friction, threads=1, **kw)
