@@ -93,6 +93,12 @@ class ForceBalance {
   ContactTerm& contacts() noexcept { return contact_; }
   const DragTerm& drag() const noexcept { return drag_; }
   int threads() const noexcept { return threads_; }
+  // The last assembled system under rate control: the matrix, the right-hand
+  // side γ̇ b1 + b0 and its solution (for studies of the solver,
+  // benchmarks/solver_study/).
+  const BlockMatrix& matrix() const noexcept { return A_; }
+  const std::vector<double>& rhs() const noexcept { return rhs_; }
+  const std::vector<double>& solution() const noexcept { return guess_; }
   void set_threads(int t) { p_.threads = t; threads_ = resolve_threads(t, bodies_); }
   // The problem size, for "auto" threads (evaluate sets it too).
   void set_bodies(std::size_t n) {
