@@ -16,8 +16,8 @@
 // Bk = Y_B^k1 [n]×.  This header is the one place that writes them: the
 // kernels' closed-form matrix (kernels/pair_matrix.hpp), the engine's
 // assembly and storage (src/engine/resistance_matrix.hpp, lubrication.hpp,
-// contact_term.hpp) use it, and the engine's SIMD row kernels
-// (src/engine/block_kernels.hpp) are tested against it.
+// contact_term.hpp) use it, and so do the engine's SIMD row kernels
+// (src/engine/block_kernels.hpp, through coupling_row_madd).
 #pragma once
 
 #include <array>
@@ -67,24 +67,56 @@ inline void add_diagonal_block(Block6& D, const CompactPair& c, double YC11, dou
   }
 }
 
-// R_12 (rows of sphere 1, columns of 2) or, lower, R_21 of (P1).
+// A coupling block of (P1) as one sphere's row sees it: R_12 (the row of
+// sphere 1, the columns of 2) or, lower, R_21, each of the form
+//     [[−A, b1 [n]×], [b2 [n]×, c P]],   A = X_A nn + Y_A P,
+// with R_12: b1 = Y_B^21, b2 = Y_B^11, c = Y_C^12 and R_21: b1 = −Y_B^11,
+// b2 = −Y_B^21, c = Y_C^21.  T = double, or a lane type (the engine's SIMD
+// row kernels, src/engine/block_kernels.hpp, four entries in the lanes).
+template <class T>
+struct CouplingRowT {
+  T nx, ny, nz, xa, ya, b1, b2, c;  // n, X_A − Y_A, Y_A, b1, b2, c
+};
+using CouplingRow = CouplingRowT<double>;
+inline CouplingRow coupling_row(const CompactPair& c, bool lower) noexcept {
+  return {c.n.x, c.n.y, c.n.z, c.XA - c.YA, c.YA, lower ? -c.YB11 : c.YB21, lower ? -c.YB21 : c.YB11,
+          lower ? c.YC21 : c.YC12};
+}
+
+// acc += R x for the block R of a row entry q (above), x = (u, ω) of the partner:
+//     acc_u += −(X_A − Y_A)(n·u) n − Y_A u + b1 n × ω,
+//     acc_ω += b2 n × u + c (ω − (n·ω) n).                                  (P1)
+template <class T>
+inline void coupling_row_madd(const CouplingRowT<T>& q, const T* x, T* acc) noexcept {
+  const T ux = x[0], uy = x[1], uz = x[2], wx = x[3], wy = x[4], wz = x[5];
+  const T nu = q.nx * ux + q.ny * uy + q.nz * uz, nw = q.nx * wx + q.ny * wy + q.nz * wz;
+  const T s = q.xa * nu;
+  acc[0] = acc[0] - s * q.nx - q.ya * ux + q.b1 * (q.ny * wz - q.nz * wy);
+  acc[1] = acc[1] - s * q.ny - q.ya * uy + q.b1 * (q.nz * wx - q.nx * wz);
+  acc[2] = acc[2] - s * q.nz - q.ya * uz + q.b1 * (q.nx * wy - q.ny * wx);
+  acc[3] = acc[3] + q.b2 * (q.ny * uz - q.nz * uy) + q.c * (wx - nw * q.nx);
+  acc[4] = acc[4] + q.b2 * (q.nz * ux - q.nx * uz) + q.c * (wy - nw * q.ny);
+  acc[5] = acc[5] + q.b2 * (q.nx * uy - q.ny * ux) + q.c * (wz - nw * q.nz);
+}
+
+// R_12 (rows of sphere 1, columns of 2) or, lower, R_21 of (P1), as a dense block.
 inline Block6 coupling_block(const CompactPair& c, bool lower) noexcept {
   Block6 B{};
-  const double v[3] = {c.n.x, c.n.y, c.n.z};
-  const double b1 = lower ? -c.YB11 : c.YB21, b2 = lower ? -c.YB21 : c.YB11, yc = lower ? c.YC21 : c.YC12;
+  const CouplingRow q = coupling_row(c, lower);
+  const double v[3] = {q.nx, q.ny, q.nz};
   for (int r = 0; r < 3; ++r)
-    for (int q = 0; q < 3; ++q) {
-      const double nn = v[r] * v[q], id = r == q ? 1.0 : 0.0;
-      B[6 * r + q] = -((c.XA - c.YA) * nn + c.YA * id);
-      B[6 * (r + 3) + q + 3] = yc * (id - nn);
+    for (int k = 0; k < 3; ++k) {
+      const double nn = v[r] * v[k], id = r == k ? 1.0 : 0.0;
+      B[6 * r + k] = -(q.xa * nn + q.ya * id);
+      B[6 * (r + 3) + k + 3] = q.c * (id - nn);
     }
   auto skew = [&](int r0, int c0, double y) {
     B[6 * (r0 + 0) + c0 + 1] = -y * v[2]; B[6 * (r0 + 0) + c0 + 2] = y * v[1];
     B[6 * (r0 + 1) + c0 + 0] = y * v[2];  B[6 * (r0 + 1) + c0 + 2] = -y * v[0];
     B[6 * (r0 + 2) + c0 + 0] = -y * v[1]; B[6 * (r0 + 2) + c0 + 1] = y * v[0];
   };
-  skew(0, 3, b1);
-  skew(3, 0, b2);
+  skew(0, 3, q.b1);
+  skew(3, 0, q.b2);
   return B;
 }
 

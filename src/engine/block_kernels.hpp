@@ -191,22 +191,13 @@ inline R6 colmajor_madd(const Block6& B, const R6& x, R6 acc) noexcept {
 inline R6 colmajor_mul(const Block6& B, const R6& x) noexcept { return colmajor_madd(B, x, zero6()); }
 inline double dot6(const R6& x, const R6& y) noexcept { return hsum6(mul6(x, y)); }
 
-// A compact pair entry of a row: n, X_A − Y_A, Y_A and the three coefficients
-// (b1, b2, c) of the row's orientation (resistance_matrix.hpp, CompactPair).
-struct RowCompact {
-  double nx, ny, nz, xa, ya, b1, b2, c;
-};
+// A compact pair entry of a row: the core's row form of (P1) (n, X_A − Y_A,
+// Y_A and the coefficients b1, b2, c of the row's orientation;
+// include/polylub/pair_operator.hpp, coupling_row), and its product.
+using RowCompact = polylub::CouplingRow;
 // acc += [[−A, b1 [n]×], [b2 [n]×, c P]] x
 inline void compact_madd(const RowCompact& q, const double* x, double* acc) noexcept {
-  const double ux = x[0], uy = x[1], uz = x[2], wx = x[3], wy = x[4], wz = x[5];
-  const double nu = q.nx * ux + q.ny * uy + q.nz * uz, nw = q.nx * wx + q.ny * wy + q.nz * wz;
-  const double s = q.xa * nu;
-  acc[0] += -s * q.nx - q.ya * ux + q.b1 * (q.ny * wz - q.nz * wy);
-  acc[1] += -s * q.ny - q.ya * uy + q.b1 * (q.nz * wx - q.nx * wz);
-  acc[2] += -s * q.nz - q.ya * uz + q.b1 * (q.nx * wy - q.ny * wx);
-  acc[3] += q.b2 * (q.ny * uz - q.nz * uy) + q.c * (wx - nw * q.nx);
-  acc[4] += q.b2 * (q.nz * ux - q.nx * uz) + q.c * (wy - nw * q.ny);
-  acc[5] += q.b2 * (q.nx * uy - q.ny * ux) + q.c * (wz - nw * q.nz);
+  polylub::coupling_row_madd(q, x, acc);
 }
 
 // Four compact entries of a row, lane-interleaved (structure of arrays):
@@ -227,7 +218,7 @@ inline R6 compact_groups_madd(const CompactGroup* g, std::size_t g0, std::size_t
                               const double* x, R6 acc) noexcept {
   if (g0 == g1) return acc;
 #if defined(POLYLUB_ENGINE_AVX)
-  __m256d a0 = _mm256_setzero_pd(), a1 = a0, a2 = a0, a3 = a0, a4 = a0, a5 = a0;
+  v4d a[6] = {};
   for (std::size_t q = g0; q < g1; ++q) {
     const std::uint32_t* c = col + 4 * q;
     const double *x0 = x + 6 * std::size_t{c[0]}, *x1 = x + 6 * std::size_t{c[1]}, *x2 = x + 6 * std::size_t{c[2]},
@@ -243,26 +234,13 @@ inline R6 compact_groups_madd(const CompactGroup* g, std::size_t g0, std::size_t
                   e1 = _mm256_insertf128_pd(_mm256_castpd128_pd256(_mm_loadu_pd(x1 + 4)), _mm_loadu_pd(x3 + 4), 1);
     const __m256d wy = _mm256_unpacklo_pd(e0, e1), wz = _mm256_unpackhi_pd(e0, e1);
     const double* f = &g[q].f[0][0];
-    const __m256d nx = _mm256_load_pd(f), ny = _mm256_load_pd(f + 4), nz = _mm256_load_pd(f + 8);
-    const __m256d xa = _mm256_load_pd(f + 12), ya = _mm256_load_pd(f + 16), b1 = _mm256_load_pd(f + 20),
-                  b2 = _mm256_load_pd(f + 24), cc = _mm256_load_pd(f + 28);
-    const __m256d nu = _mm256_fmadd_pd(nz, uz, _mm256_fmadd_pd(ny, uy, _mm256_mul_pd(nx, ux)));
-    const __m256d nw = _mm256_fmadd_pd(nz, wz, _mm256_fmadd_pd(ny, wy, _mm256_mul_pd(nx, wx)));
-    const __m256d s = _mm256_mul_pd(xa, nu);
-    // a_u += −s n − Y_A u + b1 (n × w);  a_w += b2 (n × u) + c (w − (n·w) n), accumulated in the FMAs
-    a0 = _mm256_fmadd_pd(b1, _mm256_fmsub_pd(ny, wz, _mm256_mul_pd(nz, wy)),
-                         _mm256_fnmadd_pd(ya, ux, _mm256_fnmadd_pd(s, nx, a0)));
-    a1 = _mm256_fmadd_pd(b1, _mm256_fmsub_pd(nz, wx, _mm256_mul_pd(nx, wz)),
-                         _mm256_fnmadd_pd(ya, uy, _mm256_fnmadd_pd(s, ny, a1)));
-    a2 = _mm256_fmadd_pd(b1, _mm256_fmsub_pd(nx, wy, _mm256_mul_pd(ny, wx)),
-                         _mm256_fnmadd_pd(ya, uz, _mm256_fnmadd_pd(s, nz, a2)));
-    a3 = _mm256_fmadd_pd(b2, _mm256_fmsub_pd(ny, uz, _mm256_mul_pd(nz, uy)),
-                         _mm256_fmadd_pd(cc, _mm256_fnmadd_pd(nw, nx, wx), a3));
-    a4 = _mm256_fmadd_pd(b2, _mm256_fmsub_pd(nz, ux, _mm256_mul_pd(nx, uz)),
-                         _mm256_fmadd_pd(cc, _mm256_fnmadd_pd(nw, ny, wy), a4));
-    a5 = _mm256_fmadd_pd(b2, _mm256_fmsub_pd(nx, uy, _mm256_mul_pd(ny, ux)),
-                         _mm256_fmadd_pd(cc, _mm256_fnmadd_pd(nw, nz, wz), a5));
+    const polylub::CouplingRowT<v4d> e{_mm256_load_pd(f),      _mm256_load_pd(f + 4),  _mm256_load_pd(f + 8),
+                                       _mm256_load_pd(f + 12), _mm256_load_pd(f + 16), _mm256_load_pd(f + 20),
+                                       _mm256_load_pd(f + 24), _mm256_load_pd(f + 28)};
+    const v4d xs[6] = {ux, uy, uz, wx, wy, wz};
+    polylub::coupling_row_madd(e, xs, a);  // (P1), the four entries in the lanes
   }
+  const __m256d a0 = a[0], a1 = a[1], a2 = a[2], a3 = a[3], a4 = a[4], a5 = a[5];
   // lanes summed as (l0 + l1) + (l2 + l3)
   const __m256d h01 = _mm256_hadd_pd(a0, a1), h23 = _mm256_hadd_pd(a2, a3), h45 = _mm256_hadd_pd(a4, a5);
   const __m128d s01 = _mm_add_pd(_mm256_castpd256_pd128(h01), _mm256_extractf128_pd(h01, 1));
@@ -273,24 +251,19 @@ inline R6 compact_groups_madd(const CompactGroup* g, std::size_t g0, std::size_t
   return acc;
 #elif defined(__GNUC__)
   typedef double v4 __attribute__((vector_size(32)));
-  v4 a0 = {0, 0, 0, 0}, a1 = a0, a2 = a0, a3 = a0, a4 = a0, a5 = a0;
+  v4 a[6] = {};
   for (std::size_t q = g0; q < g1; ++q) {
     const std::uint32_t* c = col + 4 * q;
     const double *x0 = x + 6 * std::size_t{c[0]}, *x1 = x + 6 * std::size_t{c[1]}, *x2 = x + 6 * std::size_t{c[2]},
                  *x3 = x + 6 * std::size_t{c[3]};
-    const v4 ux = {x0[0], x1[0], x2[0], x3[0]}, uy = {x0[1], x1[1], x2[1], x3[1]}, uz = {x0[2], x1[2], x2[2], x3[2]};
-    const v4 wx = {x0[3], x1[3], x2[3], x3[3]}, wy = {x0[4], x1[4], x2[4], x3[4]}, wz = {x0[5], x1[5], x2[5], x3[5]};
+    v4 xs[6];
+    for (int t = 0; t < 6; ++t) xs[t] = v4{x0[t], x1[t], x2[t], x3[t]};
     v4 f[8];
     std::memcpy(f, g[q].f, sizeof f);
-    const v4 nx = f[0], ny = f[1], nz = f[2];
-    const v4 nu = nx * ux + ny * uy + nz * uz, nw = nx * wx + ny * wy + nz * wz, s = f[3] * nu;
-    a0 += -s * nx - f[4] * ux + f[5] * (ny * wz - nz * wy);
-    a1 += -s * ny - f[4] * uy + f[5] * (nz * wx - nx * wz);
-    a2 += -s * nz - f[4] * uz + f[5] * (nx * wy - ny * wx);
-    a3 += f[6] * (ny * uz - nz * uy) + f[7] * (wx - nw * nx);
-    a4 += f[6] * (nz * ux - nx * uz) + f[7] * (wy - nw * ny);
-    a5 += f[6] * (nx * uy - ny * ux) + f[7] * (wz - nw * nz);
+    const polylub::CouplingRowT<v4> e{f[0], f[1], f[2], f[3], f[4], f[5], f[6], f[7]};
+    polylub::coupling_row_madd(e, xs, a);  // (P1), the four entries in the lanes
   }
+  const v4 a0 = a[0], a1 = a[1], a2 = a[2], a3 = a[3], a4 = a[4], a5 = a[5];
   acc.a += v4d{(a0[0] + a0[1]) + (a0[2] + a0[3]), (a1[0] + a1[1]) + (a1[2] + a1[3]),
                (a2[0] + a2[1]) + (a2[2] + a2[3]), (a3[0] + a3[1]) + (a3[2] + a3[3])};
   acc.b += v2d{(a4[0] + a4[1]) + (a4[2] + a4[3]), (a5[0] + a5[1]) + (a5[2] + a5[3])};

@@ -264,10 +264,7 @@ class Solver {
       const std::size_t q = pos_[c], slot = k[q < p ? 0 : 1]++;
       rcol_[slot] = static_cast<std::uint32_t>(q);
       if (compact_) {
-        const CompactPair& cp = A.compact_pair(kp);
-        cgrp_[slot / 4].set(static_cast<int>(slot % 4),
-                            {cp.n.x, cp.n.y, cp.n.z, cp.XA - cp.YA, cp.YA, lower ? -cp.YB11 : cp.YB21,
-                             lower ? -cp.YB21 : cp.YB11, lower ? cp.YC21 : cp.YC12});
+        cgrp_[slot / 4].set(static_cast<int>(slot % 4), polylub::coupling_row(A.compact_pair(kp), lower));
       } else {
         const Block6* blk; bool tr;
         A.entry_block(e, blk, tr, c);

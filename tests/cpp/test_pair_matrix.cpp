@@ -4,6 +4,7 @@
 // (the lubrication dissipates).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -108,7 +109,8 @@ TEST(PairMatrix, SymmetricAndPositiveSemidefinite) {
 
 // The core's pair operator (pair_operator.hpp): apply() is the product of its
 // blocks, F2 = −F1, and for the simplified scalars it is the kernel itself
-// (zero ambient flow, no strain correction).
+// (zero ambient flow, no strain correction); the row form of its coupling
+// blocks (coupling_row_madd) is their product.
 TEST(PairOperator, ApplyIsTheBlocksAndTheKernel) {
   std::mt19937_64 g(13);
   std::normal_distribution<double> N;
@@ -140,6 +142,22 @@ TEST(PairOperator, ApplyIsTheBlocksAndTheKernel) {
         y1[i] -= D1[6 * i + j] * V1[j] + R12[6 * i + j] * V2[j];
         y2[i] -= R21[6 * i + j] * V1[j] + D2[6 * i + j] * V2[j];
       }
+    // the row form (coupling_row_madd, the engine's row kernels): the coupling blocks' products
+    double r12[6] = {0, 0, 0, 0, 0, 0}, r21[6] = {0, 0, 0, 0, 0, 0}, b12[6] = {0, 0, 0, 0, 0, 0},
+           b21[6] = {0, 0, 0, 0, 0, 0};
+    coupling_row_madd(coupling_row(c, false), V2, r12);
+    coupling_row_madd(coupling_row(c, true), V1, r21);
+    for (int i = 0; i < 6; ++i)
+      for (int j = 0; j < 6; ++j) {
+        b12[i] += R12[6 * i + j] * V2[j];
+        b21[i] += R21[6 * i + j] * V1[j];
+      }
+    double big = 0;
+    for (int i = 0; i < 6; ++i) big = std::max({big, std::abs(b12[i]), std::abs(b21[i])});
+    for (int i = 0; i < 6; ++i) {
+      EXPECT_NEAR(r12[i], b12[i], 1e-13 * big) << i;
+      EXPECT_NEAR(r21[i], b21[i], 1e-13 * big) << i;
+    }
     const Vec3 got[4] = {a.F1, a.T1, a.F2, a.T2};
     const double* want[4] = {y1, y1 + 3, y2, y2 + 3};
     const PairOutput o = kernels::simplified(in, opt);
