@@ -180,17 +180,17 @@ class ContactTerm {
   // Kinematics of every pair of `near` for the fluctuation velocities (U', ω') at rate γ̇, with the
   // end-of-step loads and verdicts of the implicit scheme.
   KinematicsList kinematics(const std::vector<NearPair>& near, const std::vector<Vec3>& U,
-                            const std::vector<Vec3>& w, double rate) const {
+                            const std::vector<Vec3>& w, double rate, int threads = 1) const {
     KinematicsList out(near.size());
     const LinearFlow flow = unit_.at(rate);
-    for (std::size_t k = 0; k < near.size(); ++k) {
+    par_for(near.size(), threads, [&](std::size_t k) {
       out[k].key = pair_key(rec_[k].i, rec_[k].j);
       out[k].kin = pair_kinematics(k, near, U, w, flow);
       if (implicit() && rec_[k].in_contact) {
         out[k].load = rec_[k].load_end;
         out[k].slid = rec_[k].sliding ? 1 : 0;
       }
-    }
+    });
     return out;
   }
 

@@ -120,7 +120,7 @@ class ForceBalance {
     const std::size_t n = x.size();
     if (n != bodies_) set_bodies(n);  // "auto" threads follow the problem size
     nl.update(box, x.data(), a.data(), n);
-    nl.interacting(box, x.data(), a.data(), n, ev.near);
+    nl.interacting(box, x.data(), a.data(), n, ev.near, threads_);
     const std::vector<NearPair>& near = ev.near;
     unit_ = box.flow(1.0);
     lub_.prepare(near, a.data(), unit_, threads_);
@@ -176,7 +176,7 @@ class ForceBalance {
     ev.stress.repulsion = (1.0 / V) * contact_.repulsion_virial(near, threads_);
     ev.contacts = contact_.stats(n);
     ev.contacts.passes = pass + 1;
-    ev.kin = contact_.kinematics(near, ev.U, ev.w, ev.rate);
+    ev.kin = contact_.kinematics(near, ev.U, ev.w, ev.rate, threads_);
   }
 
   // Relative residual ‖(γ̇ b1 + b0) − A V‖/‖γ̇ b1 + b0‖ of the last evaluation's
@@ -202,9 +202,7 @@ class ForceBalance {
     guess_.clear(); guess0_.clear(); guess1_.clear();
     for (auto& p : prev_) p.clear();
   }
-  bool extrapolate_ = true;
   static constexpr double kTrialTol = 1e-4;  // solver tolerance of the contact set's trial passes
-  bool compact_ = true;  // the simplified form's pair blocks in compact storage (CompactPair)
   bool incremental_ = true;  // a later pass of the contact set rebuilds only what the set changed (same result)
 
  private:
@@ -218,7 +216,7 @@ class ForceBalance {
                 bool keep) {
     const std::size_t n = a.size();
     if (fresh) {
-      A_.reset(n, near.size(), lub_.symmetric(), lub_.structured_matrix() && compact_);
+      A_.reset(n, near.size(), lub_.symmetric(), lub_.structured_matrix());
       for (std::size_t k = 0; k < near.size(); ++k) {
         A_.set_pair(k, static_cast<std::uint32_t>(near[k].i), static_cast<std::uint32_t>(near[k].j));
         if (A_.compact()) A_.compact_pair(k).n = (1.0 / near[k].r) * near[k].d;
@@ -294,7 +292,7 @@ class ForceBalance {
     std::vector<double>& prev = prev_[&x == &guess_ ? 0 : (&x == &guess0_ ? 1 : 2)];
     if (!first) {
       // a later pass of the contact set: start from the last pass
-    } else if (extrapolate_ && prev.size() == x.size()) {
+    } else if (prev.size() == x.size()) {
       for (std::size_t k = 0; k < x.size(); ++k) {  // x ← 2x − prev, prev ← x
         const double xk = x[k];
         x[k] = 2.0 * xk - prev[k];

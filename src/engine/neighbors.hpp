@@ -36,6 +36,7 @@
 #include <vector>
 
 #include "engine/box.hpp"
+#include "engine/parallel.hpp"
 #include "polylub/pair.hpp"
 #include "polylub/vec.hpp"
 
@@ -161,22 +162,41 @@ class NeighborList {
   }
 
   // The pairs of the list that interact now (R < c_ij), in list order, with
-  // their minimum-image separations at the box's current strain.
+  // their minimum-image separations at the box's current strain.  With
+  // threads > 1 the list is filtered in fixed chunks (kChunk pairs) that are
+  // joined in order: the same output for any thread count.
   void interacting(const LeesEdwardsBox& box, const Vec3* x, const double* a, std::size_t n,
-                   std::vector<NearPair>& out) const {
+                   std::vector<NearPair>& out, int threads = 1) const {
     if (!built_ || n != n_) throw std::logic_error("NeighborList::interacting: list not built for these particles");
     if (box.lengths().x != box0_.lengths().x || box.lengths().y != box0_.lengths().y ||
         box.lengths().z != box0_.lengths().z)
       throw std::logic_error("NeighborList::interacting: box lengths changed since the build");
-    out.clear();
-    for (const VerletPair& p : pairs_) {
-      const LeesEdwardsBox::Image im = near_image(box, x[p.j] - x[p.i]);
-      const double r2 = dot(im.d, im.d), c = cutoff(a[p.i], a[p.j]);
-      if (r2 < c * c) {
-        const double r = std::sqrt(r2);
-        out.push_back({p.i, p.j, im.ky, r, r - a[p.i] - a[p.j], im.d});
+    auto filter = [&](std::size_t k0, std::size_t k1, std::vector<NearPair>& o) {
+      for (std::size_t k = k0; k < k1; ++k) {
+        const VerletPair& p = pairs_[k];
+        const LeesEdwardsBox::Image im = near_image(box, x[p.j] - x[p.i]);
+        const double r2 = dot(im.d, im.d), c = cutoff(a[p.i], a[p.j]);
+        if (r2 < c * c) {
+          const double r = std::sqrt(r2);
+          o.push_back({p.i, p.j, im.ky, r, r - a[p.i] - a[p.j], im.d});
+        }
       }
+    };
+    out.clear();
+    const std::size_t m = pairs_.size(), nc = (m + kChunk - 1) / kChunk;
+    if (threads <= 1 || nc <= 1 || m <= par_threshold()) {
+      filter(0, m, out);
+      return;
     }
+    part_.resize(nc);
+    par_for_work(nc, m, threads, [&](std::size_t c) {
+      part_[c].clear();
+      filter(c * kChunk, std::min(m, (c + 1) * kChunk), part_[c]);
+    });
+    std::vector<std::size_t> at(nc + 1, 0);
+    for (std::size_t c = 0; c < nc; ++c) at[c + 1] = at[c] + part_[c].size();
+    out.resize(at[nc]);
+    par_for_work(nc, m, threads, [&](std::size_t c) { std::copy(part_[c].begin(), part_[c].end(), out.begin() + at[c]); });
   }
 
   // std::vector conveniences.
@@ -369,6 +389,7 @@ class NeighborList {
   double cmax_ = 0.0;
   bool built_ = false;
   std::vector<VerletPair> pairs_;
+  mutable std::vector<std::vector<NearPair>> part_;  // interacting(): the chunks' pairs
   NeighborStats stats_;
 };
 

@@ -444,11 +444,15 @@ class Solver {
   // summed per block in row order into bsum_.  The blocks do not depend on
   // the thread count, nor does blocks_total(): deterministic.
   static constexpr std::size_t kBlock = 32;
+  // A sweep's row (its compact entries, an inverse, the CG update) weighs as
+  // much as this many rows of the engine's simple loops (par_for_work): the
+  // colours of a sweep go parallel from par_threshold()/8 rows (512).
+  static constexpr std::size_t kSweepWork = 8;
   template <class F>
   void colour_blocks(std::size_t c, bool reverse, F&& f) {
     const std::size_t c0 = color_start_[c], len = color_start_[c + 1] - c0, nb = (len + kBlock - 1) / kBlock;
     R6* out = bsum_.data() + bbase_[c];
-    par_for_work(nb, len, threads_, [&](std::size_t j) {
+    par_for_work(nb, kSweepWork * len, threads_, [&](std::size_t j) {
       R6 s = zero6();
       for (std::size_t k = j * kBlock, k1 = std::min(len, k + kBlock); k < k1; ++k)
         s = s + f(reverse ? c0 + len - 1 - k : c0 + k);

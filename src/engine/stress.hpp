@@ -1,5 +1,4 @@
-// polylub engine: the bulk stress of the suspension (Batchelor 1970) and the
-// rheological functions.
+// polylub engine: the bulk stress of the suspension (Batchelor 1970).
 //
 //     σ = 2μE∞ + (1/V) [ Σ_i S_i^E + Σ_pairs (S1 + S2) − Σ_pairs sym(d ⊗ F2) ]
 //
@@ -51,15 +50,6 @@ inline Sym3 solvent_stress(double mu, const Sym3& E) noexcept { return (2.0 * mu
 // (1/V) Σ_i S_i, S_i the Einstein stresslet of single.hpp (S2), linear in a_i³.
 inline Sym3 einstein_stress(double mu, double sum_a3, double volume, const Sym3& E) noexcept {
   return (single::einstein_stresslet(mu, 1.0) * sum_a3 / volume) * E;
-}
-
-// η_r = σ_xy/(μγ̇), N1 = σ_xx − σ_yy, N2 = σ_yy − σ_zz, Π = −tr σ/3.
-struct Rheology {
-  double eta_r, N1, N2, pressure;
-};
-inline Rheology rheology_of(const Sym3& s, double mu, double rate) noexcept {
-  const double u = mu * rate;
-  return {s.xy / u, s.xx - s.yy, s.yy - s.zz, -s.trace() / 3.0};
 }
 
 }  // namespace polylub::engine

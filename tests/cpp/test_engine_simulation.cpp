@@ -69,6 +69,32 @@ TEST(EngineSimulation, RerunsAreBitIdentical) {
   }
 }
 
+// Every parallel loop of a step (par_threshold() = 0: the neighbour filter's
+// chunks, the kinematics, the sweeps' colours, the reductions) gives the
+// trajectory and the stresses of one thread, bit for bit.
+TEST(EngineSimulation, TwoThreadsWithEveryLoopParallelAreBitIdentical) {
+  const std::size_t saved = par_threshold();
+  std::vector<std::vector<Vec3>> xs;
+  std::vector<double> sxy;
+  for (int threads : {1, 2}) {
+    par_threshold() = threads == 2 ? 0 : saved;
+    SimulationParams p = fixed_springs(1e6);
+    p.dynamics.threads = threads;
+    Simulation sim(packed(150, 0.52, 3), p);
+    for (int k = 0; k < 3; ++k) sim.step();
+    xs.push_back(sim.state().x);
+    sxy.push_back(sim.history().back().stress.total().xy);
+    EXPECT_GT(sim.history().back().contacts.contacts, 0u);
+  }
+  par_threshold() = saved;
+  EXPECT_EQ(sxy[0], sxy[1]);
+  for (std::size_t i = 0; i < xs[0].size(); ++i) {
+    EXPECT_EQ(xs[0][i].x, xs[1][i].x);
+    EXPECT_EQ(xs[0][i].y, xs[1][i].y);
+    EXPECT_EQ(xs[0][i].z, xs[1][i].z);
+  }
+}
+
 TEST(EngineSimulation, StressControlInvertsRateControl) {
   // Explicit springs: the stress of an implicit step depends on its dt and on
   // the active set's tolerance (the implicit case is in test_contact_implicit).

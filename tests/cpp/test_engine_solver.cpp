@@ -298,3 +298,26 @@ TEST(EngineNeighbors, InteractingPairsUseTheMinimumImageBitForBit) {
   }
   EXPECT_GT(across, 0);  // the slow path was taken too
 }
+
+// Filtered in chunks on two threads: the same list, in the same order.
+TEST(EngineNeighbors, InteractingPairsInChunksAreTheSerialList) {
+  PackingResult pk = random_bidisperse_packing(1200, 0.5, 1.4, 0.5, 6);
+  LeesEdwardsBox box(pk.box[0], pk.box[1], pk.box[2]);
+  box.set_strain(0.37);
+  NeighborList nl(NeighborParams{0.5, 0.3, 0.0});
+  nl.build(box, pk.positions, pk.radii);
+  const std::vector<NearPair> near = nl.interacting(box, pk.positions, pk.radii);
+  const std::size_t saved = par_threshold();
+  par_threshold() = 0;
+  std::vector<NearPair> two;
+  nl.interacting(box, pk.positions.data(), pk.radii.data(), pk.positions.size(), two, 2);
+  par_threshold() = saved;
+  ASSERT_GT(nl.stats().pairs, kChunk);  // several chunks
+  ASSERT_EQ(two.size(), near.size());
+  for (std::size_t k = 0; k < near.size(); ++k) {
+    EXPECT_EQ(two[k].i, near[k].i);
+    EXPECT_EQ(two[k].j, near[k].j);
+    EXPECT_EQ(two[k].d.x, near[k].d.x);
+    EXPECT_EQ(two[k].h, near[k].h);
+  }
+}
