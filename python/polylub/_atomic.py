@@ -12,7 +12,7 @@ import shutil
 import tempfile
 from typing import Iterator
 
-__all__ = ["atomic_path", "atomic_write_text", "write_text", "write_bytes", "fsync_path"]
+__all__ = ["atomic_path", "atomic_write_text", "write_text", "fsync_path"]
 
 
 def _default_mode() -> int:
@@ -87,10 +87,3 @@ def atomic_write_text(path, text: str) -> None:
 
 
 write_text = atomic_write_text
-
-
-def write_bytes(path, data: bytes) -> None:
-    """Write ``data`` to ``path`` atomically."""
-    with atomic_path(path) as tmp:
-        with open(tmp, "wb") as fh:
-            fh.write(data)
