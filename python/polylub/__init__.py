@@ -6,6 +6,7 @@ sphere 2 radius ``b`` and centre ``x2``; the normal ``n`` points from 1 to 2;
 the particle; the imposed flow is ``v(x) = E.x + Omega x x``.
 """
 
+from . import _omp  # noqa: F401  (first: the OpenMP wait policy, before the engine library loads)
 from ._pair import FORMS, ORDERS, PairResult, pair_lubrication, resistance
 from .rheology import Rheology, Stress, StressHistory
 from .simulation import ConvergenceError, Simulation
