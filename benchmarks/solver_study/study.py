@@ -162,7 +162,6 @@ def strong_clusters(A, x, L, strain, theta):
     B = np.sqrt((A.reshape(n, 6, n, 6) ** 2).sum(axis=(1, 3)))
     d = np.diag(B)
     strong = (B > theta * np.sqrt(np.outer(d, d))) & ~np.eye(n, dtype=bool)
-    ncomp, lab = csg.connected_components(sp.csr_matrix(strong), directed=False)
     off = (strain * L[1]) % L[0]
     rel = x.copy()
     seen = np.zeros(n, dtype=bool)
@@ -248,13 +247,10 @@ def main(argv=None):
         M = two_level(Ap, gs, P)
         print(f"| SGS + {name} | {P.shape[1]} | {pcg(Ap, bp, M, gp, 1e-4)} | {pcg(Ap, bp, M, gp, 1e-5)} | {pcg(Ap, bp, M, z, 1e-5)} |")
     if a.spectrum:
-        Lo = np.tril(Ap)
-        for i in range(n):
-            Lo[6 * i:6 * i + 6, 6 * i:6 * i + 6] = Ap[6 * i:6 * i + 6, 6 * i:6 * i + 6]
-        Db = np.zeros_like(Ap)
-        for i in range(n):
-            Db[6 * i:6 * i + 6, 6 * i:6 * i + 6] = Ap[6 * i:6 * i + 6, 6 * i:6 * i + 6]
-        w = sl.eigh(Ap, Lo @ np.linalg.solve(Db, Lo.T), eigvals_only=True)
+        body = np.arange(m) // 6
+        Lo = np.where(body[:, None] >= body[None, :], Ap, 0.0)  # D + L, 6x6 blocks
+        Db = np.where(body[:, None] == body[None, :], Ap, 0.0)
+        w = sl.eigh(Ap, Lo @ np.linalg.solve(Db, Lo.T), eigvals_only=True)  # M_SGS = (D+L) D^-1 (D+L)^T
         print(f"spectrum of M_SGS^-1 A: condition {w[-1] / w[0]:.0f}; below 0.01: {(w < 0.01).sum()}, "
               f"below 0.05: {(w < 0.05).sum()}, below 0.1: {(w < 0.1).sum()} of {m}")
     return 0
