@@ -185,7 +185,7 @@ class Engine {
       ev = &sim_->current();
     }
     nb::dict d;
-    for (const engine::StressPartName& p : engine::kStressParts) d[p.name] = from_sym(ev->stress.*p.part);
+    for (const engine::StressPartField& p : engine::stress_parts()) d[p.name] = from_sym(ev->stress[p.index]);
     d["shear_rate"] = ev->rate;
     d["rate_unit"] = sim_->rate_unit(ev->rate);
     d["residual"] = ev->residual;
@@ -228,16 +228,16 @@ class Engine {
   }
 
   nb::dict forces() {
-    engine::Simulation::Forces f;
+    std::vector<engine::Simulation::ForcePart> f;
     {
       nb::gil_scoped_release r;
       f = sim_->forces();
     }
-    nb::dict d;
-    d["F_drag"] = from_vec3(f.F_drag); d["T_drag"] = from_vec3(f.T_drag);
-    d["F_lubrication"] = from_vec3(f.F_lub); d["T_lubrication"] = from_vec3(f.T_lub);
-    d["F_contact"] = from_vec3(f.F_contact); d["T_contact"] = from_vec3(f.T_contact);
-    d["F_repulsion"] = from_vec3(f.F_rep); d["T_repulsion"] = from_vec3(f.T_rep);
+    nb::dict d;  // F_<part>, T_<part> for each force part of the registered terms (engine/terms.hpp)
+    for (const auto& p : f) {
+      d[("F_" + std::string(p.name)).c_str()] = from_vec3(p.F);
+      d[("T_" + std::string(p.name)).c_str()] = from_vec3(p.T);
+    }
     return d;
   }
 
@@ -404,19 +404,17 @@ class Engine {
       nb::gil_scoped_release r;
       ps = sim_->particle_stress();
     }
-    nb::dict d;
-    const std::pair<const char*, const std::vector<Sym3>*> parts[4] = {
-        {"einstein", &ps.einstein}, {"lubrication", &ps.lubrication}, {"contact", &ps.contact},
-        {"repulsion", &ps.repulsion}};
-    for (const auto& [name, v] : parts) {
-      const size_t n = v->size();
+    nb::dict d;  // the stress parts with a per-body form, by name (engine/terms.hpp)
+    for (const auto& p : ps) {
+      if (p.per_body.empty()) continue;
+      const size_t n = p.per_body.size();
       std::vector<double> out(6 * n);
       for (size_t i = 0; i < n; ++i) {
-        const Sym3& t = (*v)[i];
+        const Sym3& t = p.per_body[i];
         const double c[6] = {t.xx, t.yy, t.zz, t.xy, t.xz, t.yz};
         std::copy(c, c + 6, out.begin() + 6 * i);
       }
-      d[name] = to_numpy(std::move(out), {n, 6});
+      d[p.name] = to_numpy(std::move(out), {n, 6});
     }
     return d;
   }
@@ -459,6 +457,21 @@ void bind_engine(nb::module_& m) {
           for (const engine::StressPartField& f : engine::stress_parts()) out.append(f.name);
           return out;
         }, "The names of the stress contributions, in the record's order (src/engine/records.hpp).");
+  m.def("stress_groups", []() {
+          nb::dict out;
+          for (const engine::StressPartField& f : engine::stress_parts()) out[f.name] = f.group;
+          return out;
+        }, "The group of each stress contribution in the rheology's split (hydrodynamic, contact, repulsion).");
+  m.def("engine_terms", []() {
+          nb::list out;
+          for (const engine::TermInfo& t : engine::term_registry()) {
+            nb::list st, fo;
+            for (size_t q = 0; q < t.stress_count; ++q) st.append(t.stress[q].name);
+            for (size_t q = 0; q < t.force_count; ++q) fo.append(t.force[q]);
+            out.append(nb::make_tuple(t.name, st, fo));
+          }
+          return out;
+        }, "The registered engine terms: [(name, stress parts, force parts)] (src/engine/terms.hpp).");
   m.def("engine_options", &engine_option_table,
         "The engine's options: [{name, kind, default, choices}] (src/engine/options.hpp).");
   m.def("_par_threshold", []() { return engine::par_threshold(); },

@@ -62,3 +62,28 @@ def test_stress_history_fields_and_round_trip(history, tmp_path):
     assert np.allclose(back.eta_r_parts["contact"], sh.eta_r_parts["contact"], rtol=1e-11, atol=1e-12)
     rows = table.rows_text(sh).splitlines()
     assert len(rows) == len(sh) and all(r.count(",") == len(table.COLUMNS) - 1 for r in rows)
+
+
+def test_stress_parts_and_their_split_come_from_the_engine_terms(history):
+    """The engine's term registry (src/engine/terms.hpp) names the stress parts, their groups and the force
+    parts; PARTS, GROUPS, SPLIT, the table's eta_r_<group> columns, Simulation.forces() and
+    particle_stress() follow it by name."""
+    from polylub import _core
+    from polylub.rheology import GROUPS, SPLIT
+    terms = _core.engine_terms()
+    assert [t[0] for t in terms] == ["solvent", "drag", "lubrication", "contact"]
+    assert tuple(p for t in terms for p in t[1]) == PARTS
+    groups = _core.stress_groups()
+    assert set(groups) == set(PARTS)
+    assert GROUPS["hydrodynamic"] == ("solvent", "einstein", "lubrication")
+    assert SPLIT == ("hydrodynamic", "contact", "repulsion") and GROUPS["total"] == PARTS
+    assert [c for c in table.COLUMNS if c.startswith("eta_r_")] == [f"eta_r_{g}" for g in SPLIT]
+    s = polylub.Suspension.random(40, 0.5, seed=4)
+    sim = polylub.Simulation(s, friction=1.0, threads=1, tol=1e-10)
+    sim.step_once(3)
+    forces = sim.forces()
+    names = [f for t in terms for f in t[2]]
+    assert set(forces) == {f"{x}_{p}" for p in names for x in "FT"}
+    total = sum(forces[f"F_{p}"] for p in names)
+    assert np.abs(total).max() < 1e-8 * max(np.abs(forces[f"F_{p}"]).max() for p in names)
+    assert list(sim.particle_stress()) == [p for p in PARTS if p != "solvent"]

@@ -331,27 +331,14 @@ inline bool update_history(const ContactParams& p, ContactHistory& hist, const P
 // --------------------------------------------------------------------------
 // Stress: pair virial
 // --------------------------------------------------------------------------
-struct Mat3 {
-  double m[3][3] = {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}};
-  double trace() const noexcept { return m[0][0] + m[1][1] + m[2][2]; }
-};
-
 // Virial of one pair, W = −r ⊗ F2, with r = x2 − x1 (the centre-to-centre
 // vector across the Lees–Edwards images, as for n) and F2 = −F1 the force on
 // sphere 2 (contact or repulsion).  Equivalently −(x1⊗F1 + x2⊗F2).  The
 // engine sums W over pairs and divides by the box volume V: σ += ΣW / V.
 // A compressed contact (F2 = +kn δ n) gives tr W = −R kn δ < 0, so its
-// pressure Π = −tr σ/3 is positive.  W[i][j] = −r_i F2_j; with tangential
-// forces W is not symmetric — pair_virial_sym returns its symmetric part
-// (the antisymmetric part is balanced by the torques in the inertialess
-// balance and is not reported).
-inline Mat3 pair_virial(const Vec3& r, const Vec3& F2) noexcept {
-  const double ri[3] = {r.x, r.y, r.z}, fj[3] = {F2.x, F2.y, F2.z};
-  Mat3 w;
-  for (int i = 0; i < 3; ++i)
-    for (int j = 0; j < 3; ++j) w.m[i][j] = -ri[i] * fj[j];
-  return w;
-}
+// pressure Π = −tr σ/3 is positive.  With tangential forces W is not
+// symmetric; its symmetric part is returned (the antisymmetric part is
+// balanced by the torques in the inertialess balance and is not reported).
 inline Sym3 pair_virial_sym(const Vec3& r, const Vec3& F2) noexcept {
   return -0.5 * sym_dyad2(r, F2);
 }

@@ -27,10 +27,11 @@ import math
 
 import numpy as np
 
+from .rheology import GROUPS
+
 __all__ = ["moduli", "harmonic_fit", "lissajous"]
 
-_GROUPS = {"hydrodynamic": ("solvent", "einstein", "lubrication"), "contact": ("contact",),
-           "repulsion": ("repulsion",)}
+_GROUPS = {g: p for g, p in GROUPS.items() if g != "total"}  # the engine terms' split (rheology.py)
 
 
 def _basis(ta, tb, omega, t0, point):

@@ -24,12 +24,20 @@ import numpy as np
 
 from . import _core
 
-__all__ = ["Stress", "StressPart", "StressHistory", "Rheology", "PARTS", "FIELDS"]
+__all__ = ["Stress", "StressPart", "StressHistory", "Rheology", "PARTS", "FIELDS", "GROUPS", "SPLIT"]
 
 PARTS = tuple(_core.stress_parts())  # the engine's record order (src/engine/records.hpp)
 FIELDS = tuple(_core.record_fields())  # (name, integer, clock) of the record's scalar fields
-GROUPS = {"hydrodynamic": ("solvent", "einstein", "lubrication"), "contact": ("contact",),
-          "repulsion": ("repulsion",), "total": PARTS}
+_GROUP_OF = dict(_core.stress_groups())  # part -> its group, as each engine term declares it (term.hpp)
+# the split of the stress: each group's parts in record order, and the total
+GROUPS = {g: tuple(p for p in PARTS if _GROUP_OF[p] == g) for g in dict.fromkeys(_GROUP_OF[p] for p in PARTS)}
+SPLIT = tuple(GROUPS)  # the groups, in record order: hydrodynamic, contact, repulsion today
+GROUPS["total"] = PARTS
+
+
+def _group_sums(parts: dict) -> dict:
+    """The sum of each group of several parts or of a name that is not a part (hydrodynamic)."""
+    return {g: sum(parts[k] for k in ps) for g, ps in GROUPS.items() if g != "total" and g not in parts}
 
 
 def _functions(s: np.ndarray, sign=1.0):
@@ -90,7 +98,7 @@ class Stress:
         dim = {k: np.asarray(parts[k], dtype=float) for k in PARTS}
         total = sum(dim[k] for k in PARTS)
         scaled = {k: v / unit for k, v in dim.items()}
-        scaled["hydrodynamic"] = sum(scaled[k] for k in GROUPS["hydrodynamic"])
+        scaled.update(_group_sums(scaled))
         sigma = total / unit
         e, n1, n2, p = _functions(sigma, float(_sign(shear_rate)))
         return cls(sigma, scaled, float(e), float(n1), float(n2), float(p), float(shear_rate), float(viscosity),
@@ -160,7 +168,7 @@ class StressHistory:
         self.records = {name: _count(records[name]) if integer else np.asarray(records[name], dtype=float)
                         for name, integer, _ in FIELDS}
         self.parts = {k: parts[k] for k in PARTS}
-        self.parts["hydrodynamic"] = sum(self.parts[k] for k in GROUPS["hydrodynamic"])
+        self.parts.update(_group_sums(self.parts))
         self.sigma = sum(self.parts[k] for k in PARTS) if sigma is None else sigma
         sign = _sign(self.records["shear_rate"])
         self.eta_r, self.N1, self.N2, self.pressure = _functions(self.sigma, sign)
@@ -311,7 +319,7 @@ class Rheology:
             n1m, n1e = avg(n1)
             n2m, n2e = avg(n2)
             pm, pe = avg(p)
-            parts = {k: avg(parts_dim[k][:, 0, 1]) for k in ("hydrodynamic", "contact", "repulsion")}
+            parts = {k: avg(parts_dim[k][:, 0, 1]) for k in SPLIT}
             parts = {k: (v[0] / unit, v[1] / abs(unit)) for k, v in parts.items()}
             return cls(eta_r, eta_err, n1m / abs(unit), n1e / abs(unit), n2m / abs(unit), n2e / abs(unit),
                        pm / abs(unit), pe / abs(unit), cf, cn, ff, sf, rate, rate_err, {k: v[0] for k, v in parts.items()},
@@ -320,7 +328,7 @@ class Rheology:
         n1m, n1e = avg(h.N1)
         n2m, n2e = avg(h.N2)
         pm, pe = avg(h.pressure)
-        parts = {k: avg(h.eta_r_parts[k]) for k in ("hydrodynamic", "contact", "repulsion")}
+        parts = {k: avg(h.eta_r_parts[k]) for k in SPLIT}
         return cls(eta, eta_err, n1m, n1e, n2m, n2e, pm, pe, cf, cn, ff, sf, rate, rate_err,
                    {k: v[0] for k, v in parts.items()}, {k: v[1] for k, v in parts.items()}, window,
                    int(sel.sum()), **judged)

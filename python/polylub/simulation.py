@@ -415,17 +415,20 @@ class Simulation:
     def particle_stress(self) -> dict:
         """Per-particle stresslets in units of mu*|gamma_dot| (times a volume: the
         sum over particles divided by the box volume, plus the solvent's 2E, is
-        ``compute_stress().sigma``): "einstein", "lubrication", "contact",
-        "repulsion", each (n, 6) as xx, yy, zz, xy, xz, yz.  Pair terms are
-        shared equally between the two spheres of the pair."""
+        ``compute_stress().sigma``) for each stress part of the engine's terms
+        that has a per-body form (``polylub.rheology.PARTS`` but the solvent's:
+        "einstein", "lubrication", "contact", "repulsion" today), each (n, 6)
+        as xx, yy, zz, xy, xz, yz.  Pair terms are shared equally between the
+        two spheres of the pair."""
         ps = self._engine.particle_stress()
         unit = self._viscosity * abs(float(self._engine.shear_rate))
         return {k: np.asarray(v) / unit for k, v in ps.items()}
 
     def forces(self) -> dict:
-        """Force and torque on every sphere by term (drag, lubrication, contact,
-        repulsion) at the current solved velocities; their sum vanishes to the
-        solver tolerance."""
+        """Force and torque on every sphere, ``F_<part>`` and ``T_<part>`` (n, 3), for
+        each force part of the engine's terms (``polylub._core.engine_terms()``:
+        drag, lubrication, contact, repulsion today) at the current solved
+        velocities; their sum vanishes to the solver tolerance."""
         return self._engine.forces()
 
     def balance_residual(self) -> float:

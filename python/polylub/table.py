@@ -7,10 +7,11 @@ exported as rheology.FIELDS and PARTS), stresses in units of mu*|gamma_dot| of
 the row (its mean shear rate; in an oscillation, whose rate passes through
 zero, of the fixed ``rate_unit``): the record's clock ``step, strain, time,
 shear_rate, rate_unit, dt``, then ``span`` (the time the row averages over; 0 for an
-instantaneous sample) and ``stage`` (the protocol stage of the row, protocol.py; 0 without one); for each contribution P in solvent, einstein, lubrication,
-contact, repulsion the six components ``P_xx P_yy P_zz P_xy P_xz P_yz``; the
-totals ``sigma_xx ... sigma_yz``; ``eta_r, N1, N2, pressure``;
-``eta_r_hydrodynamic, eta_r_contact, eta_r_repulsion``; then the record's
+instantaneous sample) and ``stage`` (the protocol stage of the row, protocol.py; 0 without one); for each
+contribution P of the engine's terms (src/engine/terms.hpp; today solvent, einstein, lubrication, contact,
+repulsion) the six components ``P_xx P_yy P_zz P_xy P_xz P_yz``; the totals ``sigma_xx ... sigma_yz``;
+``eta_r, N1, N2, pressure``; ``eta_r_G`` for each group G of the split (rheology.SPLIT: hydrodynamic,
+contact, repulsion); then the record's
 diagnostics (``contacts, frictional, sliding, bodies_in_contact,
 max_overlap, iterations, residual, pairs, kn, kt, overlap_max, overlap_p99,
 passes``).  Numbers are written with 12 significant digits by one fixed
@@ -23,12 +24,12 @@ import io
 
 import numpy as np
 
-from .rheology import FIELDS, PARTS, StressHistory, _tensor
+from .rheology import FIELDS, PARTS, SPLIT, StressHistory, _tensor
 
 __all__ = ["COLUMNS", "rows_text", "read_table", "history_from_table"]
 
 _COMP = ("xx", "yy", "zz", "xy", "xz", "yz")
-_DERIVED = ("eta_r", "N1", "N2", "pressure", "eta_r_hydrodynamic", "eta_r_contact", "eta_r_repulsion")
+_DERIVED = ("eta_r", "N1", "N2", "pressure") + tuple(f"eta_r_{g}" for g in SPLIT)
 _CLOCK = [name for name, _, clock in FIELDS if clock]
 _DIAG = [name for name, _, clock in FIELDS if not clock]
 COLUMNS = (_CLOCK + ["span", "stage"] + [f"{p}_{c}" for p in PARTS for c in _COMP] + [f"sigma_{c}" for c in _COMP] + list(_DERIVED)
@@ -51,8 +52,7 @@ def rows_text(h: StressHistory, start: int = 0, stage: int = 0) -> str:
     for p in PARTS:
         cols += list(_six(h.parts[p][sl]).T)
     cols += list(_six(h.sigma[sl]).T)
-    cols += [h.eta_r[sl], h.N1[sl], h.N2[sl], h.pressure[sl], h.eta_r_parts["hydrodynamic"][sl],
-             h.eta_r_parts["contact"][sl], h.eta_r_parts["repulsion"][sl]]
+    cols += [h.eta_r[sl], h.N1[sl], h.N2[sl], h.pressure[sl]] + [h.eta_r_parts[g][sl] for g in SPLIT]
     cols += [h.records[c][sl] for c in _DIAG]
     out = io.StringIO()
     m = len(cols[0])

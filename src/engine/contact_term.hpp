@@ -20,6 +20,7 @@
 #pragma once
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -27,10 +28,12 @@
 #include <string>
 #include <vector>
 
+#include "engine/history.hpp"
 #include "engine/neighbors.hpp"
 #include "engine/parallel.hpp"
 #include "engine/resistance_matrix.hpp"
 #include "engine/state.hpp"
+#include "engine/term.hpp"
 #include "polylub/contact.hpp"
 #include "polylub/contact_implicit.hpp"
 
@@ -49,23 +52,6 @@ struct ContactSolveParams {
   int frozen_from() const noexcept { return max_passes / 2; }
 
 };
-
-inline std::uint64_t pair_key(std::uint32_t i, std::uint32_t j) noexcept {
-  return (static_cast<std::uint64_t>(i) << 32) | j;
-}
-
-struct HistoryEntry {
-  std::uint64_t key;
-  contact::ContactHistory hist;
-};
-struct KinematicsEntry {
-  std::uint64_t key;
-  contact::ContactKinematics kin;
-  double load = -1.0;  // implicit scheme: the friction load the solve balanced (< 0: explicit, from the geometry)
-  int slid = -1;       // implicit scheme: 1 the contact slid, 0 it stuck (< 0: explicit)
-};
-using HistoryList = std::vector<HistoryEntry>;        // sorted by key
-using KinematicsList = std::vector<KinematicsEntry>;  // sorted by key
 
 struct ContactStats {
   std::size_t contacts = 0;    // pairs with h < 0
@@ -91,11 +77,35 @@ struct ContactRecord {
   double load_end = -1.0;   // implicit: friction load to carry into the history
 };
 
-class ContactTerm {
+class ContactTerm final : public Term {
  public:
+  static constexpr const char* kName = "contact";
+  static constexpr std::array<StressPartDecl, 2> kStressParts{{{"contact", "contact"}, {"repulsion", "repulsion"}}};
+  static constexpr std::array<const char*, 2> kForceParts{{"contact", "repulsion"}};
+
   explicit ContactTerm(contact::ContactParams p = {}, ContactSolveParams s = {ContactScheme::explicit_springs})
       : p_(p), s_(s) {
     p_.validate();
+  }
+  const char* name() const noexcept override { return kName; }
+  void prepare(const TermSetup& s) override {
+    prepare(s.near, s.a, s.base, s.kin, s.dt, s.unit, s.threads, s.dt_next);
+  }
+  // The active set's states change the matrix and the sources (dynamics.hpp iterates them).
+  bool per_pass() const noexcept override { return true; }
+  // Contact: the end-of-step forces; repulsion: a source only.
+  void stress(const TermSolution& s, Sym3* out) const override {
+    out[0] = (1.0 / s.volume) * contact_virial(s.near, s.U, s.w, s.rate, s.sources, s.threads);
+    out[1] = s.sources ? (1.0 / s.volume) * repulsion_virial(s.near, s.threads) : Sym3{};
+  }
+  void particle_stress(const TermSolution& s, std::vector<Sym3>* out) const override {
+    const LinearFlow flow = unit_.at(s.rate);
+    share_pairs(s.near, s.U.size(), out[0], [&](std::size_t k) { return pair_contact_virial(k, s.near, s.U, s.w, flow, s.sources); });
+    share_pairs(s.near, s.U.size(), out[1], [&](std::size_t k) { return s.sources ? pair_repulsion_virial(k, s.near) : Sym3{}; });
+  }
+  void forces(const TermSolution& s, std::vector<Vec3>* F, std::vector<Vec3>* T) const override {
+    forces(s.near, s.U, s.w, s.rate, F[0], T[0], true, false);
+    forces(s.near, s.U, s.w, s.rate, F[1], T[1], false, true);
   }
   const contact::ContactParams& params() const noexcept { return p_; }
   contact::ContactParams& params() noexcept { return p_; }
@@ -278,7 +288,7 @@ class ContactTerm {
   // Resistance blocks into A (pairs = near, finalized), the sources into b0
   // (springs, friction, repulsion) and the resistance's affine part per unit
   // rate into b1.
-  void add_to(BlockMatrix& A, double* b0, double* b1, int threads) const {
+  void add_to(BlockMatrix& A, double* b0, double* b1, int threads) const override {
     coef_.resize(rec_.size());
     aff_.resize(rec_.size());
     par_for(rec_.size(), threads, [&](std::size_t k) { pair_coefficients(A, k); });
@@ -297,9 +307,10 @@ class ContactTerm {
   // Re-adds the contacts that update_states changed (changed()) and rebuilds
   // the diagonal blocks and sources of their bodies, in the order add_to adds
   // them, so the matrix is the one add_to would give, bit for bit.  Returns
-  // the rebuilt bodies, sorted.
+  // the rebuilt bodies, sorted.  base, b0_base, b1_base: the matrix and the
+  // sources of the terms assembled once per configuration.
   std::vector<std::size_t> update_to(BlockMatrix& A, const BlockMatrix& base, double* b0, double* b1,
-                                     const double* b1_base) const {
+                                     const double* b0_base, const double* b1_base) const {
     std::vector<std::size_t> bodies;
     for (std::size_t k : changed_) {
       A.compact_pair(k) = base.compact_pair(k);
@@ -313,7 +324,7 @@ class ContactTerm {
       A.diag(b) = base.diag(b);
       double* s0 = b0 + 6 * b;
       double* s1 = b1 + 6 * b;
-      for (int t = 0; t < 6; ++t) { s0[t] = 0.0; s1[t] = b1_base[6 * b + t]; }
+      for (int t = 0; t < 6; ++t) { s0[t] = b0_base[6 * b + t]; s1[t] = b1_base[6 * b + t]; }
       accumulate_body(A, b, s0, s1);
     }
     A.clear_rank_ones();

@@ -1,11 +1,15 @@
 // polylub engine: the inertialess force and torque balance at one
 // configuration, and the stress it produces.
 //
-// Every body is force- and torque-free: drag + lubrication + contact +
-// repulsion = 0.  In the fluctuation unknowns V = (U'_i, ω'_i) (state.hpp):
+// Every body is force- and torque-free: the sum over the registered terms
+// (terms.hpp; today solvent, drag, lubrication, contact) vanishes.  In the
+// fluctuation unknowns V = (U'_i, ω'_i) (state.hpp), each term contributes a
+// resistance R_t, a source per unit rate b1_t and a rate-independent source
+// b0_t (term.hpp), and
 //
-//     (R_drag + R_lub + R_dashpot)·V = γ̇ b1 + b0,
+//     (Σ_t R_t)·V = γ̇ Σ_t b1_t + Σ_t b0_t.
 //
+// Today R = drag + lubrication + the implicit contact springs and dashpots,
 // b1 = the lubrication and dashpot forces of the affine motion per unit rate
 // (lubrication.hpp, contact_term.hpp), b0 = springs, friction and repulsion.
 // The system is linear in γ̇, so
@@ -27,34 +31,15 @@
 #include <string>
 #include <vector>
 
-#include "engine/contact_term.hpp"
-#include "engine/drag.hpp"
-#include "engine/lubrication.hpp"
+#include "engine/dynamics_params.hpp"
 #include "engine/neighbors.hpp"
 #include "engine/resistance_matrix.hpp"
 #include "engine/solver.hpp"
 #include "engine/state.hpp"
 #include "engine/stress.hpp"
+#include "engine/terms.hpp"
 
 namespace polylub::engine {
-
-enum class Control : int { rate = 0, stress = 1 };
-
-struct DynamicsParams {
-  Control control = Control::rate;
-  double shear_rate = 1.0;  // γ̇ (rate control)
-  double stress = 0.0;      // target σ_xy, dimensional (stress control)
-  bool einstein = true;     // include the one-body stresslet (20/3)πμa³E∞
-  SolverParams solver;
-  int threads = 0;          // ≤ 0: by problem size (parallel.hpp, resolve_threads; results do not depend on it)
-
-  void validate() const {
-    if (control == Control::rate && shear_rate == 0.0)
-      throw std::invalid_argument("shear_rate: must be non-zero under rate control");
-    if (control == Control::stress && stress == 0.0)
-      throw std::invalid_argument("stress: the target shear stress must be non-zero under stress control");
-  }
-};
 
 struct ConvergenceError : std::runtime_error {
   ConvergenceError(const std::string& what, std::int64_t s, double r, long long wi, long long wj)
@@ -82,16 +67,27 @@ class ForceBalance {
  public:
   ForceBalance(const DynamicsParams& d, const LubricationParams& l, const contact::ContactParams& c,
                const ContactSolveParams& cs = {ContactScheme::explicit_springs})
-      : p_(d), drag_{l.mu}, lub_(l), contact_(c, cs), solver_(d.solver) {
+      : p_(d), solver_(d.solver) {
     p_.validate();
     threads_ = resolve_threads(p_.threads);
+    terms_ = make_terms(TermParams{p_, l, c, cs});
+    for (const auto& t : terms_) {
+      if (auto* q = dynamic_cast<LubricationTerm*>(t.get())) lub_ = q;
+      if (auto* q = dynamic_cast<ContactTerm*>(t.get())) contact_ = q;
+      per_pass_ += t->per_pass();
+    }
+    if (!lub_ || !contact_) throw std::logic_error("engine terms: the lubrication and contact terms are required");
   }
+  ForceBalance(const ForceBalance&) = delete;
+  ForceBalance& operator=(const ForceBalance&) = delete;
   const DynamicsParams& params() const noexcept { return p_; }
   DynamicsParams& params() noexcept { return p_; }
-  const LubricationTerm& lubrication() const noexcept { return lub_; }
-  const ContactTerm& contacts() const noexcept { return contact_; }
-  ContactTerm& contacts() noexcept { return contact_; }
-  const DragTerm& drag() const noexcept { return drag_; }
+  // The registered terms (terms.hpp), in registry order.
+  const std::vector<std::unique_ptr<Term>>& terms() const noexcept { return terms_; }
+  const LubricationTerm& lubrication() const noexcept { return *lub_; }
+  // The contact term: its active set is what the passes of `evaluate` iterate.
+  const ContactTerm& contacts() const noexcept { return *contact_; }
+  ContactTerm& contacts() noexcept { return *contact_; }
   int threads() const noexcept { return threads_; }
   // The last assembled system under rate control: the matrix, the right-hand
   // side γ̇ b1 + b0 and its solution (for studies of the solver,
@@ -123,33 +119,30 @@ class ForceBalance {
     nl.interacting(box, x.data(), a.data(), n, ev.near, threads_);
     const std::vector<NearPair>& near = ev.near;
     unit_ = box.flow(1.0);
-    lub_.prepare(near, a.data(), unit_, threads_);
-    contact_.prepare(near, a.data(), base, kin, dt, unit_, threads_, dt_next);
+    const double V = box.volume();
+    const TermSetup setup{near, a.data(), n, V, unit_, base, kin, dt, dt_next, threads_};
+    for (const auto& t : terms_) t->prepare(setup);
     morton_keys(box, x, keys_);
 
-    const double mu = lub_.params().mu;
-    double sum_a3 = 0.0;
-    for (double r : a) sum_a3 += r * r * r;
-    const double V = box.volume();
     ev.solves = 0;
     ev.iterations = 0;
     ev.residual = 0.0;
     // Under the implicit scheme the trial passes of the set are solved to
     // kTrialTol; once the set holds, the solution is refined to tol and the
     // set checked once more.
-    const bool implicit = contact_.implicit();
-    const int passes = implicit ? contact_.solve_params().max_passes : 1;
+    const bool implicit = contact_->implicit();
+    const int passes = implicit ? contact_->solve_params().max_passes : 1;
     const double trial = implicit ? std::max(p_.solver.tol, kTrialTol) : 0.0;
     int pass = 0;
     bool refined = !implicit || trial <= p_.solver.tol, assembled = false;
     for (;; ++pass) {
       if (!assembled) assemble(near, a, step, pass == 0, implicit && passes > 1);
       assembled = true;
-      solve_all(near, a, V, mu, sum_a3, step, ev, pass == 0 && !same_config, refined ? 0.0 : trial);
+      solve_all(near, a, V, step, ev, pass == 0 && !same_config, refined ? 0.0 : trial);
       std::size_t worst = 0;
       const std::size_t changed =
-          contact_.update_states(near, ev.U, ev.w, ev.rate,
-                                 pass + 1 >= contact_.solve_params().frozen_from() ? ContactTerm::SetMode::freeze : ContactTerm::SetMode::free, worst);
+          contact_->update_states(near, ev.U, ev.w, ev.rate,
+                                 pass + 1 >= contact_->solve_params().frozen_from() ? ContactTerm::SetMode::freeze : ContactTerm::SetMode::free, worst);
       if (changed == 0 && refined) break;
       if (changed == 0) {
         refined = true;  // the set holds at the trial tolerance: refine on the same matrix
@@ -159,7 +152,7 @@ class ForceBalance {
       // a refined pass that moved the set: back to the trial tolerance
       refined = !implicit || trial <= p_.solver.tol;
       if (pass + 1 >= passes) {
-        const ContactRecord& r = contact_.records()[worst];
+        const ContactRecord& r = contact_->records()[worst];
         std::ostringstream m;
         m.precision(4);
         m << "step " << step << ": the contact active set did not converge in " << passes << " solves ("
@@ -168,15 +161,13 @@ class ForceBalance {
         throw ConvergenceError(m.str(), step, ev.residual, r.i, r.j);
       }
     }
-    const LinearFlow flow = unit_.at(ev.rate);
-    ev.stress.solvent = solvent_stress(mu, flow.strain_rate());
-    ev.stress.einstein = p_.einstein ? einstein_stress(mu, sum_a3, V, flow.strain_rate()) : Sym3{};
-    ev.stress.lubrication = (1.0 / V) * lub_.stresslet_sum(near, a.data(), ev.U, ev.w, ev.rate, threads_);
-    ev.stress.contact = (1.0 / V) * contact_.contact_virial(near, ev.U, ev.w, ev.rate, true, threads_);
-    ev.stress.repulsion = (1.0 / V) * contact_.repulsion_virial(near, threads_);
-    ev.contacts = contact_.stats(n);
+    ev.stress = StressParts{};
+    const TermSolution sol{near, a.data(), ev.U, ev.w, ev.rate, true, V, threads_};
+    const std::vector<std::size_t>& off = part_table().stress_offset;
+    for (std::size_t k = 0; k < terms_.size(); ++k) terms_[k]->stress(sol, &ev.stress[off[k]]);
+    ev.contacts = contact_->stats(n);
     ev.contacts.passes = pass + 1;
-    ev.kin = contact_.kinematics(near, ev.U, ev.w, ev.rate, threads_);
+    ev.kin = contact_->kinematics(near, ev.U, ev.w, ev.rate, threads_);
   }
 
   // Relative residual ‖(γ̇ b1 + b0) − A V‖/‖γ̇ b1 + b0‖ of the last evaluation's
@@ -216,22 +207,31 @@ class ForceBalance {
                 bool keep) {
     const std::size_t n = a.size();
     if (fresh) {
-      A_.reset(n, near.size(), lub_.symmetric(), lub_.structured_matrix());
+      bool symmetric = true, compact = true;
+      for (const auto& t : terms_) {
+        symmetric = symmetric && t->symmetric();
+        compact = compact && t->compact();
+      }
+      A_.reset(n, near.size(), symmetric, compact);
       for (std::size_t k = 0; k < near.size(); ++k) {
         A_.set_pair(k, static_cast<std::uint32_t>(near[k].i), static_cast<std::uint32_t>(near[k].j));
         if (A_.compact()) A_.compact_pair(k).n = (1.0 / near[k].r) * near[k].d;
       }
       A_.finalize();
+      b0_.assign(6 * n, 0.0);
       b1_.assign(6 * n, 0.0);
-      drag_.add_to(A_, a.data(), threads_);
-      lub_.add_to(A_, b1_.data(), threads_);
+      for (const auto& t : terms_)
+        if (!t->per_pass()) t->add_to(A_, b0_.data(), b1_.data(), threads_);
       if (keep) {
         base_ = A_;
+        b0_base_ = b0_;
         b1_base_ = b1_;
       }
-    } else if (incremental_ && A_.compact()) {
-      // only the contacts the set changed, and the rows of their bodies
-      const std::vector<std::size_t> bodies = contact_.update_to(A_, base_, b0_.data(), b1_.data(), b1_base_.data());
+    } else if (incremental_ && A_.compact() && per_pass_ == 1) {
+      // only the contacts the set changed, and the rows of their bodies (the
+      // contact term is then the only term that changes over the passes)
+      const std::vector<std::size_t> bodies =
+          contact_->update_to(A_, base_, b0_.data(), b1_.data(), b0_base_.data(), b1_base_.data());
       bool done = false;
       std::size_t bad = solver_.update_matrix(A_, bodies, done);
       if (bad == n && !done) bad = solver_.set_matrix(A_, threads_, &keys_, true);
@@ -239,10 +239,11 @@ class ForceBalance {
       return;
     } else {
       A_ = base_;
+      b0_ = b0_base_;
       b1_ = b1_base_;
     }
-    b0_.assign(6 * n, 0.0);
-    contact_.add_to(A_, b0_.data(), b1_.data(), threads_);
+    for (const auto& t : terms_)
+      if (t->per_pass()) t->add_to(A_, b0_.data(), b1_.data(), threads_);
     const std::size_t bad = solver_.set_matrix(A_, threads_, &keys_, !fresh);
     if (bad < n) fail(step, "the diagonal block of body " + std::to_string(bad) + " is singular", 0.0, bad, near);
   }
@@ -251,8 +252,8 @@ class ForceBalance {
   // first: the first solve at this configuration (the warm start is
   // extrapolated from the last two configurations; later passes of the
   // contact set start from the last pass).
-  void solve_all(const std::vector<NearPair>& near, const std::vector<double>& a, double V, double mu,
-                 double sum_a3, std::int64_t step, Evaluation& ev, bool first, double tol) {
+  void solve_all(const std::vector<NearPair>& near, const std::vector<double>& a, double V, std::int64_t step,
+                 Evaluation& ev, bool first, double tol) {
     const std::size_t n = a.size();
     ev.residual = 0.0;  // of this pass's solves
     if (p_.control == Control::rate) {
@@ -268,14 +269,9 @@ class ForceBalance {
     std::vector<Vec3> U1, w1, U0, w0;
     unpack(guess1_, U1, w1);
     unpack(guess0_, U0, w0);
-    const LinearFlow& unit = unit_;  // σ : E of each part (simple shear: σ_xy)
-    const double s1 = (unit.conjugate(lub_.stresslet_sum(near, a.data(), U1, w1, 1.0, threads_)) +
-                       unit.conjugate(contact_.contact_virial(near, U1, w1, 1.0, false, threads_))) / V +
-                      unit.conjugate(solvent_stress(mu, unit.strain_rate())) +
-                      (p_.einstein ? unit.conjugate(einstein_stress(mu, sum_a3, V, unit.strain_rate())) : 0.0);
-    const double s0 = (unit.conjugate(lub_.stresslet_sum(near, a.data(), U0, w0, 0.0, threads_)) +
-                       unit.conjugate(contact_.contact_virial(near, U0, w0, 0.0, true, threads_)) +
-                       unit.conjugate(contact_.repulsion_virial(near, threads_))) / V;
+    // σ : E of each part (simple shear: σ_xy), per unit rate and at rate 0
+    const double s1 = conjugate_stress(TermSolution{near, a.data(), U1, w1, 1.0, false, V, threads_});
+    const double s0 = conjugate_stress(TermSolution{near, a.data(), U0, w0, 0.0, true, V, threads_});
     if (!(s1 > 0.0)) fail(step, "stress control: the stress per unit shear rate is not positive", 0.0, 0, near);
     ev.rate = (p_.stress - s0) / s1;
     ev.U.resize(n);
@@ -284,6 +280,16 @@ class ForceBalance {
       ev.U[i] = U0[i] + ev.rate * U1[i];
       ev.w[i] = w0[i] + ev.rate * w1[i];
     }
+  }
+
+  // σ : E of the flow's shape, summed over the terms' stress parts at s.
+  double conjugate_stress(const TermSolution& s) const {
+    StressParts parts;
+    const std::vector<std::size_t>& off = part_table().stress_offset;
+    for (std::size_t k = 0; k < terms_.size(); ++k) terms_[k]->stress(s, &parts[off[k]]);
+    double c = 0.0;
+    for (std::size_t q = 0; q < part_table().stress.size(); ++q) c += unit_.conjugate(parts[q]);
+    return c;
   }
 
   void solve(const std::vector<double>& b, std::vector<double>& x, std::int64_t step,
@@ -313,7 +319,7 @@ class ForceBalance {
         << " after " << rep.iterations << " iterations";
       if (rep.indefinite) {
         m << " (the resistance matrix is not positive definite";
-        if (lub_.params().order == Order::full)
+        if (lub_->params().order == Order::full)
           m << ": with order 'full' the pairwise sum of two-sphere corrections (pair_only) lowers the drag of "
                "spheres moving together, X_A^11 + X_A^12 < 0, and with several close neighbours the sum exceeds "
                "the Stokes drag; use order 'log' or a dilute suspension";
@@ -378,12 +384,13 @@ class ForceBalance {
 
   DynamicsParams p_;
   int threads_ = 1;
-  DragTerm drag_;
-  LubricationTerm lub_;
-  ContactTerm contact_;
+  std::vector<std::unique_ptr<Term>> terms_;  // terms.hpp, in registry order
+  LubricationTerm* lub_ = nullptr;            // among terms_
+  ContactTerm* contact_ = nullptr;            // among terms_: the active set of the passes
+  int per_pass_ = 0;                          // terms that change over the passes
   Solver solver_;
-  BlockMatrix A_, base_;  // base_: drag and lubrication of the configuration (the contact set's passes)
-  std::vector<double> b1_base_;
+  BlockMatrix A_, base_;  // base_: the terms assembled once per configuration (the contact set's passes)
+  std::vector<double> b0_base_, b1_base_;  // the sources of the terms assembled once per configuration
   std::vector<double> b0_, b1_, rhs_, guess_, guess0_, guess1_;
   std::vector<double> prev_[3];
   LinearFlow unit_{};  // the imposed flow's shape, from the box (flow.hpp)

@@ -30,6 +30,7 @@
 #pragma once
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -41,6 +42,7 @@
 #include "engine/parallel.hpp"
 #include "engine/resistance_matrix.hpp"
 #include "engine/state.hpp"
+#include "engine/term.hpp"
 #include "polylub/kernels/pair_matrix.hpp"
 #include "polylub/lubrication.hpp"
 
@@ -90,9 +92,28 @@ inline void add_block(Block6& to, const double R[12][12], int r0, int c0) noexce
 }
 }  // namespace lub_detail
 
-class LubricationTerm {
+class LubricationTerm final : public Term {
  public:
+  static constexpr const char* kName = "lubrication";
+  static constexpr std::array<StressPartDecl, 1> kStressParts{{{"lubrication", "hydrodynamic"}}};
+  static constexpr std::array<const char*, 1> kForceParts{{"lubrication"}};
+
   explicit LubricationTerm(LubricationParams p = {}) : p_(p) { p_.validate(); }
+  const char* name() const noexcept override { return kName; }
+  void prepare(const TermSetup& s) override { prepare(s.near, s.a, s.unit, s.threads); }
+  bool symmetric() const noexcept override { return symmetric_; }
+  bool compact() const noexcept override { return structured_matrix(); }
+  void add_to(BlockMatrix& A, double*, double* b1, int threads) const override { add_to(A, b1, threads); }
+  void stress(const TermSolution& s, Sym3* out) const override {
+    out[0] = (1.0 / s.volume) * stresslet_sum(s.near, s.a, s.U, s.w, s.rate, s.threads);
+  }
+  void particle_stress(const TermSolution& s, std::vector<Sym3>* out) const override {
+    share_pairs(s.near, s.U.size(), out[0], [&](std::size_t k) { return pair_stresslet(k, s.near, s.a, s.U, s.w, s.rate); });
+  }
+  void forces(const TermSolution& s, std::vector<Vec3>* F, std::vector<Vec3>* T) const override {
+    forces(s.near, s.U, s.w, s.rate, F[0], T[0]);
+  }
+
   const LubricationParams& params() const noexcept { return p_; }
   // The form exports the scalars of the structure (P1) (forms.hpp): compact
   // assembly; otherwise the kernel's pair matrix in blocks (kernels/pair_matrix.hpp).
@@ -133,9 +154,9 @@ class LubricationTerm {
     for (unsigned char v : asym) symmetric_ = symmetric_ && v == 0;
   }
 
-  // False when some pair matrix is not symmetric (lammps_poly; the simplified
-  // form at order "full" where the truncated series break Y_C^12 = Y_C^21).
-  bool symmetric() const noexcept { return symmetric_; }
+  // symmetric(): false when some pair matrix is not symmetric (lammps_poly;
+  // the simplified form at order "full" where the truncated series break
+  // Y_C^12 = Y_C^21).
 
   // Adds the pair blocks to A (whose pairs are `near`, finalized) and the
   // per-unit-rate sources to b1 (length 6N).

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "engine/simulation.hpp"
+#include "engine/terms.hpp"
 
 namespace polylub::engine {
 
@@ -23,8 +24,9 @@ struct RecordField {
 
 struct StressPartField {
   const char* name;
-  Sym3 StressParts::*part;
-  const Sym3& get(const StepRecord& r) const noexcept { return r.stress.*part; }
+  const char* group;  // of the rheology's split (term.hpp, StressPartDecl)
+  std::size_t index;  // in StressParts
+  const Sym3& get(const StepRecord& r) const noexcept { return r.stress[index]; }
 };
 
 #define POLYLUB_FIELD(NAME, INT, CLOCK, EXPR) \
@@ -56,11 +58,13 @@ inline const std::vector<RecordField>& record_fields() {
 }
 #undef POLYLUB_FIELD
 
-// The stress contributions, dimensional: stress.hpp's kStressParts.
+// The stress contributions, dimensional, in the order of the registered
+// terms' parts (terms.hpp).
 inline const std::vector<StressPartField>& stress_parts() {
   static const std::vector<StressPartField> t = [] {
     std::vector<StressPartField> v;
-    for (const StressPartName& p : kStressParts) v.push_back({p.name, p.part});
+    const std::vector<StressPartInfo>& s = part_table().stress;
+    for (std::size_t k = 0; k < s.size(); ++k) v.push_back({s[k].name, s[k].group, k});
     return v;
   }();
   return t;

@@ -217,30 +217,29 @@ class Simulation {
   // Per-particle stresslets (dimensional, not divided by V) at the current
   // solved velocities: each pair's lubrication stresslet S1 + S2 and its
   // contact and repulsion virials −sym(d ⊗ F2) shared equally between its two
-  // spheres, and the one-body Einstein stresslet (20/3)πμa³E∞ when included.
-  // Σ_i (einstein + lubrication + contact + repulsion)_i / V + 2μE∞ is the
-  // bulk stress σ of stress.hpp.
-  struct ParticleStress {
-    std::vector<Sym3> einstein, lubrication, contact, repulsion;
+  // spheres, and the one-body Einstein stresslet (20/3)πμa³E∞ when included:
+  // the stress parts of the registered terms by body (term.hpp), by name and
+  // in registry order.  A part without a per-body form (the solvent's) is
+  // empty.  Σ over the parts and bodies / V + 2μE∞ is the bulk stress σ of
+  // stress.hpp.
+  struct BodyStressPart {
+    const char* name;
+    std::vector<Sym3> per_body;
   };
+  using ParticleStress = std::vector<BodyStressPart>;
   ParticleStress particle_stress() {
     current();
-    const std::size_t n = s_.size();
-    ParticleStress ps{std::vector<Sym3>(n), std::vector<Sym3>(n), std::vector<Sym3>(n), std::vector<Sym3>(n)};
-    const LinearFlow flow = s_.box.flow(ev_.rate);
-    const double mu = p_.lubrication.mu;
-    if (p_.dynamics.einstein)
-      for (std::size_t i = 0; i < n; ++i)
-        ps.einstein[i] = single::einstein_stresslet(mu, s_.a[i]) * flow.strain_rate();
-    const std::vector<NearPair>& near = ev_.near;
-    for (std::size_t k = 0; k < near.size(); ++k) {
-      const std::size_t i = near[k].i, j = near[k].j;
-      const Sym3 sl = 0.5 * fb_.lubrication().pair_stresslet(k, near, s_.a.data(), ev_.U, ev_.w, ev_.rate);
-      const Sym3 sc = 0.5 * fb_.contacts().pair_contact_virial(k, near, ev_.U, ev_.w, flow);
-      const Sym3 sr = 0.5 * fb_.contacts().pair_repulsion_virial(k, near);
-      ps.lubrication[i] += sl; ps.lubrication[j] += sl;
-      ps.contact[i] += sc; ps.contact[j] += sc;
-      ps.repulsion[i] += sr; ps.repulsion[j] += sr;
+    const PartTable& pt = part_table();
+    ParticleStress ps(pt.stress.size());
+    const TermSolution sol = solution();
+    const auto& terms = fb_.terms();
+    for (std::size_t k = 0; k < terms.size(); ++k) {
+      std::vector<std::vector<Sym3>> out(term_registry()[k].stress_count);
+      terms[k]->particle_stress(sol, out.data());
+      for (std::size_t q = 0; q < out.size(); ++q) {
+        const std::size_t o = pt.stress_offset[k] + q;
+        ps[o] = {pt.stress[o].name, std::move(out[q])};
+      }
     }
     return ps;
   }
@@ -341,19 +340,26 @@ class Simulation {
   }
 
   // Forces and torques on every body at the current solved velocities, by
-  // term: drag, lubrication, contact (with dashpot), repulsion.  Their sum
-  // vanishes to the solver tolerance.
-  struct Forces {
-    std::vector<Vec3> F_drag, T_drag, F_lub, T_lub, F_contact, T_contact, F_rep, T_rep;
+  // force part of the registered terms (terms.hpp; today drag, lubrication,
+  // contact with its dashpots, repulsion).  Their sum vanishes to the solver
+  // tolerance.
+  struct ForcePart {
+    const char* name;
+    std::vector<Vec3> F, T;
   };
-  Forces forces() {
+  std::vector<ForcePart> forces() {
     current();
-    Forces f;
-    fb_.drag().forces(s_.a.data(), ev_.U, ev_.w, f.F_drag, f.T_drag);
-    fb_.lubrication().forces(ev_.near, ev_.U, ev_.w, ev_.rate, f.F_lub, f.T_lub);
-    fb_.contacts().forces(ev_.near, ev_.U, ev_.w, ev_.rate, f.F_contact, f.T_contact, true, false);
-    fb_.contacts().forces(ev_.near, ev_.U, ev_.w, ev_.rate, f.F_rep, f.T_rep, false, true);
-    return f;
+    const PartTable& pt = part_table();
+    std::vector<ForcePart> out(pt.force.size());
+    const TermSolution sol = solution();
+    const auto& terms = fb_.terms();
+    for (std::size_t k = 0; k < terms.size(); ++k) {
+      const std::size_t m = term_registry()[k].force_count, o = pt.force_offset[k];
+      std::vector<std::vector<Vec3>> F(m), T(m);
+      terms[k]->forces(sol, F.data(), T.data());
+      for (std::size_t q = 0; q < m; ++q) out[o + q] = {pt.force[o + q], std::move(F[q]), std::move(T[q])};
+    }
+    return out;
   }
 
   // Lubrication forces for prescribed fluctuation velocities at rate γ̇ at the
@@ -367,6 +373,11 @@ class Simulation {
   }
 
  private:
+  // The current solution, as the terms read it (term.hpp).
+  TermSolution solution() const {
+    return {ev_.near, s_.a.data(), ev_.U, ev_.w, ev_.rate, true, s_.box.volume(), fb_.threads()};
+  }
+
   // The options within their bounds (options.hpp, the bounds' one home).
   static const SimulationParams& checked(const SimulationParams& p) {
     check_options(p);

@@ -17,6 +17,7 @@ foreach(src ${POLYLUB_CPP_TESTS})
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../../include
                                              ${CMAKE_CURRENT_SOURCE_DIR}/../../src)
   target_compile_options(${name} PRIVATE -O2 -Wall -Wextra -Wpedantic -Werror)
+  target_compile_definitions(${name} PRIVATE POLYLUB_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/../data")
   target_link_libraries(${name} PRIVATE GTest::gtest GTest::gtest_main)
   if(OpenMP_CXX_FOUND)
     target_link_libraries(${name} PRIVATE OpenMP::OpenMP_CXX)

@@ -427,19 +427,22 @@ TEST(Contact, VirialSignGivesPositivePressure) {
   hist.xi_t = tangential(n, {1e-5, 0, 2e-5});
   hist.n = g.n;
   const ContactForces f = contact_force(p, g, hist);
-  const Mat3 W = pair_virial(r, -1.0 * f.F1);
-  const double Pi = -W.trace() / (3 * V);
-  EXPECT_GT(Pi, 0.0);
-  EXPECT_NEAR(Pi, norm(r) * f.Fn / (3 * V), 1e-15);  // the tangential part is traceless
+  // W = −(x1⊗F1 + x2⊗F2), F2 = −F1, written from the definition
   const double X1[3] = {x1.x, x1.y, x1.z}, X2[3] = {x2.x, x2.y, x2.z};
   const double F1[3] = {f.F1.x, f.F1.y, f.F1.z};
+  double W[3][3];
   for (int i = 0; i < 3; ++i)
-    for (int j = 0; j < 3; ++j) EXPECT_NEAR(W.m[i][j], -(X1[i] * F1[j] - X2[i] * F1[j]), 1e-12);
+    for (int j = 0; j < 3; ++j) W[i][j] = -(X1[i] * F1[j] - X2[i] * F1[j]);
+  const double trW = W[0][0] + W[1][1] + W[2][2];
+  const double Pi = -trW / (3 * V);
+  EXPECT_GT(Pi, 0.0);
+  EXPECT_NEAR(Pi, norm(r) * f.Fn / (3 * V), 1e-15);  // the tangential part is traceless
   const Sym3 S = pair_virial_sym(r, -1.0 * f.F1);
-  EXPECT_NEAR(S.xx, W.m[0][0], 1e-15);
-  EXPECT_NEAR(S.xy, 0.5 * (W.m[0][1] + W.m[1][0]), 1e-15);
-  EXPECT_NEAR(S.yz, 0.5 * (W.m[1][2] + W.m[2][1]), 1e-15);
-  EXPECT_NEAR(S.trace(), W.trace(), 1e-15);
+  EXPECT_NEAR(S.xx, W[0][0], 1e-12);
+  EXPECT_NEAR(S.xy, 0.5 * (W[0][1] + W[1][0]), 1e-12);
+  EXPECT_NEAR(S.xz, 0.5 * (W[0][2] + W[2][0]), 1e-12);
+  EXPECT_NEAR(S.yz, 0.5 * (W[1][2] + W[2][1]), 1e-12);
+  EXPECT_NEAR(S.trace(), trW, 1e-12);
   const Vec3 Fr2 = -1.0 * repulsive_force(p, g);
   EXPECT_GT(-pair_virial_sym(r, Fr2).trace(), 0.0);
   // Under shear (x flow, y gradient), a contact aligned with the compressional
