@@ -1,0 +1,52 @@
+// One engine configuration stepped for the A/B of two builds (benchmarks/ab/ab_build.sh): a random
+// bidisperse packing (1:1.4, equal numbers) at phi, the engine's defaults (implicit contacts) with fixed
+// springs kn (kt = kn/2) and friction mu_s, rate or stress control, one thread.  It prints the wall time
+// per step after a warm-up, the CG iterations per step and the mean sigma_xy, which must agree between
+// builds that are meant to compute the same thing.
+//   ab_step N phi mu_s kn control(rate|stress) warmup steps
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+
+#include "engine/packing.hpp"
+#include "engine/simulation.hpp"
+
+using namespace polylub;
+using namespace polylub::engine;
+
+int main(int argc, char** argv) {
+  if (argc != 8) {
+    std::fprintf(stderr, "usage: ab_step N phi mu_s kn rate|stress warmup steps\n");
+    return 2;
+  }
+  const int n = std::atoi(argv[1]), warm = std::atoi(argv[6]), steps = std::atoi(argv[7]);
+  const double phi = std::atof(argv[2]), mu = std::atof(argv[3]), kn = std::atof(argv[4]);
+  const bool stress = std::strcmp(argv[5], "stress") == 0;
+  PackingResult p = random_bidisperse_packing(static_cast<std::size_t>(n), phi, 1.4, 0.5, 1);
+  State st = make_state(p.positions, p.radii, Vec3{p.box[0], p.box[1], p.box[2]});
+  SimulationParams sp;
+  sp.contact.kn = kn;
+  sp.contact.kt = kn / 2;
+  sp.contact.mu_s = mu;
+  sp.dynamics.threads = 1;
+  if (stress) {
+    sp.dynamics.control = Control::stress;
+    sp.dynamics.stress = 50.0;
+  }
+  Simulation sim(st, sp);
+  for (int k = 0; k < warm; ++k) sim.step();
+  const std::size_t h0 = sim.history().size();
+  const auto t0 = std::chrono::steady_clock::now();
+  for (int k = 0; k < steps; ++k) sim.step();
+  const double w = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const auto& H = sim.history();
+  long it = 0;
+  double sxy = 0.0;
+  for (std::size_t k = h0; k < H.size(); ++k) {
+    it += H[k].iterations;
+    sxy += H[k].stress.total().xy;
+  }
+  std::printf("%.4f ms/step %.2f it/step <sxy> %.10g\n", 1e3 * w / steps, double(it) / steps, sxy / steps);
+  return 0;
+}
