@@ -42,9 +42,12 @@
 
 namespace polylub::engine {
 
+// The engine sets h_max and skin from the run's parameters (simulation.hpp,
+// neighbor_params: the lubrication's h_max, the run's skin times the smallest
+// radius); they have no defaults of their own.
 struct NeighborParams {
-  double h_max = 0.5;       // dimensionless interaction gap, h < h_max·(a_i+a_j)/2
-  double skin = 0.1;        // Verlet skin, a length (units of the radii)
+  double h_max = 0.0;       // dimensionless interaction gap, h < h_max·(a_i+a_j)/2
+  double skin = 0.0;        // Verlet skin, a length (units of the radii)
   double cell_width = 0.0;  // 0: automatic (cost model); > 0: target cell width
 };
 

@@ -274,7 +274,7 @@ TEST(LeesEdwardsBox, WrapRoundTripAndVelocityRule) {
 
 TEST(NeighborList, MatchesBruteForcePolydisperse) {
   NeighborParams p;
-  p.h_max = 0.5;
+  p.h_max = 0.5;  // the engine's default (LubricationParams)
   p.skin = 0.3;
   struct Case {
     const char* name;
@@ -303,6 +303,7 @@ TEST(NeighborList, SameListForAnyCellWidthAndDeterministic) {
   std::vector<NearPair> ref_near;
   for (double w : {0.0, 0.4, 1.1, 2.9, 6.0, 1e3}) {  // 1e3: one cell in every direction
     NeighborParams p;
+    p.h_max = 0.5;  // the engine's default (LubricationParams)
     p.skin = 0.25;
     p.cell_width = w;
     NeighborList nl(p);
@@ -340,6 +341,7 @@ TEST(NeighborList, SameListForAnyCellWidthAndDeterministic) {
 // interacting pair must be found at every step.
 void sheared_sequence(double rate, double strain0, bool wrap, double jitter, int steps, int* rebuilds) {
   NeighborParams p;
+  p.h_max = 0.5;  // the engine's default (LubricationParams)
   p.skin = 0.3;
   Config c = make_config(radii_bidisperse(420, 21), 0.45, p.h_max, 22);
   c.box.set_strain(strain0);
@@ -392,6 +394,7 @@ TEST(NeighborList, PureAffineFlowDoesNotTriggerEarly) {
   // The image shift moves by Δγ·Ly per step (here ≫ skin), but affine
   // motion only deforms each pair by Δγ·R: no rebuild for several steps.
   NeighborParams p;
+  p.h_max = 0.5;  // the engine's default (LubricationParams)
   p.skin = 0.3;
   Config c = make_config(radii_bidisperse(400, 31), 0.45, p.h_max, 32);
   NeighborList nl(p);
@@ -415,6 +418,7 @@ TEST(NeighborList, PureAffineFlowDoesNotTriggerEarly) {
 
 TEST(NeighborList, SmallBoxesAndErrors) {
   NeighborParams p;
+  p.h_max = 0.5;  // the engine's default (LubricationParams)
   p.skin = 0.5;
   NeighborList nl(p);
   // c_max = 2·1.4·1.25 = 3.5: min L must be ≥ 7.
@@ -455,6 +459,7 @@ TEST(NeighborList, SmallBoxesAndErrors) {
     EXPECT_NE(std::string(e.what()).find("radii[2]"), std::string::npos);
   }
   NeighborParams q;
+  q.h_max = 0.5;  // the engine's default (LubricationParams)
   q.skin = -1.0;
   EXPECT_THROW(NeighborList{q}, std::invalid_argument);
   q.skin = 0.1;
@@ -477,6 +482,7 @@ TEST(NeighborList, TwoApproachingParticlesAcrossTheShearedBoundary) {
   // move 0.22 towards each other: each alone is less than the skin, together
   // they are more, and the pair ends inside c.
   NeighborParams p;
+  p.h_max = 0.5;  // the engine's default (LubricationParams)
   p.skin = 0.4;
   NeighborList nl(p);
   LeesEdwardsBox box(20.0, 20.0, 20.0, 0.3);
@@ -501,6 +507,7 @@ TEST(NeighborList, ThinBoxesInEachDirection) {
   // One direction barely above 2·c_max (its search window spans every cell),
   // the others large: the x-, y- (generic) and z-full search paths.
   NeighborParams p;
+  p.h_max = 0.5;  // the engine's default (LubricationParams)
   p.skin = 0.5;
   const std::vector<double> a = radii_bidisperse(500, 51);
   std::mt19937_64 g(52);
