@@ -83,8 +83,7 @@ class ContactTerm final : public Term {
   static constexpr std::array<StressPartDecl, 2> kStressParts{{{"contact", "contact"}, {"repulsion", "repulsion"}}};
   static constexpr std::array<const char*, 2> kForceParts{{"contact", "repulsion"}};
 
-  explicit ContactTerm(contact::ContactParams p = {}, ContactSolveParams s = {ContactScheme::explicit_springs})
-      : p_(p), s_(s) {
+  ContactTerm(contact::ContactParams p, ContactSolveParams s) : p_(p), s_(s) {
     p_.validate();
   }
   const char* name() const noexcept override { return kName; }

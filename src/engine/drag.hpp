@@ -30,7 +30,7 @@ class DragTerm final : public Term {
   static constexpr std::array<const char*, 1> kForceParts{{"drag"}};
 
   // einstein: report the one-body stresslet (DynamicsParams::einstein).
-  explicit DragTerm(double mu = 1.0, bool einstein = true) : mu_(mu), einstein_(einstein) {}
+  DragTerm(double mu, bool einstein) : mu_(mu), einstein_(einstein) {}
   double mu() const noexcept { return mu_; }
   double translational(double a) const noexcept { return single::translational_drag(mu_, a); }
   double rotational(double a) const noexcept { return single::rotational_drag(mu_, a); }

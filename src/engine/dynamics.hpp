@@ -66,7 +66,7 @@ struct Evaluation {
 class ForceBalance {
  public:
   ForceBalance(const DynamicsParams& d, const LubricationParams& l, const contact::ContactParams& c,
-               const ContactSolveParams& cs = {ContactScheme::explicit_springs})
+               const ContactSolveParams& cs)
       : p_(d), solver_(d.solver) {
     p_.validate();
     threads_ = resolve_threads(p_.threads);

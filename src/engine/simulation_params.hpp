@@ -15,7 +15,7 @@ struct SimulationParams {
   DynamicsParams dynamics;
   LubricationParams lubrication;
   contact::ContactParams contact;
-  ContactSolveParams contact_solve{ContactScheme::implicit};
+  ContactSolveParams contact_solve;
   StiffnessParams stiffness;
   IntegratorParams integrator;
   double skin = 0.2;  // Verlet skin in units of the smallest radius

@@ -18,7 +18,7 @@ class SolventTerm final : public Term {
   static constexpr std::array<StressPartDecl, 1> kStressParts{{{"solvent", "hydrodynamic"}}};
   static constexpr std::array<const char*, 0> kForceParts{};
 
-  explicit SolventTerm(double mu = 1.0) : mu_(mu) {}
+  explicit SolventTerm(double mu) : mu_(mu) {}
 
   const char* name() const noexcept override { return kName; }
   void prepare(const TermSetup& s) override { unit_ = s.unit; }

@@ -42,7 +42,7 @@ void engine_system(std::size_t n, std::uint64_t seed, EngineSystem& s, bool comp
   contact::ContactParams cp;
   cp.kn = 1e4;
   cp.gamma_n = 5.0;
-  ContactTerm ct(cp);
+  ContactTerm ct(cp, {ContactScheme::explicit_springs});
   ct.prepare(near, pk.radii.data(), HistoryList{}, nullptr, 0.0, LeesEdwardsBox::flow(1.0), 1);
   s.A.reset(n, near.size(), true, compact);
   for (std::size_t k = 0; k < near.size(); ++k) {
@@ -52,7 +52,7 @@ void engine_system(std::size_t n, std::uint64_t seed, EngineSystem& s, bool comp
   s.A.finalize();
   std::vector<double> b0(6 * n, 0.0);
   s.b.assign(6 * n, 0.0);
-  DragTerm{1.0}.add_to(s.A, pk.radii.data(), 1);
+  DragTerm{1.0, true}.add_to(s.A, pk.radii.data(), 1);
   lub.add_to(s.A, s.b.data(), 1);
   ct.add_to(s.A, b0.data(), s.b.data(), 1);
   for (std::size_t k = 0; k < b0.size(); ++k) s.b[k] += b0[k];

@@ -198,7 +198,7 @@ TEST(EngineContact, RigidMotionHasNoSlipNoApproach) {
   cp.kt = 50;
   cp.mu_s = 0.5;
   cp.gamma_n = 3.0;
-  ContactTerm ct(cp);
+  ContactTerm ct(cp, {ContactScheme::explicit_springs});
   const double ai = 1.0, aj = 1.4;
   Vec3 n = rnd(g);
   n = (1.0 / norm(n)) * n;
@@ -240,7 +240,7 @@ void random_system(std::mt19937_64& g, std::size_t n, BlockMatrix& A, std::vecto
   for (std::size_t k = 0; k < pairs.size(); ++k) A.set_pair(k, pairs[k].first, pairs[k].second);
   A.finalize();
   std::vector<double> a(n, 1.0);
-  DragTerm{1.0}.add_to(A, a.data(), 1);
+  DragTerm{1.0, true}.add_to(A, a.data(), 1);
   std::lognormal_distribution<double> stiff(2.0, 1.0);
   for (std::size_t k = 0; k < pairs.size(); ++k) {
     // pair block B Bᵀ-like: K (e_i − e_j)(e_i − e_j)ᵀ ⊗ v vᵀ with a random 6-vector v
@@ -347,7 +347,7 @@ TEST(EngineSolver, CompactAndDenseStorageAgree) {
   contact::ContactParams cp;
   cp.kn = 1e3;
   cp.gamma_n = 7.0;
-  ContactTerm ct(cp);
+  ContactTerm ct(cp, {ContactScheme::explicit_springs});
   ct.prepare(near, a.data(), HistoryList{}, nullptr, 0.0, LeesEdwardsBox::flow(1.0), 1);
   std::vector<double> sol[2];
   for (int compact = 0; compact < 2; ++compact) {
@@ -359,7 +359,7 @@ TEST(EngineSolver, CompactAndDenseStorageAgree) {
     }
     A.finalize();
     std::vector<double> b0(6 * n, 0.0), b1(6 * n, 0.0);
-    DragTerm{1.0}.add_to(A, a.data(), 1);
+    DragTerm{1.0, true}.add_to(A, a.data(), 1);
     lub.add_to(A, b1.data(), 1);
     ct.add_to(A, b0.data(), b1.data(), 1);
     for (std::size_t k = 0; k < b0.size(); ++k) b1[k] += b0[k];
