@@ -1,14 +1,19 @@
 // One engine configuration stepped for the A/B of two builds (benchmarks/ab/ab_build.sh): a random
-// bidisperse packing (1:1.4, equal numbers) at phi, the engine's defaults (implicit contacts) with fixed
+// bidisperse packing (1:1.4, equal volumes) at phi, the engine's defaults (implicit contacts) with fixed
 // springs kn (kt = kn/2) and friction mu_s, rate or stress control, one thread.  It prints the wall time
 // per step after a warm-up, the CG iterations per step and the mean sigma_xy, which must agree between
 // builds that are meant to compute the same thing.
-//   ab_step N phi mu_s kn control(rate|stress) warmup steps
+//   ab_step N phi mu_s kn control(rate|stress) warmup steps [option=value ...]
+// The trailing options are the engine's (options.hpp, by name: overlap=0 scheme=predictor_corrector ...), set
+// after the fixed arguments, so that any configuration of the bindings can be stepped without Python.
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
 
+#include <string>
+
+#include "engine/options.hpp"
 #include "engine/packing.hpp"
 #include "engine/simulation.hpp"
 
@@ -16,8 +21,8 @@ using namespace polylub;
 using namespace polylub::engine;
 
 int main(int argc, char** argv) {
-  if (argc != 8) {
-    std::fprintf(stderr, "usage: ab_step N phi mu_s kn rate|stress warmup steps\n");
+  if (argc < 8) {
+    std::fprintf(stderr, "usage: ab_step N phi mu_s kn rate|stress warmup steps [option=value ...]\n");
     return 2;
   }
   const int n = std::atoi(argv[1]), warm = std::atoi(argv[6]), steps = std::atoi(argv[7]);
@@ -34,6 +39,17 @@ int main(int argc, char** argv) {
     sp.dynamics.control = Control::stress;
     sp.dynamics.stress = 50.0;
   }
+  for (int a = 8; a < argc; ++a) {
+    const std::string kv = argv[a];
+    const auto eq = kv.find('=');
+    if (eq == std::string::npos) {
+      std::fprintf(stderr, "ab_step: %s: expected option=value\n", argv[a]);
+      return 2;
+    }
+    const EngineOption& o = engine_option(kv.substr(0, eq));
+    const std::string v = kv.substr(eq + 1);
+    o.set(sp, o.kind == EngineOption::Kind::choice ? choice_index(o, v) : std::stod(v));
+  }
   Simulation sim(st, sp);
   for (int k = 0; k < warm; ++k) sim.step();
   const std::size_t h0 = sim.history().size();
@@ -47,6 +63,6 @@ int main(int argc, char** argv) {
     it += H[k].iterations;
     sxy += H[k].stress.total().xy;
   }
-  std::printf("%.4f ms/step %.2f it/step <sxy> %.10g\n", 1e3 * w / steps, double(it) / steps, sxy / steps);
+  std::printf("%.4f ms/step %.2f it/step <sxy> %.17g\n", 1e3 * w / steps, double(it) / steps, sxy / steps);
   return 0;
 }

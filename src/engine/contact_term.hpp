@@ -11,6 +11,11 @@
 //    active set that dynamics.hpp iterates with the solve (`update_states`).
 //  * Explicit scheme (the reference of the tests): the capped spring forces
 //    at the start of the step go to b0; only the dashpots are in the matrix.
+//  * The term keeps records only for the pairs its laws act on (`active`):
+//    those in contact, those whose history the step carries (in `base`), and,
+//    with repulsion, every pair of the list.  Record k is pair at_[k] of the
+//    list, in the list's order; slot_ maps back.  A pair outside contributes
+//    nothing, so the sums over the list are the same to the bit.
 //  * Histories live per pair (i < j), keyed by (i, j), in lists sorted by key
 //    (the order of the pair list), so that a rebuilt neighbour list finds
 //    them again.  A history is carried from the configuration where it was
@@ -99,8 +104,12 @@ class ContactTerm final : public Term {
   }
   void particle_stress(const TermSolution& s, std::vector<Sym3>* out) const override {
     const LinearFlow flow = unit_.at(s.rate);
-    share_pairs(s.near, s.U.size(), out[0], [&](std::size_t k) { return pair_contact_virial(k, s.near, s.U, s.w, flow, s.sources); });
-    share_pairs(s.near, s.U.size(), out[1], [&](std::size_t k) { return s.sources ? pair_repulsion_virial(k, s.near) : Sym3{}; });
+    share_pairs(s.near, s.U.size(), out[0], [&](std::size_t pk) {
+      return slot_[pk] == kNone ? Sym3{} : pair_contact_virial(slot_[pk], s.near, s.U, s.w, flow, s.sources);
+    });
+    share_pairs(s.near, s.U.size(), out[1], [&](std::size_t pk) {
+      return s.sources && slot_[pk] != kNone ? pair_repulsion_virial(slot_[pk], s.near) : Sym3{};
+    });
   }
   void forces(const TermSolution& s, std::vector<Vec3>* F, std::vector<Vec3>* T) const override {
     forces(s.near, s.U, s.w, s.rate, F[0], T[0], true, false);
@@ -129,12 +138,13 @@ class ContactTerm final : public Term {
                const KinematicsList* kin, double dt, const LinearFlow& flow, int threads, double step = 0.0) {
     dt_ = implicit() ? step : 0.0;
     unit_ = flow.at(1.0);
-    const std::size_t m = near.size();
+    select(near, base);
+    const std::size_t m = at_.size();
     rec_.resize(m);
     hist_.resize(m);
     switches_.assign(m, 0);
     par_for(m, threads, [&](std::size_t k) {
-      const NearPair& q = near[k];
+      const NearPair& q = near[at_[k]];
       ContactRecord& r = rec_[k];
       r = ContactRecord{};
       r.i = static_cast<std::uint32_t>(q.i);
@@ -177,22 +187,23 @@ class ContactTerm final : public Term {
     return out;
   }
 
-  // Kinematics of pair k for the fluctuation velocities (U', ω') at rate γ̇ (lab frame).
+  // Kinematics of record k for the fluctuation velocities (U', ω') at rate γ̇ (lab frame).
   contact::ContactKinematics pair_kinematics(std::size_t k, const std::vector<NearPair>& near,
                                              const std::vector<Vec3>& U, const std::vector<Vec3>& w,
                                              const LinearFlow& flow) const noexcept {
-    const NearPair& q = near[k];
+    const NearPair& q = near[at_[k]];
     return contact::contact_kinematics(rec_[k].g, U[q.i], w[q.i] + flow.omega(),
                                        U[q.j] + flow.relative_velocity(q.d), w[q.j] + flow.omega());
   }
 
-  // Kinematics of every pair of `near` for the fluctuation velocities (U', ω') at rate γ̇, with the
-  // end-of-step loads and verdicts of the implicit scheme.
+  // Kinematics of every record (the pairs of `near` the term acts on, which hold every pair whose
+  // history a step carries) for the fluctuation velocities (U', ω') at rate γ̇, with the end-of-step
+  // loads and verdicts of the implicit scheme.  Sorted by key.
   KinematicsList kinematics(const std::vector<NearPair>& near, const std::vector<Vec3>& U,
                             const std::vector<Vec3>& w, double rate, int threads = 1) const {
-    KinematicsList out(near.size());
+    KinematicsList out(rec_.size());
     const LinearFlow flow = unit_.at(rate);
-    par_for(near.size(), threads, [&](std::size_t k) {
+    par_for(rec_.size(), threads, [&](std::size_t k) {
       out[k].key = pair_key(rec_[k].i, rec_[k].j);
       out[k].kin = pair_kinematics(k, near, U, w, flow);
       if (implicit() && rec_[k].in_contact) {
@@ -231,16 +242,17 @@ class ContactTerm final : public Term {
   // added to its pair block of A (which holds drag and lubrication only).
   void pair_coefficients(BlockMatrix& A, std::size_t k) const {
     const ContactRecord& r = rec_[k];
+    const std::size_t pk = at_[k];
     coef_[k] = r.in_contact ? contact::implicit_coefficients(p_, r.g, state(k), dt_) : contact::ContactCoefficients{};
     aff_[k] = Affine{};
     if (!r.in_contact) return;
     const contact::ContactCoefficients& c = coef_[k];
     if (A.compact()) {
-      CompactPair& cp = A.compact_pair(k);
+      CompactPair& cp = A.compact_pair(pk);
       cp.XA += c.XA; cp.YA += c.YA; cp.YB11 += c.YB11; cp.YB21 += c.YB21; cp.YC12 += c.YC12; cp.YC21 += c.YC21;
     } else {
-      add_block(A.upper(k), BlockMatrix::expand(compact_of(r.n, c), false));
-      if (!A.symmetric()) add_block(A.lower(k), BlockMatrix::expand(compact_of(r.n, c), true));
+      add_block(A.upper(pk), BlockMatrix::expand(compact_of(r.n, c), false));
+      if (!A.symmetric()) add_block(A.lower(pk), BlockMatrix::expand(compact_of(r.n, c), true));
     }
     // the forces of the pair moving affinely at unit rate: U1 = 0, U2 = d_y e_x, ω = Ω∞
     const LinearFlow unit = unit_;
@@ -268,7 +280,8 @@ class ContactTerm final : public Term {
   void accumulate_body(BlockMatrix& A, std::size_t b, double* s0, double* s1) const {
     for (std::size_t e = A.entries_begin(b); e < A.entries_end(b); ++e) {
       const std::uint32_t code = A.entry(e);
-      const std::size_t k = code >> 1;
+      const std::size_t k = slot_[code >> 1];
+      if (k == kNone) continue;  // a pair the term does not act on adds nothing
       const ContactRecord& r = rec_[k];
       const bool first = (code & 1u) == 0u;
       const double sgn = first ? 1.0 : -1.0;
@@ -297,7 +310,7 @@ class ContactTerm final : public Term {
     for (std::size_t k = 0; k < rec_.size(); ++k) {
       contact::RankOne ro[2];
       const int m = pair_rank_ones(k, ro);
-      for (int t = 0; t < m; ++t) A.add_rank_one(k, ro[t].c, ro[t].w, ro[t].w + 6);
+      for (int t = 0; t < m; ++t) A.add_rank_one(at_[k], ro[t].c, ro[t].w, ro[t].w + 6);
     }
   }
 
@@ -312,7 +325,7 @@ class ContactTerm final : public Term {
                                      const double* b0_base, const double* b1_base) const {
     std::vector<std::size_t> bodies;
     for (std::size_t k : changed_) {
-      A.compact_pair(k) = base.compact_pair(k);
+      A.compact_pair(at_[k]) = base.compact_pair(at_[k]);
       pair_coefficients(A, k);
       bodies.push_back(rec_[k].i);
       bodies.push_back(rec_[k].j);
@@ -330,12 +343,14 @@ class ContactTerm final : public Term {
     for (std::size_t k = 0; k < rec_.size(); ++k) {  // the list in pair order, as add_to builds it
       contact::RankOne ro[2];
       const int m = pair_rank_ones(k, ro);
-      for (int t = 0; t < m; ++t) A.push_rank_one(k, ro[t].c, ro[t].w, ro[t].w + 6);
+      for (int t = 0; t < m; ++t) A.push_rank_one(at_[k], ro[t].c, ro[t].w, ro[t].w + 6);
     }
     for (std::size_t b : bodies)  // their diagonal parts, in pair order (add_rank_one's order for one body)
       for (std::size_t e = A.entries_begin(b); e < A.entries_end(b); ++e) {
+        const std::size_t k = slot_[A.entry(e) >> 1];
+        if (k == kNone) continue;
         contact::RankOne ro[2];
-        const int m = pair_rank_ones(A.entry(e) >> 1, ro);
+        const int m = pair_rank_ones(k, ro);
         const int half = (A.entry(e) & 1u) == 0u ? 0 : 6;  // this body's half of w
         for (int t = 0; t < m; ++t) add_outer(A.diag(b), -ro[t].c, ro[t].w + half, ro[t].w + half);
       }
@@ -417,7 +432,7 @@ class ContactTerm final : public Term {
     return count;
   }
 
-  // Contact forces of pair k at the fluctuation velocities (U', ω') and rate γ̇:
+  // Contact forces of record k at the fluctuation velocities (U', ω') and rate γ̇:
   // source (if `springs`) plus the resistance part; force on i, torques on i, j.
   void pair_force(std::size_t k, const std::vector<NearPair>& near, const std::vector<Vec3>& U,
                   const std::vector<Vec3>& w, const LinearFlow& flow, bool springs, Vec3& F1, Vec3& T1,
@@ -426,7 +441,7 @@ class ContactTerm final : public Term {
     F1 = T1 = T2 = Vec3{};
     if (!r.in_contact) return;
     if (p_.lubrication_dashpot) {  // on the lab velocities
-      const NearPair& q = near[k];
+      const NearPair& q = near[at_[k]];
       contact::lubrication_dashpot_force(p_, r.g, U[q.j] + flow.relative_velocity(q.d) - U[q.i],
                                          w[q.i] + flow.omega(), w[q.j] + flow.omega(), F1, T1, T2);
     } else {
@@ -440,23 +455,26 @@ class ContactTerm final : public Term {
   Sym3 contact_virial(const std::vector<NearPair>& near, const std::vector<Vec3>& U, const std::vector<Vec3>& w,
                       double rate, bool springs, int threads) const {
     const LinearFlow flow = unit_.at(rate);
-    return det_sum<Sym3>(rec_.size(), threads,
-                         [&](std::size_t k) -> Sym3 { return pair_contact_virial(k, near, U, w, flow, springs); });
+    return det_sum<Sym3>(near.size(), threads, [&](std::size_t pk) -> Sym3 {
+      return slot_[pk] == kNone ? Sym3{} : pair_contact_virial(slot_[pk], near, U, w, flow, springs);
+    });
   }
   Sym3 repulsion_virial(const std::vector<NearPair>& near, int threads) const {
     if (p_.F_R == 0.0) return Sym3{};
-    return det_sum<Sym3>(rec_.size(), threads, [&](std::size_t k) -> Sym3 { return pair_repulsion_virial(k, near); });
+    return det_sum<Sym3>(near.size(), threads, [&](std::size_t pk) -> Sym3 {
+      return slot_[pk] == kNone ? Sym3{} : pair_repulsion_virial(slot_[pk], near);
+    });
   }
   Sym3 pair_contact_virial(std::size_t k, const std::vector<NearPair>& near, const std::vector<Vec3>& U,
                            const std::vector<Vec3>& w, const LinearFlow& flow, bool springs = true) const {
     if (!rec_[k].in_contact) return Sym3{};
     Vec3 F1, T1, T2;
     pair_force(k, near, U, w, flow, springs, F1, T1, T2);
-    return contact::pair_virial_sym(near[k].d, -F1);
+    return contact::pair_virial_sym(near[at_[k]].d, -F1);
   }
   Sym3 pair_repulsion_virial(std::size_t k, const std::vector<NearPair>& near) const {
     if (p_.F_R == 0.0) return Sym3{};
-    return contact::pair_virial_sym(near[k].d, -rec_[k].Frep1);
+    return contact::pair_virial_sym(near[at_[k]].d, -rec_[k].Frep1);
   }
 
   // Contact and repulsion force and torque on every body at the solved velocities.
@@ -467,7 +485,7 @@ class ContactTerm final : public Term {
     T.assign(U.size(), Vec3{});
     for (std::size_t k = 0; k < rec_.size(); ++k) {
       const ContactRecord& r = rec_[k];
-      const NearPair& q = near[k];
+      const NearPair& q = near[at_[k]];
       Vec3 F1{}, T1{}, T2{};
       if (contact_part) pair_force(k, near, U, w, flow, true, F1, T1, T2);
       if (repulsion_part) F1 += r.Frep1;
@@ -514,7 +532,10 @@ class ContactTerm final : public Term {
     return s;
   }
 
+  // The records: the pairs of the list the term acts on (prepare), in the list's order.
   const std::vector<ContactRecord>& records() const noexcept { return rec_; }
+  // The list index of record k.
+  std::size_t pair_index(std::size_t k) const noexcept { return at_[k]; }
 
  private:
   LinearFlow unit_{};
@@ -540,6 +561,28 @@ class ContactTerm final : public Term {
     r.T1 = cf.T1;
     r.T2 = cf.T2;
   }
+  // The pairs of `near` the term acts on (at_, in the list's order) and the map back (slot_): those in
+  // contact, those whose history `base` holds (the step carries it with their kinematics, so the
+  // corrector's must be there too), and with repulsion every pair.  Both lists are sorted by key.
+  void select(const std::vector<NearPair>& near, const HistoryList& base) {
+    const std::size_t m = near.size();
+    at_.clear();
+    slot_.assign(m, kNone);
+    const bool all = p_.F_R != 0.0;
+    std::size_t p = 0;
+    for (std::size_t k = 0; k < m; ++k) {
+      const NearPair& q = near[k];
+      bool in = all || q.h < 0.0;
+      if (!in && p < base.size()) {
+        const std::uint64_t key = pair_key(static_cast<std::uint32_t>(q.i), static_cast<std::uint32_t>(q.j));
+        while (p < base.size() && base[p].key < key) ++p;
+        in = p < base.size() && base[p].key == key;
+      }
+      if (!in) continue;
+      slot_[k] = at_.size();
+      at_.push_back(static_cast<std::uint32_t>(k));
+    }
+  }
   static CompactPair compact_of(const Vec3& n, const contact::ContactCoefficients& c) noexcept {
     CompactPair p;
     p.n = n;
@@ -553,6 +596,9 @@ class ContactTerm final : public Term {
   contact::ContactParams p_;
   ContactSolveParams s_;
   double dt_ = 0.0;
+  static constexpr std::size_t kNone = static_cast<std::size_t>(-1);
+  std::vector<std::uint32_t> at_;  // record k is pair at_[k] of the list
+  std::vector<std::size_t> slot_;  // list index -> record, or kNone
   std::vector<ContactRecord> rec_;
   std::vector<contact::ContactHistory> hist_;
   std::vector<contact::ActiveState> next_;
