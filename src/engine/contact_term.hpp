@@ -524,10 +524,11 @@ class ContactTerm final : public Term {
       ov.push_back(-r.h / std::min(r.g.a1, r.g.a2));
     }
     for (unsigned char t : touched) s.bodies_in_contact += t;
-    if (!ov.empty()) {
-      std::sort(ov.begin(), ov.end());
-      s.max_overlap_a = ov.back();
-      s.p99_overlap_a = ov[static_cast<std::size_t>(std::floor(0.99 * static_cast<double>(ov.size() - 1)))];
+    if (!ov.empty()) {  // the largest and the 99th percentile (the element of rank ⌊0.99 (n − 1)⌋)
+      const auto p99 = ov.begin() + static_cast<std::ptrdiff_t>(std::floor(0.99 * static_cast<double>(ov.size() - 1)));
+      std::nth_element(ov.begin(), p99, ov.end());
+      s.p99_overlap_a = *p99;
+      s.max_overlap_a = *std::max_element(p99, ov.end());
     }
     return s;
   }

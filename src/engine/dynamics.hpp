@@ -115,6 +115,7 @@ class ForceBalance {
                 Evaluation& ev, double dt_next = 0.0, bool same_config = false) {
     const std::size_t n = x.size();
     if (n != bodies_) set_bodies(n);  // "auto" threads follow the problem size
+    carry_ = dt;
     nl.update(box, x.data(), a.data(), n);
     nl.interacting(box, x.data(), a.data(), n, ev.near, threads_);
     const std::vector<NearPair>& near = ev.near;
@@ -191,7 +192,7 @@ class ForceBalance {
   // Forget the warm starts (a new configuration unrelated to the last one).
   void reset_guess() {
     guess_.clear(); guess0_.clear(); guess1_.clear();
-    for (auto& p : prev_) p.clear();
+    for (auto& w : warm_) w = Warm{};
   }
   static constexpr double kTrialTol = 1e-4;  // solver tolerance of the contact set's trial passes
   bool incremental_ = true;  // a later pass of the contact set rebuilds only what the set changed (same result)
@@ -294,18 +295,29 @@ class ForceBalance {
 
   void solve(const std::vector<double>& b, std::vector<double>& x, std::int64_t step,
              const std::vector<NearPair>& near, Evaluation& ev, bool first, double tol = 0.0) {
-    if (x.size() != b.size()) x.assign(b.size(), 0.0);
-    std::vector<double>& prev = prev_[&x == &guess_ ? 0 : (&x == &guess0_ ? 1 : 2)];
-    if (!first) {
-      // a later pass of the contact set: start from the last pass
-    } else if (prev.size() == x.size()) {
-      for (std::size_t k = 0; k < x.size(); ++k) {  // x ← 2x − prev, prev ← x
+    Warm& wm = warm_[&x == &guess_ ? 0 : (&x == &guess0_ ? 1 : 2)];
+    if (x.size() != b.size()) {
+      x.assign(b.size(), 0.0);
+      wm = Warm{};
+    }
+    // The warm start of a first solve (later passes of the contact set start from the last pass):
+    //  * a configuration of the step last solved (the predictor–corrector's corrected configuration, O(dt²)
+    //    from its predicted one): that solution;
+    //  * the next step's: the linear extrapolation in time from the solutions of the last two steps,
+    //    x + (dt/dt_last)(x − prev), dt the step that led here and dt_last the one before.
+    if (first && step != wm.step) {
+      const bool extrapolate = wm.prev_step >= 0 && step == wm.step + 1 && wm.prev_step == wm.step - 1 &&
+                               wm.prev.size() == x.size() && wm.dt > 0.0 && carry_ > 0.0;
+      const double r = extrapolate ? carry_ / wm.dt : 0.0;
+      wm.prev.resize(x.size());
+      for (std::size_t k = 0; k < x.size(); ++k) {  // x ← x + r(x − prev), prev ← x
         const double xk = x[k];
-        x[k] = 2.0 * xk - prev[k];
-        prev[k] = xk;
+        if (extrapolate) x[k] = xk + r * (xk - wm.prev[k]);
+        wm.prev[k] = xk;
       }
-    } else {
-      prev = x;
+      wm.prev_step = wm.step;
+      wm.step = step;
+      wm.dt = carry_;
     }
     const SolveReport rep = solver_.solve(b, x, tol);
     ev.reports[ev.solves < 2 ? ev.solves : 1] = rep;
@@ -392,7 +404,15 @@ class ForceBalance {
   BlockMatrix A_, base_;  // base_: the terms assembled once per configuration (the contact set's passes)
   std::vector<double> b0_base_, b1_base_;  // the sources of the terms assembled once per configuration
   std::vector<double> b0_, b1_, rhs_, guess_, guess0_, guess1_;
-  std::vector<double> prev_[3];
+  // The warm starts' memory, per solution vector (guess_, guess0_, guess1_): the solution of the step
+  // before `step` (prev, at prev_step), and the step dt that led to `step`.
+  struct Warm {
+    std::vector<double> prev;
+    std::int64_t step = -1, prev_step = -1;
+    double dt = 0.0;
+  };
+  Warm warm_[3];
+  double carry_ = 0.0;  // the step that led to the configuration being solved (evaluate's dt)
   LinearFlow unit_{};  // the imposed flow's shape, from the box (flow.hpp)
   std::vector<std::uint64_t> keys_;
   std::size_t bodies_ = 0;  // of the last evaluation (resolve_threads)

@@ -263,3 +263,36 @@ TEST(EngineSimulation, SlidingGuessFromTheLastSolveSavesPasses) {
   EXPECT_NEAR(sxy[1], sxy[0], 0.01 * std::fabs(sxy[0]));
   EXPECT_LE(residual, 1e-5);
 }
+
+// The warm starts (dynamics.hpp, ForceBalance::solve): the predictor–corrector's corrected configuration is
+// O(dt²) from its predicted one, so its solve starts from the predicted solution, and the predicted one from
+// the extrapolation of the last two steps.  Both solves of a step together then cost 1.1–1.4 Euler solves
+// (here 18.6 against 13.5 CG iterations per step; LF_DEM's settings at N = 500: 14.9 against 13.3); with the
+// extrapolation 2x − prev across the stages (the warm start before) they took 2.6–3.2× (here 42.7).  Every
+// solve still meets the tolerance.
+TEST(EngineSimulation, PredictorCorrectorStagesStartFromEachOther) {
+  double it[2];
+  for (int pc = 0; pc < 2; ++pc) {
+    SimulationParams p;
+    p.contact.kn = 1e4;
+    p.contact.kt = 5e3;
+    p.contact_solve.scheme = ContactScheme::explicit_springs;
+    p.stiffness.overlap = 0.0;
+    p.dynamics.threads = 1;
+    p.integrator.scheme = pc ? Scheme::predictor_corrector : Scheme::euler;
+    Simulation sim(packed(150, 0.55, 3), p);
+    for (int k = 0; k < 40; ++k) sim.step();
+    const std::size_t h0 = sim.history().size();
+    for (int k = 0; k < 120; ++k) sim.step();
+    const std::vector<StepRecord>& H = sim.history();
+    double s = 0.0;
+    for (std::size_t k = h0; k < H.size(); ++k) {
+      s += H[k].iterations;
+      EXPECT_LE(H[k].residual, p.dynamics.solver.tol) << "step " << H[k].step;
+    }
+    it[pc] = s / static_cast<double>(H.size() - h0);
+    EXPECT_LE(sim.balance_residual(), p.dynamics.solver.tol);
+  }
+  EXPECT_GT(it[0], 3.0);  // the Euler solves iterate: the comparison means something
+  EXPECT_LE(it[1], 2.0 * it[0]) << "predictor-corrector " << it[1] << ", Euler " << it[0] << " CG iterations per step";
+}
