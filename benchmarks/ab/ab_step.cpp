@@ -13,9 +13,8 @@
 
 #include <string>
 
+#include "../driver.hpp"
 #include "engine/options.hpp"
-#include "engine/packing.hpp"
-#include "engine/simulation.hpp"
 
 using namespace polylub;
 using namespace polylub::engine;
@@ -28,13 +27,8 @@ int main(int argc, char** argv) {
   const int n = std::atoi(argv[1]), warm = std::atoi(argv[6]), steps = std::atoi(argv[7]);
   const double phi = std::atof(argv[2]), mu = std::atof(argv[3]), kn = std::atof(argv[4]);
   const bool stress = std::strcmp(argv[5], "stress") == 0;
-  PackingResult p = random_bidisperse_packing(static_cast<std::size_t>(n), phi, 1.4, 0.5, 1);
-  State st = make_state(p.positions, p.radii, Vec3{p.box[0], p.box[1], p.box[2]});
-  SimulationParams sp;
-  sp.contact.kn = kn;
-  sp.contact.kt = kn / 2;
-  sp.contact.mu_s = mu;
-  sp.dynamics.threads = 1;
+  const State st = bench::driver_state(static_cast<std::size_t>(n), phi, 1);
+  SimulationParams sp = bench::driver_params(kn, mu);
   if (stress) {
     sp.dynamics.control = Control::stress;
     sp.dynamics.stress = 50.0;

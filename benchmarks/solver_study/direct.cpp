@@ -3,7 +3,7 @@
 // factorisation, whose cost does not depend on the contact stiffness, beat the CG at kn = 1e8?
 // N spheres, 1:1.4 bidisperse at equal volumes, mu_s, kn fixed (kt = kn/2), the engine's defaults otherwise,
 // one thread; runs to `strain`, then two steps, and times the solvers on the second step's last pass:
-// SGS-CG from the engine's warm start (2 x_{k-1} - x_{k-2}) and from zero to the engine's tolerance, and
+// SGS-CG from the engine's warm start at equal steps (2 x_{k-1} - x_{k-2}) and from zero to the engine's tolerance, and
 // the direct solve (the pattern's analysis once, the numeric factorisation and the solve per system).
 // The matrix is read from the engine's BlockMatrix by products with unit vectors (a study, not a backend).
 //
@@ -23,8 +23,7 @@
 #include <cstdlib>
 #include <vector>
 
-#include "engine/packing.hpp"
-#include "engine/simulation.hpp"
+#include "../driver.hpp"
 using namespace polylub;
 using namespace polylub::engine;
 
@@ -46,13 +45,8 @@ int main(int argc, char** argv) {
   }
   const int n = std::atoi(argv[1]), seed = std::atoi(argv[6]);
   const double phi = std::atof(argv[2]), mu = std::atof(argv[3]), kn = std::atof(argv[4]), strain = std::atof(argv[5]);
-  PackingResult p = random_bidisperse_packing(n, phi, 1.4, 0.5, seed);
-  SimulationParams sp;
-  sp.contact.kn = kn;
-  sp.contact.kt = kn / 2;
-  sp.contact.mu_s = mu;
-  sp.dynamics.threads = 1;
-  Simulation sim(make_state(p.positions, p.radii, Vec3{p.box[0], p.box[1], p.box[2]}), sp);
+  const SimulationParams sp = bench::driver_params(kn, mu);
+  Simulation sim(bench::driver_state(n, phi, seed), sp);
   sim.run_to(strain);
   sim.step();
   const std::vector<double> x2 = sim.balance().solution();

@@ -5,7 +5,7 @@
 // one thread; runs to `strain`, then three steps.  The file holds the matrix
 // of the third step's last pass (dense, from 6N products with unit vectors),
 // its right-hand side, its solution and the warm start the engine extrapolates
-// for it (2 x_{k-1} − x_{k-2}); `<out>.pos` the centres and radii before that
+// for it at equal steps (2 x_{k-1} − x_{k-2}; the engine scales the difference by the steps' ratio); `<out>.pos` the centres and radii before that
 // step and the box (Lx, Ly, Lz, strain).
 //
 //   g++ -std=c++17 -O2 -march=native -Iinclude -Isrc benchmarks/solver_study/dump_system.cpp -o /tmp/dump_system
@@ -15,8 +15,7 @@
 #include <string>
 #include <vector>
 
-#include "engine/packing.hpp"
-#include "engine/simulation.hpp"
+#include "../driver.hpp"
 using namespace polylub;
 using namespace polylub::engine;
 
@@ -28,14 +27,7 @@ int main(int argc, char** argv) {
   const int n = std::atoi(argv[1]), seed = std::atoi(argv[6]);
   const double phi = std::atof(argv[2]), mu = std::atof(argv[3]), kn = std::atof(argv[4]), strain = std::atof(argv[5]);
   const std::string out = argv[7];
-  PackingResult p = random_bidisperse_packing(n, phi, 1.4, 0.5, seed);
-  State st = make_state(p.positions, p.radii, Vec3{p.box[0], p.box[1], p.box[2]});
-  SimulationParams sp;
-  sp.contact.kn = kn;
-  sp.contact.kt = kn / 2;
-  sp.contact.mu_s = mu;
-  sp.dynamics.threads = 1;
-  Simulation sim(st, sp);
+  Simulation sim(bench::driver_state(n, phi, seed), bench::driver_params(kn, mu));
   sim.run_to(strain);
   sim.step();
   const std::vector<double> x2 = sim.balance().solution();

@@ -11,7 +11,7 @@
 //    active set that dynamics.hpp iterates with the solve (`update_states`).
 //  * Explicit scheme (the reference of the tests): the capped spring forces
 //    at the start of the step go to b0; only the dashpots are in the matrix.
-//  * The term keeps records only for the pairs its laws act on (`active`):
+//  * The term keeps records only for the pairs its laws act on (`select`):
 //    those in contact, those whose history the step carries (in `base`), and,
 //    with repulsion, every pair of the list.  Record k is pair at_[k] of the
 //    list, in the list's order; slot_ maps back.  A pair outside contributes
@@ -535,8 +535,6 @@ class ContactTerm final : public Term {
 
   // The records: the pairs of the list the term acts on (prepare), in the list's order.
   const std::vector<ContactRecord>& records() const noexcept { return rec_; }
-  // The list index of record k.
-  std::size_t pair_index(std::size_t k) const noexcept { return at_[k]; }
 
  private:
   LinearFlow unit_{};
