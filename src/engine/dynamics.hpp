@@ -250,9 +250,8 @@ class ForceBalance {
   }
 
   // The velocities for the assembled system, under rate or stress control.
-  // first: the first solve at this configuration (the warm start is
-  // extrapolated from the last two configurations; later passes of the
-  // contact set start from the last pass).
+  // first: the first solve at this configuration (its warm start follows the
+  // steps, `solve`; later passes of the contact set start from the last pass).
   void solve_all(const std::vector<NearPair>& near, const std::vector<double>& a, double V, std::int64_t step,
                  Evaluation& ev, bool first, double tol) {
     const std::size_t n = a.size();
