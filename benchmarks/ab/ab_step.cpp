@@ -51,12 +51,14 @@ int main(int argc, char** argv) {
   for (int k = 0; k < steps; ++k) sim.step();
   const double w = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const auto& H = sim.history();
-  long it = 0;
+  long it = 0, passes = 0;
   double sxy = 0.0;
   for (std::size_t k = h0; k < H.size(); ++k) {
     it += H[k].iterations;
+    passes += H[k].contacts.passes;
     sxy += H[k].stress.total().xy;
   }
-  std::printf("%.4f ms/step %.2f it/step <sxy> %.17g\n", 1e3 * w / steps, double(it) / steps, sxy / steps);
+  std::printf("%.4f ms/step %.2f it/step <sxy> %.17g %.2f passes/step\n", 1e3 * w / steps, double(it) / steps,
+              sxy / steps, double(passes) / steps);
   return 0;
 }

@@ -61,7 +61,7 @@ inline constexpr bool kFormMatrixScalars[] = {
 // The scalars of a form with the structure (P1) (kernels::<kernel>_scalars,
 // kFormMatrixScalars: for a "matrix" form only those of the velocity blocks);
 // zeros for the others, whose pair matrix is the kernel's (kernels::<kernel>_matrix).
-inline Resistance form_scalars(Form form, double a, double b, double xi, const PairOptions& opt) noexcept {
+POLYLUB_INLINE Resistance form_scalars(Form form, double a, double b, double xi, const PairOptions& opt) noexcept {
   switch (form) {
 #define POLYLUB_FORM_SCALARS(name, kernel, simd, flow, full, scalars) \
   POLYLUB_IF_##scalars(case Form::name: return kernels::kernel##_scalars(a, b, xi, opt);)

@@ -67,6 +67,45 @@ inline void add_diagonal_block(Block6& D, const CompactPair& c, double YC11, dou
   }
 }
 
+// The sum of D_11 or D_22 of (P1) over a body's pairs, kept in the structure's
+// 17 numbers and written into the body's 6×6 block once:
+//     D_uu = Σ Y_A I + Σ (X_A − Y_A) nn,       D_ωω = Σ Y_C I − Σ Y_C nn,
+//     D_uω = [b]×,  D_ωu = −[b]×,  b = Σ y n,  y = Y_B^11 (first) or −Y_B^21,
+// the terms of add_diagonal_block above, summed per entry instead of per block
+// (equal to it to rounding).
+struct DiagonalSum {
+  double ya = 0, yc = 0;    // Σ Y_A, Σ Y_C
+  double A[6] = {};         // Σ (X_A − Y_A) nn: xx, yy, zz, xy, xz, yz
+  double C[6] = {};         // Σ Y_C nn, the same order
+  double bx = 0, by = 0, bz = 0;
+
+  void add(const CompactPair& c, double YC11, double YC22, bool first) noexcept {
+    const Vec3& n = c.n;
+    const double x = c.XA - c.YA, yc_ = first ? YC11 : YC22, y = first ? c.YB11 : -c.YB21;
+    ya += c.YA;
+    yc += yc_;
+    const double nn[6] = {n.x * n.x, n.y * n.y, n.z * n.z, n.x * n.y, n.x * n.z, n.y * n.z};
+    for (int t = 0; t < 6; ++t) {
+      A[t] += x * nn[t];
+      C[t] += yc_ * nn[t];
+    }
+    bx += y * n.x; by += y * n.y; bz += y * n.z;
+  }
+  // D += the sum (symmetric bit for bit).
+  void add_to(Block6& D) const noexcept {
+    const int ix[3][3] = {{0, 3, 4}, {3, 1, 5}, {4, 5, 2}};
+    for (int r = 0; r < 3; ++r)
+      for (int k = 0; k < 3; ++k) {
+        const double id = r == k ? 1.0 : 0.0;
+        D[6 * r + k] += A[ix[r][k]] + id * ya;
+        D[6 * (r + 3) + k + 3] += id * yc - C[ix[r][k]];
+      }
+    // D_uω += [b]×, whose rows are (0, −b_z, b_y), (b_z, 0, −b_x), (−b_y, b_x, 0); D_ωu −= [b]×
+    D[4] -= bz;  D[5] += by;  D[9] += bz;  D[11] -= bx; D[15] -= by; D[16] += bx;
+    D[19] += bz; D[20] -= by; D[24] -= bz; D[26] += bx; D[30] += by; D[31] -= bx;
+  }
+};
+
 // A coupling block of (P1) as one sphere's row sees it: R_12 (the row of
 // sphere 1, the columns of 2) or, lower, R_21, each of the form
 //     [[−A, b1 [n]×], [b2 [n]×, c P]],   A = X_A nn + Y_A P,

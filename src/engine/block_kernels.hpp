@@ -22,6 +22,16 @@
 
 namespace polylub::engine {
 
+// The triangular loops of the 6×6 factors unrolled in full: their bounds are then constants, and the
+// compiler emits straight-line code (the same operations in the same order, so the same bits).
+#if defined(__GNUC__) && !defined(__clang__)
+#define POLYLUB_UNROLL6 _Pragma("GCC unroll 6")
+#elif defined(__clang__)
+#define POLYLUB_UNROLL6 _Pragma("unroll")
+#else
+#define POLYLUB_UNROLL6
+#endif
+
 // 6×6 block factor: Cholesky for SPD blocks, partial-pivot LU otherwise.
 struct BlockFactor {
   double L[36] = {};
@@ -65,17 +75,23 @@ struct BlockFactor {
   void inverse(Block6& out) const noexcept {
     if (!lu) {
       double M[36] = {};  // C⁻¹, lower triangular, row-major
+      POLYLUB_UNROLL6
       for (int j = 0; j < 6; ++j) {
         M[6 * j + j] = rdiag[j];
+        POLYLUB_UNROLL6
         for (int i = j + 1; i < 6; ++i) {
           double s = 0.0;
+          POLYLUB_UNROLL6
           for (int k = j; k < i; ++k) s += L[6 * i + k] * M[6 * k + j];
           M[6 * i + j] = -s * rdiag[i];
         }
       }
+      POLYLUB_UNROLL6
       for (int r = 0; r < 6; ++r)
+        POLYLUB_UNROLL6
         for (int c = 0; c <= r; ++c) {  // (C⁻ᵀ C⁻¹)_rc = Σ_{k ≥ r} M_kr M_kc
           double s = 0.0;
+          POLYLUB_UNROLL6
           for (int k = r; k < 6; ++k) s += M[6 * k + r] * M[6 * k + c];
           out[6 * c + r] = s;
           out[6 * r + c] = s;
@@ -93,14 +109,18 @@ struct BlockFactor {
  private:
   bool cholesky(const Block6& A) noexcept {
     lu = false;
+    POLYLUB_UNROLL6
     for (int j = 0; j < 6; ++j) {
       double d = A[6 * j + j];
+      POLYLUB_UNROLL6
       for (int k = 0; k < j; ++k) d -= L[6 * j + k] * L[6 * j + k];
       if (!(d > 0.0)) return false;
       L[6 * j + j] = std::sqrt(d);
       rdiag[j] = 1.0 / L[6 * j + j];
+      POLYLUB_UNROLL6
       for (int i = j + 1; i < 6; ++i) {
         double s = A[6 * i + j];
+        POLYLUB_UNROLL6
         for (int k = 0; k < j; ++k) s -= L[6 * i + k] * L[6 * j + k];
         L[6 * i + j] = s * rdiag[j];
       }

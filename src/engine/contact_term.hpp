@@ -278,6 +278,8 @@ class ContactTerm final : public Term {
   // Body b's contact parts: its diagonal block, its sources s0 (springs,
   // friction, repulsion) and s1 (affine part), over its entries in pair order.
   void accumulate_body(BlockMatrix& A, std::size_t b, double* s0, double* s1) const {
+    DiagonalSum sum;
+    bool any = false;
     for (std::size_t e = A.entries_begin(b); e < A.entries_end(b); ++e) {
       const std::uint32_t code = A.entry(e);
       const std::size_t k = slot_[code >> 1];
@@ -290,11 +292,13 @@ class ContactTerm final : public Term {
       s0[0] += F.x; s0[1] += F.y; s0[2] += F.z;
       s0[3] += T.x; s0[4] += T.y; s0[5] += T.z;
       if (!r.in_contact) continue;
-      add_diagonal_block(A.diag(b), compact_of(r.n, coef_[k]), coef_[k].YC11, coef_[k].YC22, first);
+      sum.add(compact_of(r.n, coef_[k]), coef_[k].YC11, coef_[k].YC22, first);
+      any = true;
       const Vec3 Fa = sgn * aff_[k].F1, Ta = first ? aff_[k].T1 : aff_[k].T2;
       s1[0] += Fa.x; s1[1] += Fa.y; s1[2] += Fa.z;
       s1[3] += Ta.x; s1[4] += Ta.y; s1[5] += Ta.z;
     }
+    if (any) sum.add_to(A.diag(b));
   }
 
   // Resistance blocks into A (pairs = near, finalized), the sources into b0
@@ -304,7 +308,11 @@ class ContactTerm final : public Term {
     coef_.resize(rec_.size());
     aff_.resize(rec_.size());
     par_for(rec_.size(), threads, [&](std::size_t k) { pair_coefficients(A, k); });
-    par_for(A.bodies(), threads, [&](std::size_t b) { accumulate_body(A, b, b0 + 6 * b, b1 + 6 * b); });
+    touched_.assign(A.bodies(), 0);  // the bodies of the term's pairs: the others have nothing to add
+    for (const ContactRecord& r : rec_) touched_[r.i] = touched_[r.j] = 1;
+    par_for(A.bodies(), threads, [&](std::size_t b) {
+      if (touched_[b]) accumulate_body(A, b, b0 + 6 * b, b1 + 6 * b);
+    });
     // the anisotropic (rank-one) parts of the sliding contacts (C6), in pair order
     if (!implicit()) return;
     for (std::size_t k = 0; k < rec_.size(); ++k) {
@@ -598,6 +606,7 @@ class ContactTerm final : public Term {
   static constexpr std::size_t kNone = static_cast<std::size_t>(-1);
   std::vector<std::uint32_t> at_;  // record k is pair at_[k] of the list
   std::vector<std::size_t> slot_;  // list index -> record, or kNone
+  mutable std::vector<unsigned char> touched_;  // add_to: whether a body has a record
   std::vector<ContactRecord> rec_;
   std::vector<contact::ContactHistory> hist_;
   std::vector<contact::ActiveState> next_;

@@ -130,11 +130,14 @@ class LubricationTerm final : public Term {
     rec_.resize(m);
     if (!structured_matrix()) gen_.resize(m);
     symmetric_ = true;
-    std::vector<unsigned char> asym(m, 0);
+    // a pair matrix may be non-symmetric only for the kernel forms and at order "full"
+    std::vector<unsigned char> asym(!structured_matrix() || p_.order == Order::full ? m : 0, 0);
     par_for(m, threads, [&](std::size_t k) {
       const NearPair& q = near[k];
       Rec& r = rec_[k];
-      r = Rec{};
+      // A structured form writes every field below (a pair out of range, ξ < 0, is read by no one); the kernel
+      // forms' pairs start from zeros.
+      if (!structured_matrix()) r = Rec{};
       r.n = (1.0 / q.r) * q.d;
       r.d = q.d;
       r.h = q.h;
@@ -179,6 +182,7 @@ class LubricationTerm final : public Term {
     par_for(A.bodies(), threads, [&](std::size_t b) {
       Block6& D = A.diag(b);
       double* bb = b1 + 6 * b;
+      DiagonalSum sum;  // the structured forms' diagonal parts, written once
       for (std::size_t e = A.entries_begin(b); e < A.entries_end(b); ++e) {
         const std::uint32_t code = A.entry(e);
         const std::size_t k = code >> 1;
@@ -186,7 +190,7 @@ class LubricationTerm final : public Term {
         const Rec& r = rec_[k];
         if (r.xi < 0.0) continue;
         if (structured_matrix()) {
-          diag_closed(r, first, D);
+          sum.add(compact(r), r.YC11, r.YC22, first);
         } else {
           const Block6& G = first ? gen_[k].dii : gen_[k].djj;
           for (int t = 0; t < 36; ++t) D[t] += G[t];
@@ -194,6 +198,7 @@ class LubricationTerm final : public Term {
         const double* s = r.src + (first ? 0 : 6);
         for (int t = 0; t < 6; ++t) bb[t] += s[t];
       }
+      if (structured_matrix()) sum.add_to(D);
     });
   }
 

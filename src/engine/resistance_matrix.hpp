@@ -25,6 +25,7 @@ namespace polylub::engine {
 using polylub::Block6;
 using polylub::CompactPair;
 using polylub::add_diagonal_block;
+using polylub::DiagonalSum;
 using polylub::coupling_block;
 
 // B += s a bᵀ (6-vectors a, b).

@@ -173,3 +173,51 @@ TEST(PairOperator, ApplyIsTheBlocksAndTheKernel) {
     EXPECT_EQ(a.F2.x, -a.F1.x);
   }
 }
+
+// DiagonalSum (pair_operator.hpp), the engine's per-body accumulation of D_11 and D_22 in the structure's 17
+// numbers: for a body with seven pairs, in either role, its block equals the sum of add_diagonal_block, and
+// its product with the body's velocity is minus the force and torque that apply() gives with every partner
+// at rest (the kernel's operator, checked against the kernel above).
+TEST(PairOperator, DiagonalSumIsTheSumOfTheBodysBlocks) {
+  std::mt19937_64 g(29);
+  std::normal_distribution<double> N;
+  for (int trial = 0; trial < 20; ++trial) {
+    Block6 ref{}, got{};
+    for (int i = 0; i < 6; ++i)  // the body's block before (drag, other terms): symmetric
+      for (int j = 0; j <= i; ++j) ref[6 * i + j] = ref[6 * j + i] = got[6 * i + j] = got[6 * j + i] = N(g);
+    DiagonalSum sum;
+    const Vec3 U{N(g), N(g), N(g)}, w{N(g), N(g), N(g)}, zero{};
+    double F[6] = {0, 0, 0, 0, 0, 0};
+    for (int k = 0; k < 7; ++k) {
+      const PairInput in = draw(g, std::pow(10.0, -4 + 0.5 * k));
+      const PairOptions opt;
+      const PairFrameT<double> f = make_frame(in, opt);
+      const Resistance r = resistance(in.a, in.b, f.xi, opt.order, opt.pair_only, kGroupABC);
+      CompactPair c;
+      c.n = f.n;
+      c.XA = r.XA11; c.YA = r.YA11; c.YB11 = r.YB11; c.YB21 = r.YB21; c.YC12 = r.YC12; c.YC21 = r.YC21;
+      const bool first = (k + trial) % 2 == 0;
+      add_diagonal_block(ref, c, r.YC11, r.YC22, first);
+      sum.add(c, r.YC11, r.YC22, first);
+      const PairForces p = first ? apply(c, r.YC11, r.YC22, U, w, zero, zero) : apply(c, r.YC11, r.YC22, zero, zero, U, w);
+      const Vec3 Fb = first ? p.F1 : p.F2, Tb = first ? p.T1 : p.T2;
+      const double v[6] = {Fb.x, Fb.y, Fb.z, Tb.x, Tb.y, Tb.z};
+      for (int i = 0; i < 6; ++i) F[i] += v[i];
+    }
+    const Block6 before = got;
+    sum.add_to(got);
+    double big = 0;
+    for (double x : ref) big = std::max(big, std::abs(x));
+    for (int t = 0; t < 36; ++t) EXPECT_NEAR(got[t], ref[t], 1e-14 * big) << t;
+    for (int i = 0; i < 6; ++i)
+      for (int j = i + 1; j < 6; ++j) EXPECT_EQ(got[6 * i + j], got[6 * j + i]);  // symmetric bit for bit
+    const double V[6] = {U.x, U.y, U.z, w.x, w.y, w.z};
+    double fbig = 0;
+    for (double x : F) fbig = std::max(fbig, std::abs(x));
+    for (int i = 0; i < 6; ++i) {
+      double y = 0;
+      for (int j = 0; j < 6; ++j) y += (got[6 * i + j] - before[6 * i + j]) * V[j];
+      EXPECT_NEAR(-y, F[i], 1e-11 * fbig) << i;
+    }
+  }
+}
