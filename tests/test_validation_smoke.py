@@ -94,6 +94,36 @@ def test_rigid_branches_collector(tmp_path, monkeypatch):
     assert fit["phi_range"] == [0.48, 0.54]  # the bound is not fitted
 
 
+def test_rigid_branches_refit(tmp_path, monkeypatch):
+    """validation/rigid_branches.py refit: the committed table's bound flags follow BOUNDS and the fit is redone
+    from its rows: a point taken out of BOUNDS enters the fit, which recovers phi_J from values that follow
+    eta_r = C (1 - phi/phi_J)^-2 exactly; the other columns are kept."""
+    import rigid_branches as rb
+    phi_j, c = 0.645, 1.1
+    rows = []
+    for phi in (0.58, 0.60, 0.62, 0.63):
+        eta = c * (1 - phi / phi_j) ** -2
+        rows.append({col: 0.0 for col in rb.COLUMNS} | dict(friction=0.0, phi=phi, eta_r=eta, eta_r_err=0.02 * eta,
+                                                            N2=-0.1 * eta, seeds=2, bound=True))
+    path = tmp_path / "table.csv"
+    with open(path, "w", encoding="utf-8") as f:
+        w = rb.csv.writer(f, lineterminator="\n")
+        w.writerow(rb.COLUMNS)
+        for r in rows:
+            w.writerow([f"{r[k]:.6g}" if isinstance(r[k], float) else r[k] for k in rb.COLUMNS])
+    monkeypatch.setattr(rb, "BRANCHES", {0.0: (0.58, 0.60, 0.62, 0.63)})
+    monkeypatch.setattr(rb, "BOUNDS", {(0.0, 0.63)})
+    monkeypatch.setattr(rb, "FIT_FROM", {0.0: 0.58})
+    out, fit = rb.cmd_refit(str(path), str(tmp_path / "fits.json"), None)
+    assert [r["bound"] for r in out] == [False, False, False, True]
+    again = rb.read_csv(str(path))
+    assert [r["bound"] for r in again] == [False, False, False, True]
+    assert again[1]["N2"] == pytest.approx(rows[1]["N2"], rel=1e-5)
+    assert fit["0"]["phi_range"] == [0.58, 0.62]
+    assert fit["0"]["phi_J"] == pytest.approx(phi_j, abs=5e-4)
+    assert json.loads((tmp_path / "fits.json").read_text())["0"]["phi_J"] == pytest.approx(fit["0"]["phi_J"])
+
+
 def test_tolerance_budget_smoke():
     """validation/tolerance_budget.py: the error of a solve falls with its tolerance, and the default's is
     within the budget (the figures at N = 200 and 500: docs/engine.md §5)."""

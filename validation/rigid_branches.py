@@ -4,6 +4,8 @@ their jamming fits.
 
     .venv/bin/python validation/rigid_branches.py run [--jobs 2]    # the points not yet in validation/runs/rigid
     .venv/bin/python validation/rigid_branches.py collect           # flow_curves_rigid.csv/.json and the tables
+    .venv/bin/python validation/rigid_branches.py refit             # the committed CSV's bound flags (BOUNDS) and
+                                                                     # the fits redone, without the per-run files
     .venv/bin/python validation/rigid_branches.py check MU PHI SEED [--kn 1e8] [--max-displacement 0.5] [--tol 1e-7]
                                                                      # one point with one numerical parameter changed
 
@@ -171,6 +173,44 @@ def cmd_collect(runs):
               f"chi2/dof = {f['chi2'] / f['dof']:.2g}, phi {f['phi_range'][0]:.2f}-{f['phi_range'][1]:.2f}")
 
 
+def read_csv(path):
+    """The rows of a flow_curves_rigid.csv, typed as table() makes them."""
+    rows = []
+    with open(path, encoding="utf-8") as f:
+        for r in csv.DictReader(f):
+            row = {c: float(r[c]) for c in COLUMNS if c not in ("seeds", "bound")}
+            row["seeds"] = int(r["seeds"])
+            row["bound"] = r["bound"] == "True"
+            rows.append(row)
+    return rows
+
+
+def cmd_refit(csv_path=None, fits_path=None, plot_path=None):
+    """The committed table's bound flags set from BOUNDS and its fits and plot redone: for a change of BOUNDS
+    (a point shown converged by ``check`` runs) when the per-run files of the table are not at hand."""
+    csv_path, fits_path, plot_path = csv_path or CSV, fits_path or FITS, plot_path or PLOT
+    rows = read_csv(csv_path)
+    for r in rows:
+        r["bound"] = (r["friction"], round(r["phi"], 2)) in BOUNDS
+    buf = io.StringIO()
+    w = csv.writer(buf, lineterminator="\n")
+    w.writerow(COLUMNS)
+    for r in rows:
+        w.writerow([f"{r[c]:.6g}" if isinstance(r[c], float) else r[c] for c in COLUMNS])
+    fit = fits(rows)
+    with open(csv_path, "w", encoding="utf-8") as f:
+        f.write(buf.getvalue())
+    with open(fits_path, "w", encoding="utf-8") as f:
+        json.dump(fit, f, indent=2)
+        f.write("\n")
+    if plot_path:
+        plot(rows, fit, plot_path)
+    for mu, f in fit.items():
+        print(f"fit mu_s = {mu}: phi_J = {f['phi_J']:.4f} +- {f['phi_J_err']:.4f}, C = {f['C']:.3g}, "
+              f"chi2/dof = {f['chi2'] / max(f['dof'], 1):.2g}, phi {f['phi_range'][0]:.2f}-{f['phi_range'][1]:.2f}")
+    return rows, fit
+
+
 def plot(rows, fit, path):
     """η_r(φ) of each branch with its fit (left) and η_r^(-1/2), straight to zero at φ_J for β = 2 (right)."""
     import matplotlib
@@ -247,7 +287,7 @@ def checks(runs):
 
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    ap.add_argument("what", choices=("run", "collect", "check"))
+    ap.add_argument("what", choices=("run", "collect", "check", "refit"))
     ap.add_argument("point", nargs="*", type=float, help="check: MU PHI SEED")
     ap.add_argument("--kn", type=float, default=None)
     ap.add_argument("--max-displacement", type=float, default=None)
@@ -270,6 +310,8 @@ def main(argv=None):
                  if v is not None}
         nm, wall = run_point((a.point[0], a.point[1], int(a.point[2]), extra))
         print(f"{nm}: {wall:.0f} s")
+    elif a.what == "refit":
+        cmd_refit()
     else:
         cmd_collect(RUNS)
     return 0
