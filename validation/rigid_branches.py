@@ -44,7 +44,7 @@ BRANCHES = {
     0.0: (0.58, 0.60, 0.62, 0.63),
 }
 # points that are bounds, not converged values (docs/validation.md §2.8: eta_r still moves with the stiffness there)
-BOUNDS = {(1.0, 0.56), (0.5, 0.56), (0.0, 0.60), (0.0, 0.62), (0.0, 0.63)}
+BOUNDS = {(1.0, 0.56), (0.5, 0.56), (0.0, 0.63)}
 # the points each fit uses: the densest ones below jamming that are not bounds
 FIT_FROM = {1.0: 0.48, 0.5: 0.45, 0.1: 0.50, 0.0: 0.58}
 
