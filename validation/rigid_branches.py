@@ -63,7 +63,12 @@ def run_point(args):
     s = polylub.Suspension.random(N, phi, size_ratio=1.4, large_fraction=0.5, seed=seed)
     sim = polylub.Simulation(s, friction=mu, threads=1, **extra)
     t = time.time()
-    sim.run(STRAIN)
+    tag = name(mu, phi, seed, extra)
+
+    def progress(sm):  # a line per half strain on stderr, so that a background run shows where it is
+        print(f"{tag}: strain {sm.strain:.2f}, step {sm.step}, {time.time() - t:.0f} s", file=sys.stderr, flush=True)
+
+    sim.run(STRAIN, callback=progress, every=0.5)
     wall = time.time() - t
     h = sim._engine.history()
     st = np.asarray(h["strain"])
