@@ -23,7 +23,9 @@
 namespace polylub::engine {
 
 // The triangular loops of the 6×6 factors unrolled in full: their bounds are then constants, and the
-// compiler emits straight-line code (the same operations in the same order, so the same bits).
+// compiler emits straight-line code, 5× fewer instructions (docs/benchmarks.md, fourteenth session).  The
+// operations and their order are the same; with FMA the compiler may contract other pairs of them into
+// fused multiply-adds than in the rolled loops, which moves results at the rounding level.
 #if defined(__GNUC__) && !defined(__clang__)
 #define POLYLUB_UNROLL6 _Pragma("GCC unroll 6")
 #elif defined(__clang__)
