@@ -129,7 +129,7 @@ def table(runs=RUNS):
                              pressure=mean("Pi"), pressure_err=err("Pi"), sliding_fraction=mean("sliding"),
                              overlap_max=max(g["ov_max"] for g in got), kn_end=mean("kn_end"),
                              seeds=len(got), steps_per_strain=mean("steps_per_strain"),
-                             s_per_strain=mean("wall") / STRAIN, bound=(mu, phi) in BOUNDS))
+                             s_per_strain=mean("wall") / STRAIN, bound=is_bound(mu, phi)))
     return rows
 
 
@@ -149,19 +149,37 @@ COLUMNS = ("friction", "phi", "eta_r", "eta_r_err", "N1", "N1_err", "N2", "N2_er
            "sliding_fraction", "overlap_max", "kn_end", "seeds", "steps_per_strain", "s_per_strain", "bound")
 
 
-def cmd_collect(runs):
-    rows = table(runs)
+def is_bound(mu, phi):
+    return (mu, round(phi, 2)) in BOUNDS
+
+
+def write_outputs(rows, csv_path, fits_path, plot_path):
+    """The table, its fits and (with plot_path) the plot; returns the fits."""
     buf = io.StringIO()
     w = csv.writer(buf, lineterminator="\n")
     w.writerow(COLUMNS)
     for r in rows:
         w.writerow([f"{r[c]:.6g}" if isinstance(r[c], float) else r[c] for c in COLUMNS])
-    with open(CSV, "w", encoding="utf-8") as f:
-        f.write(buf.getvalue())
     fit = fits(rows)
-    with open(FITS, "w", encoding="utf-8") as f:
+    with open(csv_path, "w", encoding="utf-8") as f:
+        f.write(buf.getvalue())
+    with open(fits_path, "w", encoding="utf-8") as f:
         json.dump(fit, f, indent=2)
         f.write("\n")
+    if plot_path:
+        plot(rows, fit, plot_path)
+    return fit
+
+
+def print_fits(fit):
+    for mu, f in fit.items():
+        print(f"fit mu_s = {mu}: phi_J = {f['phi_J']:.4f} +- {f['phi_J_err']:.4f}, C = {f['C']:.3g}, "
+              f"chi2/dof = {f['chi2'] / max(f['dof'], 1):.2g}, phi {f['phi_range'][0]:.2f}-{f['phi_range'][1]:.2f}")
+
+
+def cmd_collect(runs):
+    rows = table(runs)
+    fit = write_outputs(rows, CSV, FITS, PLOT)
     print("| μ_s | φ | η_r | N1 | N2 | Π | sliding fraction | largest overlap / a | kn at the end | seeds |")
     print("|---|---|---|---|---|---|---|---|---|---|")
     def pm(v, e):
@@ -172,10 +190,7 @@ def cmd_collect(runs):
               f"{pm(r['N1'], r['N1_err'])} | {pm(r['N2'], r['N2_err'])} | {pm(r['pressure'], r['pressure_err'])} | "
               f"{r['sliding_fraction']:.3f} | {r['overlap_max']:.1e} | {r['kn_end']:.1e} | {r['seeds']} |")
     checks(runs)
-    plot(rows, fit, PLOT)
-    for mu, f in fit.items():
-        print(f"fit mu_s = {mu}: phi_J = {f['phi_J']:.4f} +- {f['phi_J_err']:.4f}, C = {f['C']:.3g}, "
-              f"chi2/dof = {f['chi2'] / f['dof']:.2g}, phi {f['phi_range'][0]:.2f}-{f['phi_range'][1]:.2f}")
+    print_fits(fit)
 
 
 def read_csv(path):
@@ -190,29 +205,14 @@ def read_csv(path):
     return rows
 
 
-def cmd_refit(csv_path=None, fits_path=None, plot_path=None):
+def cmd_refit(csv_path=CSV, fits_path=FITS, plot_path=PLOT):
     """The committed table's bound flags set from BOUNDS and its fits and plot redone: for a change of BOUNDS
     (a point shown converged by ``check`` runs) when the per-run files of the table are not at hand."""
-    csv_path, fits_path, plot_path = csv_path or CSV, fits_path or FITS, plot_path or PLOT
     rows = read_csv(csv_path)
     for r in rows:
-        r["bound"] = (r["friction"], round(r["phi"], 2)) in BOUNDS
-    buf = io.StringIO()
-    w = csv.writer(buf, lineterminator="\n")
-    w.writerow(COLUMNS)
-    for r in rows:
-        w.writerow([f"{r[c]:.6g}" if isinstance(r[c], float) else r[c] for c in COLUMNS])
-    fit = fits(rows)
-    with open(csv_path, "w", encoding="utf-8") as f:
-        f.write(buf.getvalue())
-    with open(fits_path, "w", encoding="utf-8") as f:
-        json.dump(fit, f, indent=2)
-        f.write("\n")
-    if plot_path:
-        plot(rows, fit, plot_path)
-    for mu, f in fit.items():
-        print(f"fit mu_s = {mu}: phi_J = {f['phi_J']:.4f} +- {f['phi_J_err']:.4f}, C = {f['C']:.3g}, "
-              f"chi2/dof = {f['chi2'] / max(f['dof'], 1):.2g}, phi {f['phi_range'][0]:.2f}-{f['phi_range'][1]:.2f}")
+        r["bound"] = is_bound(r["friction"], r["phi"])
+    fit = write_outputs(rows, csv_path, fits_path, plot_path)
+    print_fits(fit)
     return rows, fit
 
 

@@ -36,43 +36,11 @@ struct CompactPair {
   double XA = 0, YA = 0, YB11 = 0, YB21 = 0, YC12 = 0, YC21 = 0;
 };
 
-namespace pair_blocks {
-// 3×3 sub-block (r0, c0) of a 6×6 block += s (X nn + Y (I − nn)).
-inline void put_axial(Block6& B, int r0, int c0, double X, double Y, const Vec3& n, double s) noexcept {
-  const double v[3] = {n.x, n.y, n.z};
-  for (int r = 0; r < 3; ++r)
-    for (int c = 0; c < 3; ++c) B[6 * (r0 + r) + c0 + c] += s * ((X - Y) * (v[r] * v[c]) + (r == c ? Y : 0.0));  // symmetric bit for bit
-}
-// 3×3 sub-block of v ↦ y n×v, added.
-inline void put_skew(Block6& B, int r0, int c0, double y, const Vec3& n) noexcept {
-  auto at = [&](int r, int c) -> double& { return B[6 * (r0 + r) + c0 + c]; };
-  at(0, 1) += -y * n.z; at(0, 2) += y * n.y;
-  at(1, 0) += y * n.z;  at(1, 2) += -y * n.x;
-  at(2, 0) += -y * n.y; at(2, 1) += y * n.x;
-}
-}  // namespace pair_blocks
-
-// D_11 (first) or D_22 of (P1), added to a body's block.
-inline void add_diagonal_block(Block6& D, const CompactPair& c, double YC11, double YC22, bool first) noexcept {
-  using namespace pair_blocks;
-  put_axial(D, 0, 0, c.XA, c.YA, c.n, 1.0);
-  if (first) {
-    put_skew(D, 0, 3, c.YB11, c.n);
-    put_skew(D, 3, 0, -c.YB11, c.n);
-    put_axial(D, 3, 3, 0.0, YC11, c.n, 1.0);
-  } else {
-    put_skew(D, 0, 3, -c.YB21, c.n);
-    put_skew(D, 3, 0, c.YB21, c.n);
-    put_axial(D, 3, 3, 0.0, YC22, c.n, 1.0);
-  }
-}
-
 // The sum of D_11 or D_22 of (P1) over a body's pairs, kept in the structure's
 // 17 numbers and written into the body's 6×6 block once:
 //     D_uu = Σ Y_A I + Σ (X_A − Y_A) nn,       D_ωω = Σ Y_C I − Σ Y_C nn,
 //     D_uω = [b]×,  D_ωu = −[b]×,  b = Σ y n,  y = Y_B^11 (first) or −Y_B^21,
-// the terms of add_diagonal_block above, summed per entry instead of per block
-// (equal to it to rounding).
+// the one home of these blocks (add_diagonal_block below is one pair of it).
 struct DiagonalSum {
   double ya = 0, yc = 0;    // Σ Y_A, Σ Y_C
   double A[6] = {};         // Σ (X_A − Y_A) nn: xx, yy, zz, xy, xz, yz
@@ -105,6 +73,13 @@ struct DiagonalSum {
     D[19] += bz; D[20] -= by; D[24] -= bz; D[26] += bx; D[30] += by; D[31] -= bx;
   }
 };
+
+// D_11 (first) or D_22 of (P1), added to a body's block: DiagonalSum of one pair.
+inline void add_diagonal_block(Block6& D, const CompactPair& c, double YC11, double YC22, bool first) noexcept {
+  DiagonalSum sum;
+  sum.add(c, YC11, YC22, first);
+  sum.add_to(D);
+}
 
 // A coupling block of (P1) as one sphere's row sees it: R_12 (the row of
 // sphere 1, the columns of 2) or, lower, R_21, each of the form

@@ -175,9 +175,9 @@ TEST(PairOperator, ApplyIsTheBlocksAndTheKernel) {
 }
 
 // DiagonalSum (pair_operator.hpp), the engine's per-body accumulation of D_11 and D_22 in the structure's 17
-// numbers: for a body with seven pairs, in either role, its block equals the sum of add_diagonal_block, and
-// its product with the body's velocity is minus the force and torque that apply() gives with every partner
-// at rest (the kernel's operator, checked against the kernel above).
+// numbers: for a body with seven pairs, in either role, its block equals the sum of the dense blocks of (P1)
+// written here entry by entry, and its product with the body's velocity is minus the force and torque that
+// apply() gives with every partner at rest (the kernel's operator, checked against the kernel above).
 TEST(PairOperator, DiagonalSumIsTheSumOfTheBodysBlocks) {
   std::mt19937_64 g(29);
   std::normal_distribution<double> N;
@@ -197,7 +197,18 @@ TEST(PairOperator, DiagonalSumIsTheSumOfTheBodysBlocks) {
       c.n = f.n;
       c.XA = r.XA11; c.YA = r.YA11; c.YB11 = r.YB11; c.YB21 = r.YB21; c.YC12 = r.YC12; c.YC21 = r.YC21;
       const bool first = (k + trial) % 2 == 0;
-      add_diagonal_block(ref, c, r.YC11, r.YC22, first);
+      {  // the dense D_11 / D_22 of (P1): [[X_A nn + Y_A P, y [n]×], [−y [n]×, Y_C P]], P = I − nn
+        const double v[3] = {c.n.x, c.n.y, c.n.z}, y = first ? c.YB11 : -c.YB21, yc = first ? r.YC11 : r.YC22;
+        const double S[3][3] = {{0, -y * v[2], y * v[1]}, {y * v[2], 0, -y * v[0]}, {-y * v[1], y * v[0], 0}};
+        for (int i = 0; i < 3; ++i)
+          for (int j = 0; j < 3; ++j) {
+            const double nn = v[i] * v[j], P = (i == j ? 1.0 : 0.0) - nn;
+            ref[6 * i + j] += c.XA * nn + c.YA * P;
+            ref[6 * (i + 3) + j + 3] += yc * P;
+            ref[6 * i + j + 3] += S[i][j];
+            ref[6 * (i + 3) + j] -= S[i][j];
+          }
+      }
       sum.add(c, r.YC11, r.YC22, first);
       const PairForces p = first ? apply(c, r.YC11, r.YC22, U, w, zero, zero) : apply(c, r.YC11, r.YC22, zero, zero, U, w);
       const Vec3 Fb = first ? p.F1 : p.F2, Tb = first ? p.T1 : p.T2;
