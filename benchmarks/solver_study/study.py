@@ -20,7 +20,7 @@ for the stiff contact network".
 
     g++ -std=c++17 -O2 -march=native -Iinclude -Isrc benchmarks/solver_study/dump_system.cpp -o /tmp/dump_system
     /tmp/dump_system 200 0.52 1 1e8 0.3 1 /tmp/system_1e8.bin
-    .venv/bin/python benchmarks/solver_study/study.py /tmp/system_1e8.bin [--spectrum]
+    .venv/bin/python benchmarks/solver_study/study.py /tmp/system_1e8.bin [--spectrum] [--blocks]
 """
 from __future__ import annotations
 
@@ -67,15 +67,17 @@ def pcg(A, b, M, x0, tol, maxit=5000):
 
 
 class GaussSeidel:
-    """(D+L)^-1 and (D+L^T)^-1 with 6x6 diagonal blocks, in the matrix's order."""
+    """(D+L)^-1 and (D+L^T)^-1 with 6x6 diagonal blocks, in the matrix's order; or, with `block` (one id per
+    unknown, non-decreasing), with the diagonal blocks of those groups of unknowns (a block smoother)."""
 
-    def __init__(self, A):
+    def __init__(self, A, block=None):
         S = sp.csr_matrix(A)
         r, c = S.nonzero()
         v = np.asarray(S[r, c]).ravel()
-        keep = (r // 6) >= (c // 6)
+        blk = np.arange(S.shape[0]) // 6 if block is None else np.asarray(block)
+        keep = blk[r] >= blk[c]
         DL = sp.csc_matrix((v[keep], (r[keep], c[keep])), shape=S.shape)
-        dg = (r // 6) == (c // 6)
+        dg = blk[r] == blk[c]
         self.D = sp.csr_matrix((v[dg], (r[dg], c[dg])), shape=S.shape)
         self.lo, self.up = spl.splu(DL), spl.splu(DL.T.tocsc())
 
@@ -191,6 +193,53 @@ def strong_clusters(A, x, L, strain, theta):
     return groups, rel
 
 
+def capped_aggregates(A, n, cap, theta):
+    """Aggregates of at most `cap` bodies, merged greedily along the strongest couplings first
+    (||A_ij|| / sqrt(||A_ii|| ||A_jj||) >= theta): the blocks of a block smoother.  One id per body."""
+    B = np.sqrt((A.reshape(n, 6, n, 6) ** 2).sum(axis=(1, 3)))
+    d = np.diag(B).copy()
+    W = B / np.sqrt(np.outer(d, d))
+    iu = np.triu_indices(n, 1)
+    w = W[iu]
+    parent, size = np.arange(n), np.ones(n, dtype=int)
+
+    def find(i):
+        while parent[i] != i:
+            parent[i] = parent[parent[i]]
+            i = parent[i]
+        return i
+
+    for k in np.argsort(-w):
+        if w[k] < theta:
+            break
+        i, j = find(iu[0][k]), find(iu[1][k])
+        if i != j and size[i] + size[j] <= cap:
+            parent[j] = i
+            size[i] += size[j]
+    return np.array([find(i) for i in range(n)])
+
+
+def aggregate_colour_order(A, n, roots, spatial):
+    """The engine's numbering with aggregates for bodies: aggregates coloured greedily in the spatial order of
+    their first body, sorted by (colour, aggregate, rank); returns the order and the aggregate of each body."""
+    ids = {r: k for k, r in enumerate(dict.fromkeys(roots[spatial]))}
+    g = np.array([ids[r] for r in roots])
+    nbr = [set() for _ in ids]
+    for i, j in zip(*np.nonzero(coupled(A, n))):
+        if g[i] != g[j]:
+            nbr[g[i]].add(g[j])
+    col = -np.ones(len(ids), dtype=int)
+    for k in range(len(ids)):
+        used = {col[q] for q in nbr[k]}
+        q = 0
+        while q in used:
+            q += 1
+        col[k] = q
+    rank = np.empty(n, dtype=int)
+    rank[spatial] = np.arange(n)
+    return np.lexsort((rank, g, col[g])), g
+
+
 def two_level(A, gs, P):
     cf = sl.cho_factor(P.T @ A @ P)
 
@@ -207,6 +256,8 @@ def main(argv=None):
     ap.add_argument("system", help="a file written by dump_system.cpp")
     ap.add_argument("--theta", type=float, default=0.1, help="strong-coupling threshold of the clusters")
     ap.add_argument("--spectrum", action="store_true", help="also the spectrum of the SGS-preconditioned matrix")
+    ap.add_argument("--blocks", action="store_true",
+                    help="also block smoothers: SGS whose diagonal blocks are aggregates of up to 2-16 bodies")
     a = ap.parse_args(argv)
     try:
         A, b, x, guess, pos, L, strain = load(a.system)
@@ -246,6 +297,16 @@ def main(argv=None):
         P = rigid_basis(groups, where, m, rot)
         M = two_level(Ap, gs, P)
         print(f"| SGS + {name} | {P.shape[1]} | {pcg(Ap, bp, M, gp, 1e-4)} | {pcg(Ap, bp, M, gp, 1e-5)} | {pcg(Ap, bp, M, z, 1e-5)} |")
+    if a.blocks:
+        for cap in (2, 4, 8, 16):
+            roots = capped_aggregates(A, n, cap, a.theta)
+            order, g = aggregate_colour_order(A, n, roots, spatial)
+            Ap, (bp, gp) = permuted(A, [b, guess], order)
+            gsb = GaussSeidel(Ap, np.repeat(g[order], 6))
+            sizes = np.bincount(g)
+            print(f"| block SGS, aggregates of up to {cap} bodies (theta {a.theta}; {len(sizes)} blocks, "
+                  f"{int((sizes > 1).sum())} of two bodies or more) | 0 | {pcg(Ap, bp, gsb.sgs, gp, 1e-4)} | "
+                  f"{pcg(Ap, bp, gsb.sgs, gp, 1e-5)} | {pcg(Ap, bp, gsb.sgs, z, 1e-5)} |")
     if a.spectrum:
         body = np.arange(m) // 6
         Lo = np.where(body[:, None] >= body[None, :], Ap, 0.0)  # D + L, 6x6 blocks
