@@ -136,3 +136,37 @@ def test_tolerance_budget_smoke():
     assert max(tight["max"]) < tb.BUDGET
     assert max(loose["max"]) > max(tight["max"])
     assert tb.main(["--n", "1"]) == 2
+
+
+def test_rigid_branches_series(tmp_path, capsys):
+    """validation/rigid_branches.py series: one row per stiffness (fixed kn ascending, the default last), seed
+    means and standard errors, and the eta_r change paired by seed against the next softer kn (for the default,
+    the stiffest kn), on runs with known values; other points and other changed parameters are not mixed in."""
+    import rigid_branches as rb
+
+    def run(eta, kn_end, n2=-5.0):
+        return dict(eta=eta, eta_err=1.0, N1=0.5, N2=n2, Pi=10.0, sliding=0.1, ov_max=2e-4, kn_end=kn_end,
+                    steps_per_strain=4000.0, wall=9.0)
+    vals = {1e8: (100.0, 110.0, 90.0), 1e9: (105.0, 121.0), None: (100.0, 99.0, 108.0)}  # seeds 0, 1, (2)
+    for kn, etas in vals.items():
+        for seed, eta in enumerate(etas):
+            extra = {"kn": kn} if kn else None
+            (tmp_path / rb.name(0.0, 0.62, seed, extra)).write_text(json.dumps(run(eta, kn or 1.2e8)))
+    (tmp_path / rb.name(0.0, 0.60, 0, {"kn": 1e9})).write_text(json.dumps(run(7.0, 1e9)))  # another point
+    (tmp_path / rb.name(0.0, 0.62, 0, {"tol": 1e-7})).write_text(json.dumps(run(7.0, 1e8)))  # another parameter
+    rows = rb.stiffness_series(0.0, 0.62, str(tmp_path))
+    assert [r["kn"] for r in rows] == [1e8, 1e9, None]
+    assert rows[0]["seeds"] == [0, 1, 2] and rows[0]["eta_r"] == pytest.approx(100.0)
+    assert rows[0]["eta_r_err"] == pytest.approx(10.0 / 3 ** 0.5)  # std (ddof 1) 10 over sqrt(3)
+    assert rows[0]["paired_seeds"] == [] and rows[0]["against"] is None
+    assert rows[1]["against"] == 1e8 and rows[1]["paired_seeds"] == [0, 1]
+    assert rows[1]["change"] == pytest.approx(0.075)  # (+5 %, +10 %) paired by seed
+    assert rows[1]["change_err"] == pytest.approx(0.025)
+    assert rows[2]["against"] == 1e9 and rows[2]["paired_seeds"] == [0, 1]  # the default against the stiffest kn
+    assert rows[2]["change"] == pytest.approx(0.5 * (100 / 105 + 99 / 121) - 1.0)
+    assert rows[2]["kn_end"] == pytest.approx(1.2e8)
+    rb.print_series(0.0, 0.62, rows)
+    out = capsys.readouterr().out
+    assert "| kn = 1e8 | 3 | 100, 110, 90 | 100 ± 5.8 |" in out
+    assert "+7.5 ± 2.5 % from kn = 1e8 (2 seeds)" in out
+    assert rb.main(["series", "0", "0.5", "--runs", str(tmp_path)]) == 2  # no runs of that point

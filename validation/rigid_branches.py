@@ -8,6 +8,8 @@ their jamming fits.
                                                                      # the fits redone, without the per-run files
     .venv/bin/python validation/rigid_branches.py check MU PHI SEED [--kn 1e8] [--max-displacement 0.5] [--tol 1e-7]
                                                                      # one point with one numerical parameter changed
+    .venv/bin/python validation/rigid_branches.py series MU PHI     # the stiffness series of one point, from the
+                                                                     # runs found: seed by seed, and paired changes
 
 Every point: N = 500, 1:1.4 bidisperse at equal volumes, seeds 0 and 1, rate control, 3 strain units, the averages
 over strain 1-3 (Simulation.rheology), one thread.  A point's value is the mean of its seeds, its error the
@@ -290,10 +292,72 @@ def checks(runs):
               f"| {steps:.2f}× |")
 
 
+def stiffness_series(mu, phi, runs=RUNS):
+    """The runs of one point at fixed kn (``check --kn``) and at the default, by stiffness: one row per stiffness
+    (fixed kn ascending, the default last) with the values by seed, their means and standard errors, and the
+    change paired by seed: from the next softer kn, and for the default from the stiffest kn."""
+    import re
+    tail = f"mu{mu:g}_phi{phi:.2f}_s"
+    found = {}
+    for fn in sorted(os.listdir(runs)):
+        m = re.fullmatch(r"(kn([0-9.e+-]+)_)?" + re.escape(tail) + r"(\d+)\.json", fn)
+        if not m:
+            continue
+        with open(os.path.join(runs, fn), encoding="utf-8") as f:
+            found.setdefault(float(m[2]) if m[2] else None, {})[int(m[3])] = json.load(f)
+    order = sorted(k for k in found if k is not None) + ([None] if None in found else [])
+
+    def stat(v):
+        v = np.asarray(v, dtype=float)
+        return float(v.mean()), (float(np.std(v, ddof=1) / np.sqrt(v.size)) if v.size > 1 else float("nan"))
+
+    rows = []
+    fixed = [k for k in order if k is not None]
+    for i, kn in enumerate(order):
+        got = found[kn]
+        seeds = sorted(got)
+        ref = (fixed[i - 1] if i > 0 else None) if kn is not None else (fixed[-1] if fixed else None)
+        row = dict(kn=kn, seeds=seeds, eta_by_seed=[got[s]["eta"] for s in seeds])
+        for key, col in (("eta", "eta_r"), ("N1", "N1"), ("N2", "N2"), ("Pi", "pressure"), ("sliding", "sliding"),
+                         ("steps_per_strain", "steps_per_strain"), ("kn_end", "kn_end")):
+            row[col], row[col + "_err"] = stat([got[s][key] for s in seeds])
+        row["overlap_max"] = max(got[s]["ov_max"] for s in seeds)
+        row["against"], row["change"], row["change_err"], row["paired_seeds"] = ref, float("nan"), float("nan"), []
+        if ref is not None:
+            common = sorted(set(seeds) & set(found[ref]))
+            if common:
+                row["paired_seeds"] = common
+                row["change"], row["change_err"] = stat([got[s]["eta"] / found[ref][s]["eta"] - 1.0 for s in common])
+        rows.append(row)
+    return rows
+
+
+def kn_label(kn):
+    return "kn = " + f"{kn:.0e}".replace("e+0", "e").replace("e+", "e")
+
+
+def print_series(mu, phi, rows):
+    print(f"mu_s = {mu:g}, phi = {phi:.2f}: N = {N}, averages over strain {SKIP:g}-{STRAIN:g}, errors the standard "
+          "errors of the seeds")
+    print("| stiffness | seeds | η_r by seed | η_r | N2 | Π | sliding fraction | largest overlap / a | steps/strain "
+          "| η_r change, paired by seed |")
+    print("|---|---|---|---|---|---|---|---|---|---|")
+    for r in rows:
+        label = kn_label(r["kn"]) if r["kn"] is not None else f"default (kn ends at {r['kn_end']:.1e})"
+        change = "–"
+        if r["paired_seeds"]:
+            change = (f"{100 * r['change']:+.1f} ± {100 * r['change_err']:.1f} % from {kn_label(r['against'])} "
+                      f"({len(r['paired_seeds'])} seeds)")
+        print(f"| {label} | {len(r['seeds'])} | {', '.join(f'{v:.4g}' for v in r['eta_by_seed'])} "
+              f"| {r['eta_r']:.4g} ± {r['eta_r_err']:.2g} | {r['N2']:.3g} ± {r['N2_err']:.2g} "
+              f"| {r['pressure']:.4g} ± {r['pressure_err']:.2g} | {r['sliding']:.3f} | {r['overlap_max']:.1e} "
+              f"| {r['steps_per_strain']:,.0f} | {change} |")
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    ap.add_argument("what", choices=("run", "collect", "check", "refit"))
-    ap.add_argument("point", nargs="*", type=float, help="check: MU PHI SEED")
+    ap.add_argument("what", choices=("run", "collect", "check", "refit", "series"))
+    ap.add_argument("point", nargs="*", type=float, help="check: MU PHI SEED; series: MU PHI")
     ap.add_argument("--kn", type=float, default=None)
     ap.add_argument("--max-displacement", type=float, default=None)
     ap.add_argument("--tol", type=float, default=None)
@@ -315,6 +379,16 @@ def main(argv=None):
                  if v is not None}
         nm, wall = run_point((a.point[0], a.point[1], int(a.point[2]), extra))
         print(f"{nm}: {wall:.0f} s")
+    elif a.what == "series":
+        if len(a.point) != 2:
+            print("rigid_branches.py: error: series: expected MU PHI", file=sys.stderr)
+            return 2
+        rows = stiffness_series(a.point[0], a.point[1], RUNS) if os.path.isdir(RUNS) else []
+        if not rows:
+            print(f"rigid_branches.py: error: series: no runs of mu {a.point[0]:g}, phi {a.point[1]:.2f} in {RUNS}",
+                  file=sys.stderr)
+            return 2
+        print_series(a.point[0], a.point[1], rows)
     elif a.what == "refit":
         cmd_refit()
     else:
