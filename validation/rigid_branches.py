@@ -321,6 +321,8 @@ def stiffness_series(mu, phi, runs=RUNS):
         for key, col in (("eta", "eta_r"), ("N1", "N1"), ("N2", "N2"), ("Pi", "pressure"), ("sliding", "sliding"),
                          ("steps_per_strain", "steps_per_strain"), ("kn_end", "kn_end")):
             row[col], row[col + "_err"] = stat([got[s][key] for s in seeds])
+        if len(seeds) == 1:  # one seed: its block error
+            row["eta_r_err"] = float(got[seeds[0]]["eta_err"])
         row["overlap_max"] = max(got[s]["ov_max"] for s in seeds)
         row["against"], row["change"], row["change_err"], row["paired_seeds"] = ref, float("nan"), float("nan"), []
         if ref is not None:
@@ -338,7 +340,7 @@ def kn_label(kn):
 
 def print_series(mu, phi, rows):
     print(f"mu_s = {mu:g}, phi = {phi:.2f}: N = {N}, averages over strain {SKIP:g}-{STRAIN:g}, errors the standard "
-          "errors of the seeds")
+          "errors of the seeds (one seed: its block error)")
     print("| stiffness | seeds | η_r by seed | η_r | N2 | Π | sliding fraction | largest overlap / a | steps/strain "
           "| η_r change, paired by seed |")
     print("|---|---|---|---|---|---|---|---|---|---|")
@@ -346,11 +348,14 @@ def print_series(mu, phi, rows):
         label = kn_label(r["kn"]) if r["kn"] is not None else f"default (kn ends at {r['kn_end']:.1e})"
         change = "–"
         if r["paired_seeds"]:
-            change = (f"{100 * r['change']:+.1f} ± {100 * r['change_err']:.1f} % from {kn_label(r['against'])} "
-                      f"({len(r['paired_seeds'])} seeds)")
+            k = len(r["paired_seeds"])
+            err = "" if k < 2 else f" ± {100 * r['change_err']:.1f}"
+            change = f"{100 * r['change']:+.1f}{err} % from {kn_label(r['against'])} ({k} seed{'s' if k > 1 else ''})"
+        def pm(v, e):
+            return f"{v:.4g}" if np.isnan(e) else f"{v:.4g} ± {e:.2g}"
         print(f"| {label} | {len(r['seeds'])} | {', '.join(f'{v:.4g}' for v in r['eta_by_seed'])} "
-              f"| {r['eta_r']:.4g} ± {r['eta_r_err']:.2g} | {r['N2']:.3g} ± {r['N2_err']:.2g} "
-              f"| {r['pressure']:.4g} ± {r['pressure_err']:.2g} | {r['sliding']:.3f} | {r['overlap_max']:.1e} "
+              f"| {pm(r['eta_r'], r['eta_r_err'])} | {pm(r['N2'], r['N2_err'])} "
+              f"| {pm(r['pressure'], r['pressure_err'])} | {r['sliding']:.3f} | {r['overlap_max']:.1e} "
               f"| {r['steps_per_strain']:,.0f} | {change} |")
 
 
