@@ -42,7 +42,7 @@ struct SolverParams {
   // relative residual ‖b − A V‖/‖b‖.  The default is the error budget's: on
   // every configuration measured (frictional and frictionless, soft and rigid
   // contacts, N = 200 and 500) a solve to it gives η_r, N1 and N2 within 1e-4
-  // of η_r of a 1e-10 solve (1.2e-5 at most, 3e-6 in the median; docs/engine.md
+  // of η_r of a 1e-10 solve (2.5e-5 at most, 6e-6 in the median; docs/engine.md
   // §5, validation/tolerance_budget.py, test_engine_tolerance.py).
   double tol = 1e-5;
   int max_iter = 5000;  // iterations per solve
@@ -474,7 +474,10 @@ class Solver {
     });
     return std::sqrt(row_total());
   }
-  static constexpr double kAim = 0.4;  // inner target, a fraction of tol (the true residual is checked after)
+  // The inner target, a fraction of tol; the true residual is checked after, and a solve that misses tol is
+  // refined.  0.8 (0.4 until the fifteenth session): 17-20 % fewer CG iterations, 2-3 % more set passes, and
+  // the error budget of docs/engine.md §5 re-measured with it.
+  static constexpr double kAim = 0.8;
 
   // SGS-preconditioned CG in Eisenstat's form: with x = Fᵀ y, CG on
   // Â y = F b preconditioned by D̃ (z = D̃ r̂) has the spectrum of SGS-PCG on
