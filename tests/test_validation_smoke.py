@@ -170,3 +170,33 @@ def test_rigid_branches_series(tmp_path, capsys):
     assert "| kn = 1e8 | 3 | 100, 110, 90 | 100 ± 5.8 |" in out
     assert "+7.5 ± 2.5 % from kn = 1e8 (2 seeds)" in out
     assert rb.main(["series", "0", "0.5", "--runs", str(tmp_path)]) == 2  # no runs of that point
+
+
+def test_rigid_branches_collect_refuses_a_partial_campaign(tmp_path, monkeypatch, capsys):
+    """validation/rigid_branches.py collect: with a default run of the campaign missing it exits 2 naming it and
+    leaves the committed table alone; with every run present it writes the table and the fits."""
+    import rigid_branches as rb
+    monkeypatch.setattr(rb, "BRANCHES", {1.0: (0.50, 0.52, 0.54)})
+    monkeypatch.setattr(rb, "BOUNDS", set())
+    monkeypatch.setattr(rb, "FIT_FROM", {1.0: 0.50})
+    csv_path, fits_path = tmp_path / "table.csv", tmp_path / "fits.json"
+    csv_path.write_text("the committed table\n")
+    monkeypatch.setattr(rb, "CSV", str(csv_path))
+    monkeypatch.setattr(rb, "FITS", str(fits_path))
+    monkeypatch.setattr(rb, "PLOT", None)
+    runs = tmp_path / "runs"
+    runs.mkdir()
+    run = dict(eta=50.0, eta_err=1.0, N1=-1.0, N2=-2.0, Pi=3.0, sliding=0.1, ov_max=1e-4, kn_end=1e7,
+               steps_per_strain=5000.0, wall=30.0)
+    for phi, seed in ((0.50, 0), (0.50, 1), (0.52, 0), (0.54, 0), (0.54, 1)):
+        (runs / rb.name(1.0, phi, seed)).write_text(json.dumps(dict(run, eta=run["eta"] * (1 + 20 * (phi - 0.5)))))
+    (runs / rb.name(1.0, 0.52, 1, {"kn": 1e8})).write_text(json.dumps(run))  # a check is not the default run
+    assert rb.main(["collect", "--runs", str(runs)]) == 2
+    err = capsys.readouterr().err
+    assert "1 runs of the campaign are missing" in err and rb.name(1.0, 0.52, 1) in err
+    assert csv_path.read_text() == "the committed table\n" and not fits_path.exists()
+    (runs / rb.name(1.0, 0.52, 1)).write_text(json.dumps(dict(run, eta=60.0)))
+    assert rb.main(["collect", "--runs", str(runs)]) == 0
+    rows = rb.read_csv(str(csv_path))
+    assert [r["phi"] for r in rows] == [0.50, 0.52, 0.54] and rows[1]["eta_r"] == pytest.approx(0.5 * (70.0 + 60.0))
+    assert json.loads(fits_path.read_text())["1"]["phi_range"] == [0.50, 0.54]

@@ -163,11 +163,10 @@ def write_outputs(rows, csv_path, fits_path, plot_path):
     for r in rows:
         w.writerow([f"{r[c]:.6g}" if isinstance(r[c], float) else r[c] for c in COLUMNS])
     fit = fits(rows)
-    with open(csv_path, "w", encoding="utf-8") as f:
-        f.write(buf.getvalue())
-    with open(fits_path, "w", encoding="utf-8") as f:
-        json.dump(fit, f, indent=2)
-        f.write("\n")
+    for path, text in ((csv_path, buf.getvalue()), (fits_path, json.dumps(fit, indent=2) + "\n")):
+        with open(path + ".tmp", "w", encoding="utf-8") as f:  # atomically: a failed write leaves the old file
+            f.write(text)
+        os.replace(path + ".tmp", path)
     if plot_path:
         plot(rows, fit, plot_path)
     return fit
@@ -179,7 +178,23 @@ def print_fits(fit):
               f"chi2/dof = {f['chi2'] / max(f['dof'], 1):.2g}, phi {f['phi_range'][0]:.2f}-{f['phi_range'][1]:.2f}")
 
 
+def missing(runs):
+    """The default runs of the campaign (BRANCHES x SEEDS) that `runs` lacks."""
+    return [(mu, phi, s) for mu, phis in BRANCHES.items() for phi in phis for s in SEEDS
+            if not os.path.exists(os.path.join(runs, name(mu, phi, s)))]
+
+
 def cmd_collect(runs):
+    """The committed table, fits and plot from the per-run files.  Refuses (exit 2) when runs of the campaign are
+    missing: a partial directory (one machine's checks, say) would overwrite the committed table with fewer
+    points and seeds."""
+    lack = missing(runs)
+    if lack:
+        mu, phi, s = lack[0]
+        print(f"rigid_branches.py: error: collect: {len(lack)} runs of the campaign are missing from {runs} "
+              f"(first: {name(mu, phi, s)}); run `rigid_branches.py run` first, or `refit` to redo the fits "
+              "from the committed table", file=sys.stderr)
+        return 2
     rows = table(runs)
     fit = write_outputs(rows, CSV, FITS, PLOT)
     print("| μ_s | φ | η_r | N1 | N2 | Π | sliding fraction | largest overlap / a | kn at the end | seeds |")
@@ -193,6 +208,7 @@ def cmd_collect(runs):
               f"{r['sliding_fraction']:.3f} | {r['overlap_max']:.1e} | {r['kn_end']:.1e} | {r['seeds']} |")
     checks(runs)
     print_fits(fit)
+    return 0
 
 
 def read_csv(path):
@@ -397,7 +413,7 @@ def main(argv=None):
     elif a.what == "refit":
         cmd_refit()
     else:
-        cmd_collect(RUNS)
+        return cmd_collect(RUNS)
     return 0
 
 
