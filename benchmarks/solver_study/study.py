@@ -109,28 +109,36 @@ def coupled(A, n):
     return np.abs(A).reshape(n, 6, n, 6).sum(axis=(1, 3)) > 0
 
 
-def greedy_colour_order(A, n, spatial):
-    """The engine's numbering (solver.hpp, number): greedy colours in spatial order, sorted by (colour, rank)."""
-    nb = coupled(A, n)
-    col = -np.ones(n, dtype=int)
-    for i in spatial:
-        used = set(col[np.flatnonzero(nb[i])])
+def greedy_colours(neighbours, order):
+    """Greedy colouring: each vertex in `order` takes the smallest colour none of its neighbours has yet."""
+    col = -np.ones(len(neighbours), dtype=int)
+    for i in order:
+        used = {col[q] for q in neighbours[i]}
         q = 0
         while q in used:
             q += 1
         col[i] = q
-    rank = np.empty(n, dtype=int)
-    rank[spatial] = np.arange(n)
-    return np.lexsort((rank, col)), int(col.max()) + 1
+    return col
+
+
+def ranks(spatial):
+    rank = np.empty(len(spatial), dtype=int)
+    rank[spatial] = np.arange(len(spatial))
+    return rank
+
+
+def greedy_colour_order(A, n, spatial):
+    """The engine's numbering (solver.hpp, number): greedy colours in spatial order, sorted by (colour, rank)."""
+    nb = coupled(A, n)
+    col = greedy_colours([np.flatnonzero(nb[i]) for i in range(n)], spatial)
+    return np.lexsort((ranks(spatial), col)), int(col.max()) + 1
 
 
 def cell_colour_order(x, L, g, spatial):
     """Cubic cells g^3 in 8 colours by parity, spatial order within a cell."""
     c = np.floor(x / L * g).astype(int) % g
     parity = (c[:, 0] % 2) * 4 + (c[:, 1] % 2) * 2 + c[:, 2] % 2
-    rank = np.empty(len(x), dtype=int)
-    rank[spatial] = np.arange(len(x))
-    return np.lexsort((rank, (c[:, 0] * g + c[:, 1]) * g + c[:, 2], parity))
+    return np.lexsort((ranks(spatial), (c[:, 0] * g + c[:, 1]) * g + c[:, 2], parity))
 
 
 def skew(v):
@@ -228,16 +236,8 @@ def aggregate_colour_order(A, n, roots, spatial):
     for i, j in zip(*np.nonzero(coupled(A, n))):
         if g[i] != g[j]:
             nbr[g[i]].add(g[j])
-    col = -np.ones(len(ids), dtype=int)
-    for k in range(len(ids)):
-        used = {col[q] for q in nbr[k]}
-        q = 0
-        while q in used:
-            q += 1
-        col[k] = q
-    rank = np.empty(n, dtype=int)
-    rank[spatial] = np.arange(n)
-    return np.lexsort((rank, g, col[g])), g
+    col = greedy_colours(nbr, range(len(ids)))  # the aggregates are numbered in spatial order already
+    return np.lexsort((ranks(spatial), g, col[g])), g
 
 
 def two_level(A, gs, P):
