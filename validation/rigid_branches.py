@@ -92,9 +92,11 @@ def run_point(args):
     return name(mu, phi, seed, extra), wall
 
 
-def todo():
+def todo(runs=None):
+    """The default runs of the campaign (BRANCHES x SEEDS) that `runs` (default RUNS) lacks."""
+    runs = runs or RUNS
     return [(mu, phi, s) for mu, phis in BRANCHES.items() for phi in phis for s in SEEDS
-            if not os.path.exists(os.path.join(RUNS, name(mu, phi, s)))]
+            if not os.path.exists(os.path.join(runs, name(mu, phi, s)))]
 
 
 def cmd_run(jobs):
@@ -151,6 +153,11 @@ COLUMNS = ("friction", "phi", "eta_r", "eta_r_err", "N1", "N1_err", "N2", "N2_er
            "sliding_fraction", "overlap_max", "kn_end", "seeds", "steps_per_strain", "s_per_strain", "bound")
 
 
+def pm(v, e, digits=3):
+    """v ± e, or v alone where there is no error (nan)."""
+    return f"{v:.{digits}g} ± {e:.2g}" if np.isfinite(e) else f"{v:.{digits}g}"
+
+
 def is_bound(mu, phi):
     return (mu, round(phi, 2)) in BOUNDS
 
@@ -178,17 +185,11 @@ def print_fits(fit):
               f"chi2/dof = {f['chi2'] / max(f['dof'], 1):.2g}, phi {f['phi_range'][0]:.2f}-{f['phi_range'][1]:.2f}")
 
 
-def missing(runs):
-    """The default runs of the campaign (BRANCHES x SEEDS) that `runs` lacks."""
-    return [(mu, phi, s) for mu, phis in BRANCHES.items() for phi in phis for s in SEEDS
-            if not os.path.exists(os.path.join(runs, name(mu, phi, s)))]
-
-
 def cmd_collect(runs):
     """The committed table, fits and plot from the per-run files.  Refuses (exit 2) when runs of the campaign are
     missing: a partial directory (one machine's checks, say) would overwrite the committed table with fewer
     points and seeds."""
-    lack = missing(runs)
+    lack = todo(runs)
     if lack:
         mu, phi, s = lack[0]
         print(f"rigid_branches.py: error: collect: {len(lack)} runs of the campaign are missing from {runs} "
@@ -199,8 +200,6 @@ def cmd_collect(runs):
     fit = write_outputs(rows, CSV, FITS, PLOT)
     print("| μ_s | φ | η_r | N1 | N2 | Π | sliding fraction | largest overlap / a | kn at the end | seeds |")
     print("|---|---|---|---|---|---|---|---|---|---|")
-    def pm(v, e):
-        return f"{v:.3g} ± {e:.2g}" if np.isfinite(e) else f"{v:.3g}"
     for r in rows:
         mark = " (bound)" if r["bound"] else ""
         print(f"| {r['friction']:g} | {r['phi']:.2f} | {pm(r['eta_r'], r['eta_r_err'])}{mark} | "
@@ -367,11 +366,9 @@ def print_series(mu, phi, rows):
             k = len(r["paired_seeds"])
             err = "" if k < 2 else f" ± {100 * r['change_err']:.1f}"
             change = f"{100 * r['change']:+.1f}{err} % from {kn_label(r['against'])} ({k} seed{'s' if k > 1 else ''})"
-        def pm(v, e):
-            return f"{v:.4g}" if np.isnan(e) else f"{v:.4g} ± {e:.2g}"
         print(f"| {label} | {len(r['seeds'])} | {', '.join(f'{v:.4g}' for v in r['eta_by_seed'])} "
-              f"| {pm(r['eta_r'], r['eta_r_err'])} | {pm(r['N2'], r['N2_err'])} "
-              f"| {pm(r['pressure'], r['pressure_err'])} | {r['sliding']:.3f} | {r['overlap_max']:.1e} "
+              f"| {pm(r['eta_r'], r['eta_r_err'], 4)} | {pm(r['N2'], r['N2_err'], 4)} "
+              f"| {pm(r['pressure'], r['pressure_err'], 4)} | {r['sliding']:.3f} | {r['overlap_max']:.1e} "
               f"| {r['steps_per_strain']:,.0f} | {change} |")
 
 
