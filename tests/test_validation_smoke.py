@@ -200,3 +200,31 @@ def test_rigid_branches_collect_refuses_a_partial_campaign(tmp_path, monkeypatch
     rows = rb.read_csv(str(csv_path))
     assert [r["phi"] for r in rows] == [0.50, 0.52, 0.54] and rows[1]["eta_r"] == pytest.approx(0.5 * (70.0 + 60.0))
     assert json.loads(fits_path.read_text())["1"]["phi_range"] == [0.50, 0.54]
+
+
+def test_rigid_branches_trace():
+    """validation/rigid_branches.py trace: per 0.1 strain bin the median kn and the time-weighted xy stress over
+    the shear rate (summed over the parts), and the kn percentiles over the averaging window (strain > 1), on a
+    history of known values: steps of 0.025 strain (ending off the bins' edges), rate 2, kn 10^k in bin k, xy stress 4 + k split over two parts,
+    the steps' durations 1, 3, 1, 3 so that a plain mean would differ from the time average."""
+    import numpy as np
+    import rigid_branches as rb
+
+    n = 60  # 1.5 strain
+    st = 0.025 * np.arange(1, n + 1) - 0.0125  # off the bins' edges
+    k = np.arange(n) // 4
+    dt = np.tile([1.0, 3.0], n // 2)
+    xy = np.where(np.arange(n) % 2 == 0, 4.0 + k, 6.0 + k)  # time average over a bin: 4 + k + 1.5
+    zeros = np.zeros((n, 6))
+    h = {"strain": st, "dt": dt, "kn": 10.0 ** k, "shear_rate": np.full(n, 2.0),
+         "einstein": zeros.copy(), "lubrication": zeros.copy(), "contact": zeros.copy(), "solvent": zeros}
+    h["lubrication"][:, 3] = 0.25 * xy
+    h["contact"][:, 3] = 0.75 * xy
+    t = rb.trace(h)
+    assert len(t["trace"]) == 15
+    for j, (end, kn, eta) in enumerate(t["trace"]):
+        assert end == pytest.approx(0.1 * (j + 1))
+        assert kn == pytest.approx(10.0 ** j)
+        assert eta == pytest.approx((5.5 + j) / 2.0)
+    assert t["kn_q"][0] == pytest.approx(1e10) and t["kn_q"][-1] == pytest.approx(1e14)  # bins 10-14
+    assert t["kn_q"][2] == pytest.approx(1e12)
