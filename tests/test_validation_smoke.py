@@ -203,28 +203,23 @@ def test_rigid_branches_collect_refuses_a_partial_campaign(tmp_path, monkeypatch
 
 
 def test_rigid_branches_trace():
-    """validation/rigid_branches.py trace: per 0.1 strain bin the median kn and the time-weighted xy stress over
-    the shear rate (summed over the parts), and the kn percentiles over the averaging window (strain > 1), on a
-    history of known values: steps of 0.025 strain (ending off the bins' edges), rate 2, kn 10^k in bin k, xy stress 4 + k split over two parts,
-    the steps' durations 1, 3, 1, 3 so that a plain mean would differ from the time average."""
+    """validation/rigid_branches.py trace: per 0.1 strain bin the median kn and eta_r averaged over the steps'
+    durations, and the kn percentiles over the averaging window (strain > 1), on records of known values: steps
+    of 0.025 strain ending off the bins' edges, kn 10^k in bin k, eta_r alternating 4 + k and 6 + k over steps
+    of durations 1 and 3, so that a plain mean (5 + k) differs from the time average (5.5 + k)."""
     import numpy as np
     import rigid_branches as rb
 
     n = 60  # 1.5 strain
-    st = 0.025 * np.arange(1, n + 1) - 0.0125  # off the bins' edges
+    strain = 0.025 * np.arange(1, n + 1) - 0.0125
     k = np.arange(n) // 4
     dt = np.tile([1.0, 3.0], n // 2)
-    xy = np.where(np.arange(n) % 2 == 0, 4.0 + k, 6.0 + k)  # time average over a bin: 4 + k + 1.5
-    zeros = np.zeros((n, 6))
-    h = {"strain": st, "dt": dt, "kn": 10.0 ** k, "shear_rate": np.full(n, 2.0),
-         "einstein": zeros.copy(), "lubrication": zeros.copy(), "contact": zeros.copy(), "solvent": zeros}
-    h["lubrication"][:, 3] = 0.25 * xy
-    h["contact"][:, 3] = 0.75 * xy
-    t = rb.trace(h)
+    eta = np.where(np.arange(n) % 2 == 0, 4.0 + k, 6.0 + k)
+    t = rb.trace(np.r_[0.0, strain], np.r_[0.0, dt], np.r_[1.0, 10.0 ** k], np.r_[0.0, eta])  # the start record
     assert len(t["trace"]) == 15
-    for j, (end, kn, eta) in enumerate(t["trace"]):
+    for j, (end, kn, e) in enumerate(t["trace"]):
         assert end == pytest.approx(0.1 * (j + 1))
         assert kn == pytest.approx(10.0 ** j)
-        assert eta == pytest.approx((5.5 + j) / 2.0)
+        assert e == pytest.approx(5.5 + j)
     assert t["kn_q"][0] == pytest.approx(1e10) and t["kn_q"][-1] == pytest.approx(1e14)  # bins 10-14
     assert t["kn_q"][2] == pytest.approx(1e12)

@@ -62,6 +62,7 @@ def run_point(args):
     mu, phi, seed = args[:3]
     extra = args[3] if len(args) > 3 else {}
     import polylub
+    from polylub.rheology import StressHistory
     s = polylub.Suspension.random(N, phi, size_ratio=1.4, large_fraction=0.5, seed=seed)
     sim = polylub.Simulation(s, friction=mu, threads=1, **extra)
     t = time.time()
@@ -83,7 +84,8 @@ def run_point(args):
                Pi=r.pressure, sliding=float(np.sum(np.asarray(h["sliding"])[m]) / max(1, np.sum(frictional))),
                ov_max=float(np.max(np.asarray(h["overlap_max"])[m])),
                ov_med=float(np.median(np.asarray(h["overlap_max"])[m])), kn_end=float(np.asarray(h["kn"])[-1]))
-    res.update(trace(h))
+    sh = StressHistory.from_engine(h, N, sim._viscosity)  # eta_r per record, in the units of rheology's
+    res.update(trace(sh.strain, sh.dt, sh.kn, sh.eta_r))
     os.makedirs(RUNS, exist_ok=True)
     res.update(extra)
     tmp = os.path.join(RUNS, name(mu, phi, seed, extra) + ".tmp")
@@ -93,20 +95,17 @@ def run_point(args):
     return name(mu, phi, seed, extra), wall
 
 
-def trace(h, width=0.1):
-    """Diagnostics of the stiffness control over the run: per bin of `width` strain, the bin's end, the median kn
-    in force and the time-averaged shear stress over the shear rate (the stress parts' xy summed; the same average
-    as rheology's eta_r); and the kn percentiles 0/10/50/90/100 over the averaging window."""
-    st, dt, kn = (np.asarray(h[k]) for k in ("strain", "dt", "kn"))
-    parts = [k for k in ("einstein", "lubrication", "contact", "repulsion", "solvent") if k in h]
-    xy = sum(np.asarray(h[k])[:, 3] for k in parts) / np.asarray(h["shear_rate"])
-    rows, edges = [], np.arange(width, st[-1] + 0.5 * width, width)
-    for lo, hi in zip(np.concatenate(([0.0], edges[:-1])), edges):
-        b = (st > lo) & (st <= hi)
-        if b.any():
-            rows.append([round(float(hi), 6), float(np.median(kn[b])), float(np.sum(xy[b] * dt[b]) / np.sum(dt[b]))])
-    m = st > SKIP
-    return dict(kn_q=[float(q) for q in np.percentile(kn[m], (0, 10, 50, 90, 100))], trace=rows)
+def trace(strain, dt, kn, eta, width=0.1):
+    """Diagnostics of the stiffness control over a run, from its records: per bin of `width` strain, the bin's end,
+    the median kn in force and eta_r averaged over the steps' durations; and the kn percentiles 0/10/50/90/100
+    over the averaging window (strain > SKIP)."""
+    strain, dt, kn, eta = (np.asarray(x, dtype=float) for x in (strain, dt, kn, eta))
+    k = np.ceil(strain / width - 1e-9).astype(int)  # bin k holds the strains in ((k - 1) width, k width]
+    rows = []
+    for j in np.unique(k[k > 0]):
+        b = k == j
+        rows.append([round(j * width, 6), float(np.median(kn[b])), float(np.sum(eta[b] * dt[b]) / np.sum(dt[b]))])
+    return dict(kn_q=[float(q) for q in np.percentile(kn[strain > SKIP], (0, 10, 50, 90, 100))], trace=rows)
 
 
 def todo(runs=None):
