@@ -223,3 +223,16 @@ def test_rigid_branches_trace():
         assert e == pytest.approx(5.5 + j)
     assert t["kn_q"][0] == pytest.approx(1e10) and t["kn_q"][-1] == pytest.approx(1e14)  # bins 10-14
     assert t["kn_q"][2] == pytest.approx(1e12)
+
+
+def test_rigid_branches_check_passes_its_options(monkeypatch, capsys):
+    """validation/rigid_branches.py check: each given option reaches the run as its Simulation keyword (and names
+    the run's file), the others are left at the defaults."""
+    import rigid_branches as rb
+    got = []
+    monkeypatch.setattr(rb, "run_point", lambda args: (got.append(args), (rb.name(*args), 1.0))[1])
+    assert rb.main(["check", "0.5", "0.56", "2", "--overlap-relax", "0.03", "--overlap-memory", "0.006"]) == 0
+    assert got == [(0.5, 0.56, 2, {"overlap_relax": 0.03, "overlap_memory": 0.006})]
+    assert "overlap_memory0.006_overlap_relax0.03_mu0.5_phi0.56_s2.json" in capsys.readouterr().out
+    assert rb.main(["check", "1", "0.52", "0", "--kn", "1e8", "--max-displacement", "0.5"]) == 0
+    assert got[1] == (1.0, 0.52, 0, {"kn": 1e8, "max_displacement": 0.5})

@@ -51,6 +51,10 @@ BOUNDS = {(1.0, 0.56), (0.5, 0.56), (0.0, 0.63)}
 FIT_FROM = {1.0: 0.48, 0.5: 0.45, 0.1: 0.50, 0.0: 0.58}
 
 
+# the Simulation keywords a check may change (the options of `check`)
+CHECK_KEYS = ("kn", "max_displacement", "tol", "overlap_relax", "overlap_memory")
+
+
 def name(mu, phi, seed, extra=None):
     tag = "".join(f"{k}{v:g}_" for k, v in sorted((extra or {}).items()))
     return f"{tag}mu{mu:g}_phi{phi:.2f}_s{seed}.json"
@@ -58,7 +62,7 @@ def name(mu, phi, seed, extra=None):
 
 def run_point(args):
     """One run (the Simulation API; the same calls as the campaign that produced the committed table).
-    extra: Simulation keywords that change one numerical parameter (kn, max_displacement, tol)."""
+    extra: Simulation keywords that change one numerical parameter (CHECK_KEYS)."""
     mu, phi, seed = args[:3]
     extra = args[3] if len(args) > 3 else {}
     import polylub
@@ -395,6 +399,8 @@ def main(argv=None):
     ap.add_argument("--kn", type=float, default=None)
     ap.add_argument("--max-displacement", type=float, default=None)
     ap.add_argument("--tol", type=float, default=None)
+    ap.add_argument("--overlap-relax", type=float, default=None, help="check: the stiffness control's relax strain")
+    ap.add_argument("--overlap-memory", type=float, default=None, help="check: the stiffness control's memory")
     ap.add_argument("--jobs", type=int, default=1)
     ap.add_argument("--runs", default=None, help="directory of the per-run JSON files (default validation/runs/rigid)")
     a = ap.parse_args(argv)
@@ -409,8 +415,7 @@ def main(argv=None):
         if len(a.point) != 3:
             print("rigid_branches.py: error: check: expected MU PHI SEED", file=sys.stderr)
             return 2
-        extra = {k: v for k, v in (("kn", a.kn), ("max_displacement", a.max_displacement), ("tol", a.tol))
-                 if v is not None}
+        extra = {k: getattr(a, k) for k in CHECK_KEYS if getattr(a, k) is not None}
         nm, wall = run_point((a.point[0], a.point[1], int(a.point[2]), extra))
         print(f"{nm}: {wall:.0f} s")
     elif a.what == "series":
