@@ -135,18 +135,20 @@ class ForceBalance {
     const int passes = implicit ? contact_->solve_params().max_passes : 1;
     const double trial = implicit ? std::max(p_.solver.tol, kTrialTol) : 0.0;
     int pass = 0;
-    bool refined = !implicit || trial <= p_.solver.tol, assembled = false;
+    bool refined = !implicit || trial <= p_.solver.tol, assembled = false, resume = false;
     for (;; ++pass) {
       if (!assembled) assemble(near, a, step, pass == 0, implicit && passes > 1);
       assembled = true;
-      solve_all(near, a, V, step, ev, pass == 0 && !same_config, refined ? 0.0 : trial);
+      solve_all(near, a, V, step, ev, pass == 0 && !same_config, refined ? 0.0 : trial, implicit, resume);
+      resume = false;
       std::size_t worst = 0;
       const std::size_t changed =
           contact_->update_states(near, ev.U, ev.w, ev.rate,
                                  pass + 1 >= contact_->solve_params().frozen_from() ? ContactTerm::SetMode::freeze : ContactTerm::SetMode::free, worst);
       if (changed == 0 && refined) break;
       if (changed == 0) {
-        refined = true;  // the set holds at the trial tolerance: refine on the same matrix
+        refined = true;  // the set holds at the trial tolerance: refine on the same matrix,
+        resume = resume_;  // continuing the trial pass's CG (solver.hpp, solve)
         continue;
       }
       assembled = false;
@@ -195,6 +197,7 @@ class ForceBalance {
     for (auto& w : warm_) w = Warm{};
   }
   static constexpr double kTrialTol = 1e-4;  // solver tolerance of the contact set's trial passes
+  bool resume_ = true;  // the refined pass continues the trial pass's CG (false: restarts it; the A/B)
   bool incremental_ = true;  // a later pass of the contact set rebuilds only what the set changed (same result)
 
  private:
@@ -252,20 +255,22 @@ class ForceBalance {
   // The velocities for the assembled system, under rate or stress control.
   // first: the first solve at this configuration (its warm start follows the
   // steps, `solve`; later passes of the contact set start from the last pass).
+  // keep: the solves keep their CG for a refined pass (the implicit scheme); resume: this is that pass, on
+  // the matrix and sources of the last one.
   void solve_all(const std::vector<NearPair>& near, const std::vector<double>& a, double V, std::int64_t step,
-                 Evaluation& ev, bool first, double tol) {
+                 Evaluation& ev, bool first, double tol, bool keep = false, bool resume = false) {
     const std::size_t n = a.size();
     ev.residual = 0.0;  // of this pass's solves
     if (p_.control == Control::rate) {
       ev.rate = p_.shear_rate;
       rhs_.resize(6 * n);
       for (std::size_t k = 0; k < 6 * n; ++k) rhs_[k] = ev.rate * b1_[k] + b0_[k];
-      solve(rhs_, guess_, step, near, ev, first, tol);
+      solve(rhs_, guess_, step, near, ev, first, tol, keep, resume);
       unpack(guess_, ev.U, ev.w);
       return;
     }
-    solve(b1_, guess1_, step, near, ev, first, tol);
-    solve(b0_, guess0_, step, near, ev, first, tol);
+    solve(b1_, guess1_, step, near, ev, first, tol, keep, resume);
+    solve(b0_, guess0_, step, near, ev, first, tol, keep, resume);
     std::vector<Vec3> U1, w1, U0, w0;
     unpack(guess1_, U1, w1);
     unpack(guess0_, U0, w0);
@@ -293,8 +298,10 @@ class ForceBalance {
   }
 
   void solve(const std::vector<double>& b, std::vector<double>& x, std::int64_t step,
-             const std::vector<NearPair>& near, Evaluation& ev, bool first, double tol = 0.0) {
-    Warm& wm = warm_[&x == &guess_ ? 0 : (&x == &guess0_ ? 1 : 2)];
+             const std::vector<NearPair>& near, Evaluation& ev, bool first, double tol = 0.0, bool keep = false,
+             bool resume = false) {
+    const int slot = &x == &guess_ ? 0 : (&x == &guess0_ ? 1 : 2);
+    Warm& wm = warm_[slot];
     if (x.size() != b.size()) {
       x.assign(b.size(), 0.0);
       wm = Warm{};
@@ -318,7 +325,7 @@ class ForceBalance {
       wm.step = step;
       wm.dt = carry_;
     }
-    const SolveReport rep = solver_.solve(b, x, tol);
+    const SolveReport rep = solver_.solve(b, x, tol, keep ? slot : -1, resume);
     ev.reports[ev.solves < 2 ? ev.solves : 1] = rep;
     ++ev.solves;
     ev.iterations += rep.iterations;

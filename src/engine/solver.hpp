@@ -71,6 +71,7 @@ class Solver {
                          bool same_pattern = false) {
     A_ = &A;
     threads_ = threads;
+    ++gen_;
     const std::size_t n = A.bodies();
     fac_.resize(n);
     bad_.assign(n, 0);
@@ -95,6 +96,7 @@ class Solver {
   std::size_t update_matrix(const BlockMatrix& A, const std::vector<std::size_t>& bodies, bool& done) {
     const std::size_t n = A.bodies();
     done = false;
+    ++gen_;
     if (A_ != &A || fac_.size() != n || !A.compact()) return n;
     for (std::size_t b : bodies) {
       const bool was_lu = fac_[b].lu;
@@ -114,7 +116,17 @@ class Solver {
 
   // Solves A x = b; x holds the initial guess on entry.  tol > 0 replaces
   // the configured tolerance for this solve (the contact set's trial passes).
-  SolveReport solve(const std::vector<double>& b, std::vector<double>& x, double tol = 0.0) {
+  // slot ≥ 0 (one of kSlots): the SGS-CG's state at the end is kept there, and
+  // `resume` continues the CG kept in the slot instead of restarting it, for a
+  // solve of the same system (the matrix last set, the same b) to a tighter
+  // tolerance, from the x the kept solve returned: the contact set's refined
+  // pass after a trial pass that held (dynamics.hpp).  The continued CG keeps
+  // its Krylov space and skips a restart's products; the contract is the same
+  // (the true residual ≤ tol, checked with a fresh product).  A slot whose
+  // matrix or b has changed since is not continued: the solve restarts.
+  static constexpr int kSlots = 3;
+  SolveReport solve(const std::vector<double>& b, std::vector<double>& x, double tol = 0.0, int slot = -1,
+                    bool resume = false) {
     tol_ = tol > 0.0 ? tol : p_.tol;
     const std::size_t m = b.size();
     x.resize(m, 0.0);
@@ -131,7 +143,8 @@ class Solver {
     }
     for (int pass = 0; pass < 3; ++pass) {  // resume if the recurrence drifted from the true residual
       if (sgs_) {
-        sgs_cg(bi_, xi_, bnorm, rep);  // ends with the true residual of its last iterate
+        Paused* keep = slot >= 0 && slot < kSlots ? &paused_[slot] : nullptr;
+        sgs_cg(bi_, xi_, bnorm, rep, keep, resume && pass == 0);  // ends with the true residual of its last iterate
       } else {
         if (A_->symmetric()) cg(bi_, xi_, bnorm, rep);
         else bicgstab(bi_, xi_, bnorm, rep);
@@ -487,33 +500,53 @@ class Solver {
   // from A at the level of rounding × cond(D_b), the explicit inverses of the
   // 6×6 diagonal blocks; refining against the true residual removes that).
   // Ends with rep.residual, rep.worst_body of the returned x.
-  void sgs_cg(const std::vector<double>& b, std::vector<double>& x, double bnorm, SolveReport& rep) {
+  // A solve's SGS-CG as its last refinement pass left it (solve, `slot`).
+  struct Paused {
+    bool valid = false;
+    std::uint64_t gen = 0;  // the matrix it ran on (gen_)
+    double bnorm = 0.0, rz = 0.0, rz0 = 0.0, rn = 0.0, beta = 0.0;
+    std::vector<double> x0, yt, p, r, z;  // the pass's start, its iterate y, direction, r̂ and z = D̃ r̂
+  };
+  void sgs_cg(const std::vector<double>& b, std::vector<double>& x, double bnorm, SolveReport& rep, Paused* keep,
+              bool resume) {
     const std::size_t m = b.size();
     t_.resize(m); y_.resize(m); z_.resize(m); p_vec_.resize(m); yt_.resize(m); row_sum_.resize(m / 6);
+    bool cont = resume && keep && keep->valid && keep->gen == gen_ && keep->bnorm == bnorm && keep->x0.size() == m;
+    if (keep) keep->valid = false;
     for (int pass = 0;; ++pass) {
-      rep.residual = residual_internal(b, x, bnorm, rep.worst_body);  // r_ = b − A x
-      if (rep.residual <= tol_ || pass == 10 || rep.iterations >= p_.max_iter || rep.indefinite) return;
-      const double rn = rep.residual * bnorm;
-      // r̂ = F (b − A x) in place (a row reads only its own entry of r), z = D̃ r̂
-      for (std::size_t c = 0; c + 1 < color_start_.size(); ++c)
-        par_for(color_start_[c + 1] - color_start_[c], threads_, [&](std::size_t k) {
-          const std::size_t p = color_start_[c] + k;
-          const R6 v = load6(r_.data() + 6 * p) - lower_madd(p, r_.data(), zero6()),
-                   rh = colmajor_mul(inv_[p], v);
-          store6(r_.data() + 6 * p, rh);
-          store6(z_.data() + 6 * p, v);
-          row_sum_[p] = dot6(rh, v);
-        });
-      std::fill(yt_.begin(), yt_.end(), 0.0);
-      std::fill(p_vec_.begin(), p_vec_.end(), 0.0);
-      double rz = row_total();
+      double rz = 0.0, rz0 = 0.0, rn = 0.0, beta = 0.0;
+      if (cont) {  // the kept CG: its start x0, iterate yt, direction, recurrence and scalars
+        cont = false;
+        x.swap(keep->x0);
+        yt_.swap(keep->yt);
+        p_vec_.swap(keep->p);
+        r_.swap(keep->r);
+        z_.swap(keep->z);
+        rz = keep->rz; rz0 = keep->rz0; rn = keep->rn; beta = keep->beta;
+      } else {
+        rep.residual = residual_internal(b, x, bnorm, rep.worst_body);  // r_ = b − A x
+        if (rep.residual <= tol_ || pass == 10 || rep.iterations >= p_.max_iter || rep.indefinite) return;
+        rn = rep.residual * bnorm;
+        // r̂ = F (b − A x) in place (a row reads only its own entry of r), z = D̃ r̂
+        for (std::size_t c = 0; c + 1 < color_start_.size(); ++c)
+          par_for(color_start_[c + 1] - color_start_[c], threads_, [&](std::size_t k) {
+            const std::size_t p = color_start_[c] + k;
+            const R6 v = load6(r_.data() + 6 * p) - lower_madd(p, r_.data(), zero6()),
+                     rh = colmajor_mul(inv_[p], v);
+            store6(r_.data() + 6 * p, rh);
+            store6(z_.data() + 6 * p, v);
+            row_sum_[p] = dot6(rh, v);
+          });
+        std::fill(yt_.begin(), yt_.end(), 0.0);
+        std::fill(p_vec_.begin(), p_vec_.end(), 0.0);
+        rz = rz0 = row_total();
+      }
       // Stop when the recurrence's D̃-norm has fallen by the factor the true
       // residual needs; there, measure the true residual the recurrence
       // stands for, (D̃ + L) r̂ = z + L r̂ (half a sweep), and go on to the
       // D̃-norm that puts it at kAim·tol.
-      double target = std::sqrt(rz) * std::min(0.5, tol_ * bnorm / rn);
+      double target = std::sqrt(rz0) * std::min(0.5, tol_ * bnorm / rn);
       bool measured = false;
-      double beta = 0.0;
       while (rep.iterations < p_.max_iter) {
         if (!(std::sqrt(rz) > target)) {
           if (measured) break;
@@ -533,8 +566,21 @@ class Solver {
         beta = rz_new / rz;
         rz = rz_new;
       }
+      if (keep) {  // keep this pass's CG (its buffers swapped out, O(1)), to be continued by a resume
+        keep->z.resize(m);
+        z_.swap(keep->z);
+        keep->x0 = x;
+      }
       backward(yt_.data(), z_.data());  // δ = Fᵀ y
       for (std::size_t k = 0; k < m; ++k) x[k] += z_[k];
+      if (keep) {
+        yt_.swap(keep->yt);
+        p_vec_.swap(keep->p);
+        r_.swap(keep->r);
+        yt_.resize(m); p_vec_.resize(m); r_.resize(m);
+        keep->rz = rz; keep->rz0 = rz0; keep->rn = rn; keep->beta = beta;
+        keep->gen = gen_; keep->bnorm = bnorm; keep->valid = !rep.indefinite;
+      }
     }
   }
 
@@ -611,6 +657,9 @@ class Solver {
       if (std::sqrt(dot(r_, r_)) <= stop || omega == 0.0) break;
     }
   }
+
+  Paused paused_[kSlots];
+  std::uint64_t gen_ = 0;  // counts the matrices set (set_matrix, update_matrix)
 
   SolverParams p_;
   double tol_ = 1e-10;  // of the solve in progress

@@ -279,6 +279,66 @@ TEST(EngineSolver, SgsNeedsFewerIterationsThanJacobiAndIsThreadIndependent) {
   EXPECT_GT(its[0], 0);
 }
 
+TEST(EngineSolver, ResumedSolveContinuesTheTrialCgToTheTighterTolerance) {
+  // The contact set's refined pass (dynamics.hpp): a solve to a trial tolerance keeps its CG in a slot, and a
+  // solve of the same system to a tighter tolerance continues it.  The continued solve meets the tighter
+  // tolerance on the true residual, agrees with the dense reference, and needs fewer iterations than a
+  // restart from the same trial solution; after the matrix is set again the slot is not continued (the solve
+  // is then the restart, bit for bit).
+  EngineSystem s;
+  engine_system(80, 3, s);
+  const std::size_t m = s.b.size();
+  std::vector<double> M(m * m, 0.0), e(m, 0.0), col(m);
+  for (std::size_t c = 0; c < m; ++c) {
+    e[c] = 1.0;
+    s.A.multiply(e.data(), col.data(), 1);
+    for (std::size_t r = 0; r < m; ++r) M[r * m + c] = col[r];
+    e[c] = 0.0;
+  }
+  const std::vector<double> ref = dense_solve(M, s.b);
+  const auto true_residual = [&](const std::vector<double>& x) {
+    s.A.multiply(x.data(), col.data(), 1);
+    double rr = 0.0, bb = 0.0;
+    for (std::size_t k = 0; k < m; ++k) {
+      rr += (s.b[k] - col[k]) * (s.b[k] - col[k]);
+      bb += s.b[k] * s.b[k];
+    }
+    return std::sqrt(rr / bb);
+  };
+  Solver sv(SolverParams{1e-9});
+  ASSERT_EQ(sv.set_matrix(s.A, 1, &s.key), s.A.bodies());
+  std::vector<double> trial(m, 0.0);
+  const SolveReport rt = sv.solve(s.b, trial, 1e-3, 0);
+  ASSERT_TRUE(rt.converged);
+  EXPECT_LE(true_residual(trial), 1e-3);
+  EXPECT_GT(true_residual(trial), 1e-6);  // a trial solve, far from the tighter tolerance
+  std::vector<double> cont = trial, restart = trial;
+  const SolveReport rc = sv.solve(s.b, cont, 0.0, 0, true);
+  const SolveReport rr = sv.solve(s.b, restart, 0.0, 1);
+  ASSERT_TRUE(rc.converged);
+  ASSERT_TRUE(rr.converged);
+  EXPECT_LE(rc.residual, 1e-9);
+  EXPECT_LE(true_residual(cont), 1.2e-9);  // the reported residual is the true one
+  EXPECT_LT(rc.iterations, rr.iterations) << rc.iterations;  // the Krylov space is kept, not rebuilt
+  double diff = 0.0, scale = 0.0;
+  for (std::size_t k = 0; k < m; ++k) {
+    diff = std::max(diff, std::fabs(cont[k] - ref[k]));
+    scale = std::max(scale, std::fabs(ref[k]));
+  }
+  EXPECT_LT(diff, 1e-5 * scale);
+  // a new matrix (here the same one, set again): the slot is stale and the solve restarts
+  std::vector<double> again(m, 0.0);
+  sv.solve(s.b, again, 1e-3, 0);
+  ASSERT_EQ(again, trial);
+  ASSERT_EQ(sv.set_matrix(s.A, 1, &s.key), s.A.bodies());
+  std::vector<double> stale = trial, fresh = trial;
+  const SolveReport rs = sv.solve(s.b, stale, 0.0, 0, true);
+  const SolveReport rf = sv.solve(s.b, fresh, 0.0, -1);
+  EXPECT_EQ(stale, fresh);
+  EXPECT_EQ(rs.iterations, rf.iterations);
+  EXPECT_EQ(rf.iterations, rr.iterations);
+}
+
 TEST(EngineNeighbors, InteractingPairsUseTheMinimumImageBitForBit) {
   PackingResult pk = random_bidisperse_packing(300, 0.45, 1.4, 0.5, 6);
   LeesEdwardsBox box(pk.box[0], pk.box[1], pk.box[2]);
