@@ -139,7 +139,7 @@ class ForceBalance {
     for (;; ++pass) {
       if (!assembled) assemble(near, a, step, pass == 0, implicit && passes > 1);
       assembled = true;
-      solve_all(near, a, V, step, ev, pass == 0 && !same_config, refined ? 0.0 : trial, implicit, resume);
+      solve_all(near, a, V, step, ev, pass == 0 && !same_config, refined ? 0.0 : trial, resume);
       resume = false;
       std::size_t worst = 0;
       const std::size_t changed =
@@ -255,22 +255,22 @@ class ForceBalance {
   // The velocities for the assembled system, under rate or stress control.
   // first: the first solve at this configuration (its warm start follows the
   // steps, `solve`; later passes of the contact set start from the last pass).
-  // keep: the solves keep their CG for a refined pass (the implicit scheme); resume: this is that pass, on
-  // the matrix and sources of the last one.
+  // tol > 0: a trial pass of the contact set, whose solves keep their CG for the refined pass; resume: that
+  // pass, on the matrix and sources of the last one, continuing them (solver.hpp, solve).
   void solve_all(const std::vector<NearPair>& near, const std::vector<double>& a, double V, std::int64_t step,
-                 Evaluation& ev, bool first, double tol, bool keep = false, bool resume = false) {
+                 Evaluation& ev, bool first, double tol, bool resume = false) {
     const std::size_t n = a.size();
     ev.residual = 0.0;  // of this pass's solves
     if (p_.control == Control::rate) {
       ev.rate = p_.shear_rate;
       rhs_.resize(6 * n);
       for (std::size_t k = 0; k < 6 * n; ++k) rhs_[k] = ev.rate * b1_[k] + b0_[k];
-      solve(rhs_, guess_, step, near, ev, first, tol, keep, resume);
+      solve(rhs_, guess_, step, near, ev, first, tol, resume);
       unpack(guess_, ev.U, ev.w);
       return;
     }
-    solve(b1_, guess1_, step, near, ev, first, tol, keep, resume);
-    solve(b0_, guess0_, step, near, ev, first, tol, keep, resume);
+    solve(b1_, guess1_, step, near, ev, first, tol, resume);
+    solve(b0_, guess0_, step, near, ev, first, tol, resume);
     std::vector<Vec3> U1, w1, U0, w0;
     unpack(guess1_, U1, w1);
     unpack(guess0_, U0, w0);
@@ -298,8 +298,7 @@ class ForceBalance {
   }
 
   void solve(const std::vector<double>& b, std::vector<double>& x, std::int64_t step,
-             const std::vector<NearPair>& near, Evaluation& ev, bool first, double tol = 0.0, bool keep = false,
-             bool resume = false) {
+             const std::vector<NearPair>& near, Evaluation& ev, bool first, double tol = 0.0, bool resume = false) {
     const int slot = &x == &guess_ ? 0 : (&x == &guess0_ ? 1 : 2);
     Warm& wm = warm_[slot];
     if (x.size() != b.size()) {
@@ -325,7 +324,7 @@ class ForceBalance {
       wm.step = step;
       wm.dt = carry_;
     }
-    const SolveReport rep = solver_.solve(b, x, tol, keep ? slot : -1, resume);
+    const SolveReport rep = solver_.solve(b, x, tol, tol > 0.0 || resume ? slot : -1, resume);
     ev.reports[ev.solves < 2 ? ev.solves : 1] = rep;
     ++ev.solves;
     ev.iterations += rep.iterations;

@@ -116,8 +116,8 @@ class Solver {
 
   // Solves A x = b; x holds the initial guess on entry.  tol > 0 replaces
   // the configured tolerance for this solve (the contact set's trial passes).
-  // slot ≥ 0 (one of kSlots): the SGS-CG's state at the end is kept there, and
-  // `resume` continues the CG kept in the slot instead of restarting it, for a
+  // slot ≥ 0 (one of kSlots): the SGS-CG's state at the end is kept there; with
+  // `resume` the solve continues the CG kept in the slot instead (and keeps nothing), for a
   // solve of the same system (the matrix last set, the same b) to a tighter
   // tolerance, from the x the kept solve returned: the contact set's refined
   // pass after a trial pass that held (dynamics.hpp).  The continued CG keeps
@@ -511,18 +511,21 @@ class Solver {
               bool resume) {
     const std::size_t m = b.size();
     t_.resize(m); y_.resize(m); z_.resize(m); p_vec_.resize(m); yt_.resize(m); row_sum_.resize(m / 6);
-    bool cont = resume && keep && keep->valid && keep->gen == gen_ && keep->bnorm == bnorm && keep->x0.size() == m;
+    // from: the kept CG to continue (resume); save: where this solve keeps its own (not when it continues one)
+    Paused* from = resume && keep && keep->valid && keep->gen == gen_ && keep->bnorm == bnorm && keep->x0.size() == m
+                       ? keep : nullptr;
+    Paused* save = resume ? nullptr : keep;
     if (keep) keep->valid = false;
     for (int pass = 0;; ++pass) {
       double rz = 0.0, rz0 = 0.0, rn = 0.0, beta = 0.0;
-      if (cont) {  // the kept CG: its start x0, iterate yt, direction, recurrence and scalars
-        cont = false;
-        x.swap(keep->x0);
-        yt_.swap(keep->yt);
-        p_vec_.swap(keep->p);
-        r_.swap(keep->r);
-        z_.swap(keep->z);
-        rz = keep->rz; rz0 = keep->rz0; rn = keep->rn; beta = keep->beta;
+      if (from) {  // the kept CG: its start x0, iterate yt, direction, recurrence and scalars
+        x.swap(from->x0);
+        yt_.swap(from->yt);
+        p_vec_.swap(from->p);
+        r_.swap(from->r);
+        z_.swap(from->z);
+        rz = from->rz; rz0 = from->rz0; rn = from->rn; beta = from->beta;
+        from = nullptr;
       } else {
         rep.residual = residual_internal(b, x, bnorm, rep.worst_body);  // r_ = b − A x
         if (rep.residual <= tol_ || pass == 10 || rep.iterations >= p_.max_iter || rep.indefinite) return;
@@ -566,20 +569,20 @@ class Solver {
         beta = rz_new / rz;
         rz = rz_new;
       }
-      if (keep) {  // keep this pass's CG (its buffers swapped out, O(1)), to be continued by a resume
-        keep->z.resize(m);
-        z_.swap(keep->z);
-        keep->x0 = x;
+      if (save) {  // keep this pass's CG (its buffers swapped out, O(1)), to be continued by a resume
+        save->z.resize(m);
+        z_.swap(save->z);
+        save->x0 = x;
       }
       backward(yt_.data(), z_.data());  // δ = Fᵀ y
       for (std::size_t k = 0; k < m; ++k) x[k] += z_[k];
-      if (keep) {
-        yt_.swap(keep->yt);
-        p_vec_.swap(keep->p);
-        r_.swap(keep->r);
+      if (save) {
+        yt_.swap(save->yt);
+        p_vec_.swap(save->p);
+        r_.swap(save->r);
         yt_.resize(m); p_vec_.resize(m); r_.resize(m);
-        keep->rz = rz; keep->rz0 = rz0; keep->rn = rn; keep->beta = beta;
-        keep->gen = gen_; keep->bnorm = bnorm; keep->valid = !rep.indefinite;
+        save->rz = rz; save->rz0 = rz0; save->rn = rn; save->beta = beta;
+        save->gen = gen_; save->bnorm = bnorm; save->valid = !rep.indefinite;
       }
     }
   }

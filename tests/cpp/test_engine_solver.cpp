@@ -116,6 +116,18 @@ std::vector<double> dense_solve(std::vector<double> M, std::vector<double> x) {
   }
   return x;
 }
+// The dense matrix of A (row-major), column by column from its products with the unit vectors.
+std::vector<double> dense_of(const BlockMatrix& A) {
+  const std::size_t m = 6 * A.bodies();
+  std::vector<double> M(m * m, 0.0), e(m, 0.0), col(m);
+  for (std::size_t c = 0; c < m; ++c) {
+    e[c] = 1.0;
+    A.multiply(e.data(), col.data(), 1);
+    for (std::size_t r = 0; r < m; ++r) M[r * m + c] = col[r];
+    e[c] = 0.0;
+  }
+  return M;
+}
 }  // namespace
 
 TEST(BlockKernels, FourLaneCompactKernelMatchesTheScalarOne) {
@@ -177,14 +189,8 @@ TEST(EngineSolver, SgsSolveOfAnEngineMatrixMatchesADenseReferenceSolve) {
   engine_system(80, 3, s);
   ASSERT_TRUE(s.A.compact());
   const std::size_t m = s.b.size();
-  std::vector<double> M(m * m, 0.0), e(m, 0.0), col(m);
-  for (std::size_t c = 0; c < m; ++c) {  // the dense matrix, column by column
-    e[c] = 1.0;
-    s.A.multiply(e.data(), col.data(), 1);
-    for (std::size_t r = 0; r < m; ++r) M[r * m + c] = col[r];
-    e[c] = 0.0;
-  }
-  const std::vector<double> ref = dense_solve(M, s.b);
+  std::vector<double> col(m);
+  const std::vector<double> ref = dense_solve(dense_of(s.A), s.b);
   Solver sv(SolverParams{1e-10});  // the balance checked to 1e-10
   ASSERT_EQ(sv.set_matrix(s.A, 1, &s.key), s.A.bodies());
   EXPECT_GT(sv.colors(), 1);
@@ -224,14 +230,7 @@ TEST(EngineSolver, SlidingContactsRankOneCouplingsSolveExactly) {
   double scale = 0.0;
   for (std::size_t k = 0; k < m; ++k) scale = std::max(scale, std::fabs(yd[k]));
   for (std::size_t k = 0; k < m; ++k) EXPECT_NEAR(yc[k], yd[k], 1e-12 * scale);
-  std::vector<double> M(m * m, 0.0), e(m, 0.0), col(m);
-  for (std::size_t q = 0; q < m; ++q) {
-    e[q] = 1.0;
-    d.A.multiply(e.data(), col.data(), 1);
-    for (std::size_t r = 0; r < m; ++r) M[r * m + q] = col[r];
-    e[q] = 0.0;
-  }
-  const std::vector<double> ref = dense_solve(M, c.b);
+  const std::vector<double> ref = dense_solve(dense_of(d.A), c.b);
   std::vector<double> sol[2];
   for (int threads : {1, 2}) {
     Solver sv(SolverParams{1e-10});  // the balance checked to 1e-10
@@ -288,14 +287,8 @@ TEST(EngineSolver, ResumedSolveContinuesTheTrialCgToTheTighterTolerance) {
   EngineSystem s;
   engine_system(80, 3, s);
   const std::size_t m = s.b.size();
-  std::vector<double> M(m * m, 0.0), e(m, 0.0), col(m);
-  for (std::size_t c = 0; c < m; ++c) {
-    e[c] = 1.0;
-    s.A.multiply(e.data(), col.data(), 1);
-    for (std::size_t r = 0; r < m; ++r) M[r * m + c] = col[r];
-    e[c] = 0.0;
-  }
-  const std::vector<double> ref = dense_solve(M, s.b);
+  std::vector<double> col(m);
+  const std::vector<double> ref = dense_solve(dense_of(s.A), s.b);
   const auto true_residual = [&](const std::vector<double>& x) {
     s.A.multiply(x.data(), col.data(), 1);
     double rr = 0.0, bb = 0.0;
