@@ -123,7 +123,9 @@ def plot_thickening(rows, path, refs=None, phis=(0.50, 0.54), ref_names=(r"$\mu_
         s = np.array([x["stress"] for x in r])
         ax.errorbar(s, [x["eta_r"] for x in r], yerr=[x["eta_r_err"] for x in r], fmt="o-", color=color,
                     capsize=3, label=rf"$\phi$ = {phi:.2f}")
-        cx.plot([x["shear_rate"] for x in r], s, "o-", color=color, label=rf"$\phi$ = {phi:.2f}")
+        xerr = [x.get("shear_rate_err") or 0.0 for x in r]  # the seed means of N = 500 carry the rate's error
+        cx.errorbar([x["shear_rate"] for x in r], s, xerr=xerr if any(xerr) else None, fmt="o-", color=color,
+                    capsize=3, label=rf"$\phi$ = {phi:.2f}")
         bx.plot(s, [x["frictional_fraction"] for x in r], "o-", color=color, label=rf"$\phi$ = {phi:.2f}")
         for k, ls in enumerate((":", "--")):
             ref = (refs or {}).get(round(phi, 4))

@@ -226,14 +226,20 @@ def combine(points, key="system.phi"):
         row = dict(phi=phi, seeds=len(ss), n_particles=ss[0]["config"]["system"]["n"],
                    strain=min(s["strain"] for s in ss))
         for q in ("eta_r", "N1", "N2", "pressure", "contact_number", "contact_fraction", "sliding_fraction"):
-            v = np.array([s["steady"][q] for s in ss])
-            e = np.array([s["steady"].get(q + "_err", np.nan) for s in ss], float)
-            prop = np.sqrt(np.nansum(e ** 2)) / len(v)
-            scat = np.std(v, ddof=1) / np.sqrt(len(v)) if len(v) > 1 else 0.0
-            row[q] = float(v.mean())
-            row[q + "_err"] = float(max(prop, scat))
+            row[q], row[q + "_err"] = seed_mean([s["steady"][q] for s in ss],
+                                                [s["steady"].get(q + "_err", np.nan) for s in ss])
         out.append(row)
     return out
+
+
+def seed_mean(values, errors):
+    """(mean, error) over seeds: the error is the larger of the propagated block errors sqrt(sum e^2)/k and the
+    standard error of the seeds' scatter std/sqrt(k) (for two seeds, half their difference)."""
+    v = np.asarray(values, float)
+    e = np.asarray(errors, float)
+    prop = np.sqrt(np.nansum(e ** 2)) / len(v)
+    scat = np.std(v, ddof=1) / np.sqrt(len(v)) if len(v) > 1 else 0.0
+    return float(v.mean()), float(max(prop, scat))
 
 
 def _points_of(*dirs):

@@ -1,0 +1,77 @@
+"""validation/thickening_n500.py: the N = 500 shear-thickening points collected seed by seed and seed-averaged
+(docs/validation.md §2.7).  Synthetic summaries with hand-computed means, errors and rate changes."""
+
+import json
+import math
+import os
+import sys
+
+import pytest
+
+sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "validation"))
+
+import thickening_n500 as t5  # noqa: E402
+
+
+def _summary(phi, stress, seed, eta, eta_err, rate, rate_err, strain=3.0, n=500, control="stress", cl=1.0):
+    steady = dict(stationary=True, steady_from=1.0, frictional_fraction=0.5, contact_number=1.5)
+    for q, v, e in (("eta_r", eta, eta_err), ("shear_rate", rate, rate_err), ("N1", 0.1, 1.0),
+                    ("N2", -eta / 3, 1.0), ("pressure", eta, 2.0)):
+        steady[q], steady[q + "_err"] = v, e
+    return dict(completed=True, strain=strain, steps=int(1000 * strain), timing=dict(wall_s=600.0),
+                config=dict(system=dict(n=n, phi=phi, seed=seed), flow=dict(control=control, stress=stress),
+                            contact=dict(critical_load=cl)),
+                steady=steady, contacts=dict(kn_mean=4e4, overlap_max=3e-4))
+
+
+def _write(root, sub, s):
+    d = root / sub
+    d.mkdir(parents=True)
+    (d / "summary.json").write_text(json.dumps(s))
+
+
+@pytest.fixture
+def runs(tmp_path):
+    _write(tmp_path, "thickening_rigid_n500_phi056_seed1/s0.1", _summary(0.56, 0.1, 1, 80.0, 4.0, 0.00120, 6e-5))
+    _write(tmp_path, "thickening_rigid_n500_phi056_seed2/s0.1", _summary(0.56, 0.1, 2, 78.0, 2.0, 0.00130, 3e-5))
+    _write(tmp_path, "thickening_rigid_n500_phi056_seed1/s0.3", _summary(0.56, 0.3, 1, 250.0, 10.0, 0.00110, 5e-5))
+    # the same point twice: the longer run (an extension) wins
+    _write(tmp_path, "thickening_rigid_n500/s0.3", _summary(0.56, 0.3, 1, 999.0, 1.0, 0.00999, 1e-5, strain=2.0))
+    # not N = 500 thickening points: ignored
+    _write(tmp_path, "thickening_rigid_n500_x/a", _summary(0.56, 0.3, 3, 1.0, 1.0, 1.0, 1.0, n=200))
+    _write(tmp_path, "thickening_rigid_n500_x/b", _summary(0.56, 0.3, 4, 1.0, 1.0, 1.0, 1.0, control="rate"))
+    _write(tmp_path, "thickening_rigid_n500_x/c", _summary(0.56, 0.3, 5, 1.0, 1.0, 1.0, 1.0, cl=0.0))
+    _write(tmp_path, "other/s0.1", _summary(0.56, 0.1, 6, 1.0, 1.0, 1.0, 1.0))
+    return t5.runs(str(tmp_path))
+
+
+def test_runs_keeps_the_n500_stress_controlled_points_and_the_longer_run(runs):
+    assert sorted(runs) == [(0.56, 0.1, 1), (0.56, 0.1, 2), (0.56, 0.3, 1)]
+    assert runs[0.56, 0.3, 1]["eta_r"] == 250.0 and runs[0.56, 0.3, 1]["strain"] == 3.0
+
+
+def test_seed_means_take_the_larger_of_the_block_and_the_seed_errors(runs):
+    m = t5.means(runs)
+    assert [(r["phi"], r["stress"], r["seeds"]) for r in m] == [(0.56, 0.1, [1, 2]), (0.56, 0.3, [1])]
+    a = m[0]
+    assert a["eta_r"] == pytest.approx(79.0)
+    # eta_r: seed scatter std/sqrt(2) = |80 - 78| / 2 = 1.0 < propagated sqrt(4^2 + 2^2) / 2 = 2.236
+    assert a["eta_r_err"] == pytest.approx(math.sqrt(20.0) / 2)
+    # the rate: seed scatter |0.0012 - 0.0013| / 2 = 5e-5 > propagated sqrt(6e-5^2 + 3e-5^2) / 2 = 3.35e-5
+    assert a["shear_rate"] == pytest.approx(0.00125)
+    assert a["shear_rate_err"] == pytest.approx(5e-5)
+    # one seed: its own block error
+    assert m[1]["eta_r_err"] == pytest.approx(10.0) and m[1]["shear_rate_err"] == pytest.approx(5e-5)
+
+
+def test_rate_change_and_its_error(runs):
+    (phi, lo, hi, g, e), = t5.slopes(t5.means(runs))
+    assert (phi, lo, hi) == (0.56, 0.1, 0.3)
+    assert g == pytest.approx(0.00110 / 0.00125 - 1.0)
+    assert e == pytest.approx(0.00110 / 0.00125 * math.hypot(5e-5 / 0.00125, 5e-5 / 0.00110))
+
+
+def test_markdown_lists_every_run_and_mean(runs):
+    text = t5.markdown(runs, t5.means(runs))
+    assert text.count("| 0.56 | 0.1 |") == 3 and text.count("| 0.56 | 0.3 |") == 2
+    assert "| 0.56 | 0.1 → 0.3 | -12 ± 5 % |" in text

@@ -1,0 +1,154 @@
+"""Shear thickening in the rigid limit at N = 500, seed by seed and seed-averaged (docs/validation.md §2.7).
+
+Each point is one ``polylub run`` of validation/configs/thickening_rigid.toml at N = 500, 3 strain units (some
+extended with ``polylub resume DIR --strain T``), kept anywhere under validation/runs/thickening_rigid_n500*/:
+
+    .venv/bin/polylub run validation/configs/thickening_rigid.toml --set system.n=500 --set system.phi=0.56 \\
+        --set system.seed=2 --set flow.stress=0.3 --set run.strain=3 --out validation/runs/thickening_rigid_n500_phi056_seed2/s0.3
+
+This collects them:
+
+    .venv/bin/python validation/thickening_n500.py [--runs DIR]
+
+writes validation/thickening_rigid_n500.json (the runs and the seed means) and
+docs/img/validation_thickening_rigid_n500.png, and prints both tables in markdown.  The seed mean's error is
+that of the flow curves (run_validation.seed_mean): the larger of the propagated block errors and the seeds'
+standard error.  The rate's error decides whether the flow curve has a branch of negative slope (S-shape).
+"""
+
+from __future__ import annotations
+
+import argparse
+import glob
+import json
+import os
+import sys
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, HERE)
+
+from run_validation import RUNS, seed_mean  # noqa: E402
+
+QUANTITIES = ("eta_r", "shear_rate", "N1", "N2", "pressure", "frictional_fraction", "contact_number")
+
+
+def is_thickening_point(s, n=500):
+    """A completed, steady-analysed stress-controlled critical-load run of N spheres."""
+    c = s.get("config", {})
+    return (s.get("completed") and s.get("steady") and c.get("system", {}).get("n") == n
+            and c.get("flow", {}).get("control") == "stress" and c.get("contact", {}).get("critical_load"))
+
+
+def runs(root, n=500):
+    """{(phi, stress, seed): run row} of every point under root/thickening_rigid_n500*/; of two runs of the same
+    point the longer one is kept."""
+    out = {}
+    pattern = os.path.join(root, "thickening_rigid_n500*", "**", "summary.json")
+    for path in sorted(glob.glob(pattern, recursive=True)):
+        with open(path, encoding="utf-8") as f:
+            s = json.load(f)
+        if not is_thickening_point(s, n):
+            continue
+        c, st, con = s["config"], s["steady"], s.get("contacts", {})
+        key = (round(c["system"]["phi"], 6), round(c["flow"]["stress"], 9), int(c["system"]["seed"]))
+        row = dict(phi=key[0], stress=key[1], seed=key[2], strain=s["strain"], steps=s["steps"],
+                   wall_s=s.get("timing", {}).get("wall_s"), steady=bool(st.get("stationary")),
+                   steady_from=st.get("steady_from"), kn_mean=con.get("kn_mean"),
+                   overlap_max=con.get("overlap_max"), path=os.path.relpath(os.path.dirname(path), root))
+        for q in QUANTITIES:
+            row[q] = st[q]
+            row[q + "_err"] = st.get(q + "_err")
+        if key not in out or row["strain"] > out[key]["strain"]:
+            out[key] = row
+    return out
+
+
+def means(points):
+    """Seed means by (phi, stress), sorted."""
+    by = {}
+    for (phi, stress, _), r in points.items():
+        by.setdefault((phi, stress), []).append(r)
+    out = []
+    for (phi, stress), rs in sorted(by.items()):
+        m = dict(phi=phi, stress=stress, seeds=sorted(r["seed"] for r in rs), steady=all(r["steady"] for r in rs))
+        for q in QUANTITIES:
+            m[q], m[q + "_err"] = seed_mean([r[q] for r in rs],
+                                            [r[q + "_err"] if r[q + "_err"] is not None else float("nan") for r in rs])
+        out.append(m)
+    return out
+
+
+def rate_change(a, b):
+    """Relative change of the mean rate from point a to point b and its error (the two errors in quadrature)."""
+    g = b["shear_rate"] / a["shear_rate"]
+    e = g * ((a["shear_rate_err"] / a["shear_rate"]) ** 2 + (b["shear_rate_err"] / b["shear_rate"]) ** 2) ** 0.5
+    return g - 1.0, e
+
+
+def slopes(rows):
+    """The rate's change between neighbouring stresses of each phi, and from its lowest to its highest stress
+    when there are more than two: [(phi, stress_lo, stress_hi, change, error)]."""
+    out = []
+    for phi in sorted({m["phi"] for m in rows}):
+        r = [m for m in rows if m["phi"] == phi]
+        pairs = list(zip(r, r[1:])) + ([(r[0], r[-1])] if len(r) > 2 else [])
+        out += [(phi, a["stress"], b["stress"], *rate_change(a, b)) for a, b in pairs]
+    return out
+
+
+def _pm(v, e, digits=3):
+    return f"{v:.{digits}g} ± {e:.2g}" if e == e else f"{v:.{digits}g}"
+
+
+def markdown(points, rows):
+    L = ["| φ | σa²/F_CL | seed | strain | η_r | γ̇μa²/F_CL | frictional fraction | N2 | Π | kn (F_CL/a), mean "
+         "| largest overlap / a | steady from | steps per strain | minutes |",
+         "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    for k in sorted(points):
+        r = points[k]
+        L.append(f"| {r['phi']:.2f} | {r['stress']:g} | {r['seed']} | {r['strain']:.1f} | {_pm(r['eta_r'], r['eta_r_err'])} "
+                 f"| {_pm(r['shear_rate'], r['shear_rate_err'])} | {r['frictional_fraction']:.2f} | {r['N2']:.3g} "
+                 f"| {r['pressure']:.3g} | {r['kn_mean']:.2g} | {r['overlap_max']:.1e} | "
+                 f"{'–' if r['steady_from'] is None else format(r['steady_from'], '.2g')}"
+                 f"{'' if r['steady'] else ' (not steady)'} | {r['steps'] / r['strain']:,.0f} "
+                 f"| {'–' if r['wall_s'] is None else format(r['wall_s'] / 60, '.0f')} |")
+    L += ["", "| φ | σa²/F_CL | seeds | η_r | γ̇μa²/F_CL | frictional fraction | N2 | Π |", "|---|---|---|---|---|---|---|---|"]
+    for m in rows:
+        L.append(f"| {m['phi']:.2f} | {m['stress']:g} | {', '.join(map(str, m['seeds']))} | {_pm(m['eta_r'], m['eta_r_err'])} "
+                 f"| {_pm(m['shear_rate'], m['shear_rate_err'])} | {m['frictional_fraction']:.2f} "
+                 f"| {_pm(m['N2'], m['N2_err'])} | {_pm(m['pressure'], m['pressure_err'])} |")
+    L += ["", "| φ | σa²/F_CL from → to | rate change |", "|---|---|---|"]
+    for phi, lo, hi, g, e in slopes(rows):
+        L.append(f"| {phi:.2f} | {lo:g} → {hi:g} | {100 * g:+.0f} ± {100 * e:.0f} % |")
+    return "\n".join(L)
+
+
+def plot(rows, path):
+    from plot_validation import plot_thickening
+    phis = sorted({m["phi"] for m in rows})
+    plot_thickening(rows, path, None, phis=phis,
+                    title=r"rigid limit (overlap target 2e-4): critical load $F_{CL}$, $\mu_s$ = 1, repulsion "
+                          r"$0.5F_{CL}e^{-h/0.05a}$, stress control, N = 500, seed means")
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--runs", default=RUNS, help="the directory that holds thickening_rigid_n500*/")
+    ap.add_argument("--no-plot", action="store_true")
+    a = ap.parse_args(argv)
+    pts = runs(a.runs)
+    if not pts:
+        print(f"no N = 500 thickening runs under {a.runs}", file=sys.stderr)
+        return 1
+    rows = means(pts)
+    with open(os.path.join(HERE, "thickening_rigid_n500.json"), "w", encoding="utf-8") as f:
+        json.dump(dict(runs=[pts[k] for k in sorted(pts)], means=rows), f, indent=1)
+    if not a.no_plot:
+        from plot_validation import IMG
+        plot(rows, os.path.join(IMG, "validation_thickening_rigid_n500.png"))
+    print(markdown(pts, rows))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
