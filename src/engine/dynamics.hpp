@@ -26,6 +26,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <limits>
+#include <numeric>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -193,7 +194,9 @@ class ForceBalance {
 
   // Forget the warm starts (a new configuration unrelated to the last one).
   void reset_guess() {
-    guess_.clear(); guess0_.clear(); guess1_.clear();
+    guess_.clear(); guess1_.clear();
+    s1_ = rate_hat_ = rate_solved_ = std::numeric_limits<double>::quiet_NaN();
+    v1_gen_ = ~std::uint64_t{0};
     for (auto& w : warm_) w = Warm{};
   }
   static constexpr double kTrialTol = 1e-4;  // solver tolerance of the contact set's trial passes
@@ -269,22 +272,81 @@ class ForceBalance {
       unpack(guess_, ev.U, ev.w);
       return;
     }
-    solve(b1_, guess1_, step, near, ev, first, tol, resume);
-    solve(b0_, guess0_, step, near, ev, first, tol, resume);
-    std::vector<Vec3> U1, w1, U0, w0;
-    unpack(guess1_, U1, w1);
-    unpack(guess0_, U0, w0);
-    // σ : E of each part (simple shear: σ_xy), per unit rate and at rate 0
-    const double s1 = conjugate_stress(TermSolution{near, a.data(), U1, w1, 1.0, false, V, threads_});
-    const double s0 = conjugate_stress(TermSolution{near, a.data(), U0, w0, 0.0, true, V, threads_});
-    if (!(s1 > 0.0)) fail(step, "stress control: the stress per unit shear rate is not positive", 0.0, 0, near);
-    ev.rate = (p_.stress - s0) / s1;
-    ev.U.resize(n);
-    ev.w.resize(n);
-    for (std::size_t i = 0; i < n; ++i) {
-      ev.U[i] = U0[i] + ev.rate * U1[i];
-      ev.w[i] = w0[i] + ev.rate * w1[i];
+    solve_stress(near, a, V, step, ev, first, tol, resume);
+  }
+
+  // Stress control (σ_xy = σ_t).  At a given set the balance is linear in γ̇ and the stress affine in it:
+  // with A X̂ = γ̂ b1 + b0 at a predicted rate γ̂ and A V1 = b1, V = X̂ + Δ V1 is the solution at γ̂ + Δ, and
+  // σ(V) = σ(X̂; γ̂) + Δ σ1 (σ1 of V1 at unit rate without the springs), so Δ = (σ_t − σ(X̂; γ̂))/σ1.  The
+  // residual of V is r̂ + Δ r1: V1 only corrects the rate, and its error enters times Δ, which the prediction
+  // keeps small.  So the pass's tolerance is carried by the one solve at γ̂, and
+  //  * a trial pass of the contact set solves X̂ only and corrects with the V1 last solved (of an earlier
+  //    pass or step), as the next pass's prediction; the set's iteration converges the rate with the states;
+  //  * the final pass (the refined one, or the only one) solves V1 on its matrix as far as
+  //    |Δ| ‖r1‖ ≤ θ tol ‖b‖ needs, X̂ to (1 − θ) tol, and if the rate had to move too far for that, solves
+  //    again at γ̂ + Δ from V (then Δ is at rounding level).
+  // The predicted rate is the last pass's (a new configuration: the last step's), and X̂'s warm start is
+  // the last V, extrapolated over the steps as rate control's is.  Until the eighteenth session V1 and
+  // V0 = A⁻¹b0 were each solved to the pass's tolerance at every pass: twice the solves, from warm starts that
+  // the set's changes spoil for V0 and V1 separately while they hardly move V (docs/engine.md §5).
+  void solve_stress(const std::vector<NearPair>& near, const std::vector<double>& a, double V, std::int64_t step,
+                    Evaluation& ev, bool first, double tol, bool resume) {
+    const std::size_t n = a.size();
+    const bool trial = tol > 0.0;
+    const double tol_pass = trial ? tol : p_.solver.tol;
+    std::vector<Vec3>& U = stress_U_;
+    std::vector<Vec3>& w = stress_w_;
+    auto stress_of = [&](const std::vector<double>& x, double rate, bool springs) {
+      unpack(x, U, w);
+      return conjugate_stress(TermSolution{near, a.data(), U, w, rate, springs, V, threads_});
+    };
+    if (first) v1_first_ = true;  // V1's first solve at this configuration carries its warm start over the steps
+    auto solve_v1 = [&](double t) {
+      const SolveReport rep = solve(b1_, guess1_, step, near, ev, v1_first_, t);
+      v1_first_ = false;
+      v1_gen_ = solver_.generation();
+      v1_residual_ = rep.residual;
+      s1_ = stress_of(guess1_, 1.0, false);
+      if (!(s1_ > 0.0)) fail(step, "stress control: the stress per unit shear rate is not positive", 0.0, 0, near);
+    };
+    if (!(s1_ > 0.0) || guess1_.size() != 6 * n) solve_v1(tol_pass);  // no σ1 yet: the run's first solve
+    if (!std::isfinite(rate_hat_)) rate_hat_ = 0.0;
+    // the rate X̂ is solved at: a refined pass continues the trial pass's CG, on its right-hand side
+    double g = resume ? rate_solved_ : rate_hat_;
+    auto dot = [](const std::vector<double>& x, const std::vector<double>& y) {
+      return std::inner_product(x.begin(), x.end(), y.begin(), 0.0);
+    };
+    const double b11 = dot(b1_, b1_), b10 = dot(b1_, b0_), b00 = dot(b0_, b0_);
+    auto bnorm = [&](double r) { return std::sqrt(std::max(0.0, r * r * b11 + 2.0 * r * b10 + b00)); };
+    double d = 0.0, bound = 0.0;
+    for (int round = 0;; ++round) {
+      rhs_.resize(6 * n);
+      for (std::size_t k = 0; k < 6 * n; ++k) rhs_[k] = g * b1_[k] + b0_[k];
+      const SolveReport rep = solve(rhs_, guess_, step, near, ev, first && round == 0,
+                                    trial ? tol : (1.0 - kRateShare) * tol_pass, resume && round == 0);
+      rate_solved_ = g;
+      const double sh = stress_of(guess_, g, true);
+      d = (p_.stress - sh) / s1_;
+      if (!trial && v1_gen_ != solver_.generation()) {
+        // V1 on this matrix, as far as the expected correction needs (its warm start: the last V1)
+        const double need = kRateShare * tol_pass * bnorm(g + d) / (std::fabs(d) * std::sqrt(b11));
+        solve_v1(std::max(tol_pass, std::min(kRateTolMax, kRateAim * need)));
+        d = (p_.stress - sh) / s1_;
+      }
+      const double r1 = std::fabs(d) * v1_residual_ * std::sqrt(b11);
+      bound = (rep.residual * bnorm(g) + (v1_gen_ == solver_.generation() ? r1 : 0.0)) / bnorm(g + d);
+      if (trial || r1 <= kRateShare * tol_pass * bnorm(g + d) || !(bound > 0.0)) break;
+      if (round >= 3)
+        fail(step, "stress control: the rate did not settle (the correction " + std::to_string(d) +
+                       " at rate " + std::to_string(g) + ")", bound, 0, near);
+      for (std::size_t k = 0; k < 6 * n; ++k) guess_[k] += d * guess1_[k];  // V: the start at the new rate
+      g += d;
     }
+    ev.rate = g + d;
+    ev.residual = bound;  // of V (the solves' own residuals are relative to their right-hand sides)
+    for (std::size_t k = 0; k < 6 * n; ++k) guess_[k] += d * guess1_[k];  // V, the next pass's or step's start
+    rate_hat_ = ev.rate;
+    unpack(guess_, ev.U, ev.w);
   }
 
   // σ : E of the flow's shape, summed over the terms' stress parts at s.
@@ -297,9 +359,10 @@ class ForceBalance {
     return c;
   }
 
-  void solve(const std::vector<double>& b, std::vector<double>& x, std::int64_t step,
-             const std::vector<NearPair>& near, Evaluation& ev, bool first, double tol = 0.0, bool resume = false) {
-    const int slot = &x == &guess_ ? 0 : (&x == &guess0_ ? 1 : 2);
+  SolveReport solve(const std::vector<double>& b, std::vector<double>& x, std::int64_t step,
+                    const std::vector<NearPair>& near, Evaluation& ev, bool first, double tol = 0.0,
+                    bool resume = false) {
+    const int slot = &x == &guess_ ? 0 : 1;
     Warm& wm = warm_[slot];
     if (x.size() != b.size()) {
       x.assign(b.size(), 0.0);
@@ -345,6 +408,7 @@ class ForceBalance {
       x.clear();  // do not warm-start from a failed solve
       fail(step, m.str(), rep.residual, rep.worst_body, near);
     }
+    return rep;
   }
 
   [[noreturn]] void fail(std::int64_t step, const std::string& what, double residual, std::size_t body,
@@ -408,15 +472,25 @@ class ForceBalance {
   Solver solver_;
   BlockMatrix A_, base_;  // base_: the terms assembled once per configuration (the contact set's passes)
   std::vector<double> b0_base_, b1_base_;  // the sources of the terms assembled once per configuration
-  std::vector<double> b0_, b1_, rhs_, guess_, guess0_, guess1_;
-  // The warm starts' memory, per solution vector (guess_, guess0_, guess1_): the solution of the step
+  std::vector<double> b0_, b1_, rhs_, guess_, guess1_;
+  // Stress control (solve_stress): σ1 of the last V1 = guess1_, the matrix it was solved on and its residual,
+  // the predicted rate, the rate X̂ = guess_ was last solved at, and whether V1 is yet to be solved at this
+  // configuration.  kRateShare: the share of the tolerance left to the rate's correction; kRateTolMax: V1's
+  // loosest tolerance; kRateAim: V1's aim below what the correction needs.
+  double s1_ = std::numeric_limits<double>::quiet_NaN(), rate_hat_ = std::numeric_limits<double>::quiet_NaN(),
+         rate_solved_ = std::numeric_limits<double>::quiet_NaN(), v1_residual_ = 0.0;
+  std::uint64_t v1_gen_ = ~std::uint64_t{0};
+  bool v1_first_ = true;
+  std::vector<Vec3> stress_U_, stress_w_;
+  static constexpr double kRateShare = 0.2, kRateTolMax = 1e-3, kRateAim = 0.8;
+  // The warm starts' memory, per solution vector (guess_, guess1_): the solution of the step
   // before `step` (prev, at prev_step), and the step dt that led to `step`.
   struct Warm {
     std::vector<double> prev;
     std::int64_t step = -1, prev_step = -1;
     double dt = 0.0;
   };
-  Warm warm_[3];
+  Warm warm_[2];
   double carry_ = 0.0;  // the step that led to the configuration being solved (evaluate's dt)
   LinearFlow unit_{};  // the imposed flow's shape, from the box (flow.hpp)
   std::vector<std::uint64_t> keys_;

@@ -61,6 +61,8 @@ class Solver {
  public:
   explicit Solver(SolverParams p = {}) : p_(p) {}  // bounds: options.hpp (check_options)
   const SolverParams& params() const noexcept { return p_; }
+  // Counts the matrices set (set_matrix, update_matrix): a solution is of the current matrix while it holds.
+  std::uint64_t generation() const noexcept { return gen_; }
 
   // Factors the diagonal blocks, colours the pair graph and copies A into the
   // solver's row storage.  `key` (optional, one per body): a spatial order.
@@ -124,7 +126,7 @@ class Solver {
   // its Krylov space and skips a restart's products; the contract is the same
   // (the true residual ≤ tol, checked with a fresh product).  A slot whose
   // matrix or b has changed since is not continued: the solve restarts.
-  static constexpr int kSlots = 3;
+  static constexpr int kSlots = 2;
   SolveReport solve(const std::vector<double>& b, std::vector<double>& x, double tol = 0.0, int slot = -1,
                     bool resume = false) {
     tol_ = tol > 0.0 ? tol : p_.tol;

@@ -296,3 +296,47 @@ TEST(EngineSimulation, PredictorCorrectorStagesStartFromEachOther) {
   EXPECT_GT(it[0], 3.0);  // the Euler solves iterate: the comparison means something
   EXPECT_LE(it[1], 2.0 * it[0]) << "predictor-corrector " << it[1] << ", Euler " << it[0] << " CG iterations per step";
 }
+
+// Stress control (dynamics.hpp, solve_stress) solves once per pass, at the rate predicted by the last pass,
+// and corrects the rate with the response per unit rate V1, solved once per configuration only as far as the
+// correction needs.  Rigid frictional contacts (kn = 1e8): every step's stress is the target and its balance
+// meets the tolerance (the engine's bound, and the true residual of the last step with a fresh product), the
+// rate-controlled solve of the final configuration at the rate found gives the target stress back, and a step
+// costs about what rate control's does (45 against 37 CG iterations per step here; solving V1 and
+// V0 = A^-1 b0 to tol at every pass, the scheme before, took 101).
+TEST(EngineSimulation, StressControlSolvesOnceAtThePredictedRate) {
+  SimulationParams p = fixed_springs(1e8);
+  double it[2] = {0.0, 0.0}, target = 0.0;
+  for (int stress = 0; stress < 2; ++stress) {
+    if (stress) {
+      p.dynamics.control = Control::stress;
+      p.dynamics.stress = target;
+    }
+    Simulation sim(packed(100, 0.54, 1, 1.0), p);
+    sim.run_to(0.02);
+    const std::size_t h0 = sim.history().size();
+    sim.run_to(0.05);
+    const std::vector<StepRecord>& H = sim.history();
+    double s = 0.0, t = 0.0;
+    for (std::size_t k = h0; k < H.size(); ++k) {
+      it[stress] += H[k].iterations;
+      s += H[k].stress.total().xy * H[k].dt;
+      t += H[k].dt;
+      if (stress) {
+        EXPECT_NEAR(H[k].stress.total().xy, target, 1e-9 * target) << "step " << H[k].step;
+        EXPECT_LE(H[k].residual, p.dynamics.solver.tol) << "step " << H[k].step;
+      }
+    }
+    it[stress] /= static_cast<double>(H.size() - h0);
+    if (!stress) {
+      target = s / t;
+      continue;
+    }
+    EXPECT_LE(sim.balance_residual(), p.dynamics.solver.tol);
+    const double rate = sim.current().rate;
+    EXPECT_GT(rate, 0.0);
+    sim.set_flow(Control::rate, rate, 0.0);  // the same configuration at the rate found
+    EXPECT_NEAR(sim.current().stress.total().xy, target, 1e-3 * target);
+  }
+  EXPECT_LE(it[1], 1.6 * it[0]) << "stress control " << it[1] << ", rate control " << it[0] << " CG it./step";
+}
