@@ -69,6 +69,17 @@ def cfg(tmp_path):
     ("run.strain=0", ["run.strain", "> 0"]),
     ("output.checkpoint_every=-1", ["output.checkpoint_every", "> 0"]),
     ("system.phi=nan", ["system.phi", "finite"]),
+    # values beyond what the engine's integers hold: named, not wrapped or a binding's TypeError
+    ("system.seed=18446744073709551616", ["system.seed", "<="]),
+    ("system.n=18446744073709551616", ["system.n", "<="]),
+    ("run.max_iter=1099511627776", ["run.max_iter", "<="]),
+    ("run.threads=1099511627776", ["run.threads", "<="]),
+    ("contact.max_passes=1099511627776", ["contact.max_passes", "<="]),
+    # the engine's and the packing's own checks, named by the config's keys
+    ("contact.kn_min=1e13", ["contact.kn_min", "contact.kn_max"]),
+    ("lubrication.form=ball_melrose", ["lubrication.form", "equal-sphere"]),
+    ("system.n=2", ["system.n, system.aspect:"]),
+    ("flow.viscosity=1e308", ["contact.overlap", "starting stiffness"]),
 ])
 def test_bad_key_or_value(cfg, tmp_path, override, needles):
     p = polylub_cmd("run", str(cfg), "--set", override, "--out", str(tmp_path / "out"))

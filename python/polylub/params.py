@@ -83,7 +83,7 @@ PARAMS = [
     Param("model.preset", "str", "a named set of values for the keys of the other sections that the config does not "
           "give: polylub (the defaults) or lfdem (reproduces LF_DEM: docs/lfdem.md)", "polylub", choices=("polylub", "lfdem")),
     # [system]: the packing (Python side)
-    Param("system.n", "int", "number of spheres", 500, lo=2),
+    Param("system.n", "int", "number of spheres", 500, lo=2, hi=2 ** 31 - 1),  # the engine numbers bodies in 32 bits
     Param("system.phi", "float", "volume fraction (the generator reaches 0.64)", 0.52, lo=0.0, hi=0.64, lo_open=True),
     Param("system.distribution", "str", "radii: bidisperse, lognormal or file", "bidisperse",
           choices=("bidisperse", "lognormal", "file")),
@@ -92,7 +92,8 @@ PARAMS = [
           lo=0.0, hi=1.0),
     Param("system.polydispersity", "float", "lognormal: standard deviation of ln(a) (number-mean radius 1)", 0.2,
           lo=0.0),
-    Param("system.seed", "int", "seed of the packing generator (and of the perturbation)", 0, kw="seed", lo=0),
+    Param("system.seed", "int", "seed of the packing generator (and of the perturbation)", 0, kw="seed", lo=0,
+          hi=2 ** 64 - 1),
     Param("system.aspect", "list3", "box edge ratios Lx:Ly:Lz", [1.0, 1.0, 1.0], lo=0.0, lo_open=True),
     Param("system.file", "str", "distribution = 'file': start from this configuration (.gsd, .data, .xyz, LF_DEM .dat)", ""),
     # [flow]
@@ -345,6 +346,16 @@ def check(p, value, name=None):
     return _number(p, value, name)
 
 
+def config_message(msg, aliases=None):
+    """An error message of the engine or the API, whose leading names ("kn: ...", "n, box_aspect: ...") are
+    Simulation keywords or ``aliases`` (name -> section.key), with those names as the TOML's section.key."""
+    head, sep, rest = str(msg).partition(": ")
+    names = [x.strip() for x in head.split(",")]
+    if not sep or not all(x in _BY_KW or x in (aliases or {}) for x in names):
+        return str(msg)
+    return ", ".join((aliases or {}).get(x) or _BY_KW[x].name for x in names) + ": " + rest
+
+
 def check_kw(values):
     """{keyword: value} checked row by row (``check``), naming the keywords."""
     return {kw: check(_BY_KW[kw], v) for kw, v in values.items()}
@@ -370,12 +381,14 @@ def cross_check(v, name=lambda kw: kw):
         if v[key] and v["contact_scheme"] != "explicit":
             raise ValueError(f"{n(key)}: LF_DEM's contact model needs {n('contact_scheme')} = 'explicit'")
     kn, kt, kr = v["kn"], v["kt"], v["kr"]
+    if v["kn_min"] > v["kn_max"]:  # both laws keep kn within them (stiffness.hpp)
+        raise ValueError(f"{n('kn_min')}: must be <= {n('kn_max')} (got {v['kn_min']:g} > {v['kn_max']:g})")
+    if v["kt_min"] > v["kt_max"]:
+        raise ValueError(f"{n('kt_min')}: must be <= {n('kt_max')} (got {v['kt_min']:g} > {v['kt_max']:g})")
     if v["stiffness_law"] == "lfdem":
         if kn is None or v["overlap"] is None:
             raise ValueError(f"{n('stiffness_law')}: 'lfdem' adjusts a given {n('kn')} to a given {n('overlap')} "
                              "(LF_DEM's kn and overlap_target); give both")
-        if v["kn_min"] > v["kn_max"] or v["kt_min"] > v["kt_max"]:
-            raise ValueError(f"{n('kn_max')}: the stiffness bounds must satisfy kn_min <= kn_max, kt_min <= kt_max")
     elif kn is not None and v["overlap"] is not None:
         raise ValueError(f"{n('overlap')}: give either {n('kn')} (a fixed stiffness) or {n('overlap')} (kn set by "
                          "the overlap target), not both")

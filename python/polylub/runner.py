@@ -34,7 +34,7 @@ from ._atomic import write_text
 from .checkpoint import load_checkpoint, save_checkpoint
 from . import protocol
 from .coarsen import Coarsener
-from .params import DEFAULT_OVERLAP
+from .params import DEFAULT_OVERLAP, config_message
 from .config import ConfigError, dump_toml, load_config, parse_override, resolve, simulation_kwargs, with_new_keys
 from .progress import Progress
 from .rheology import Rheology
@@ -58,6 +58,12 @@ class Interrupted(Exception):
         self.signum = signum
 
 
+# the packing's argument names (packing.hpp, suspension.py) as the [system] keys
+_SYSTEM_NAMES = {"n": "system.n", "phi": "system.phi", "seed": "system.seed", "size_ratio": "system.size_ratio",
+                 "large_fraction": "system.large_fraction", "polydispersity": "system.polydispersity",
+                 "box_aspect": "system.aspect", "aspect": "system.aspect"}
+
+
 def build_suspension(cfg) -> tuple:
     """(Suspension, starting strain) of the [system] section."""
     s = cfg["system"]
@@ -67,10 +73,8 @@ def build_suspension(cfg) -> tuple:
                                      s["aspect"]), 0.0
         if s["distribution"] == "lognormal":
             return Suspension.lognormal(s["n"], s["phi"], s["polydispersity"], s["seed"], aspect=s["aspect"]), 0.0
-    except ValueError as e:
-        msg = str(e)
-        key = msg.split(":", 1)[0]
-        raise ConfigError(f"system.{key}: {msg.split(':', 1)[1].strip()}" if key in cfg["system"] else msg) from None
+    except (ValueError, TypeError) as e:  # TypeError: an argument the binding cannot take
+        raise ConfigError(config_message(e, _SYSTEM_NAMES)) from None
     from .io import load
     fr = load(s["file"])
     return Suspension(fr.positions, fr.radii, fr.box), float(fr.strain)
@@ -340,8 +344,8 @@ def start_run(config_path, overrides=(), out=None, quiet=False, log=None):
         sim.compute_stress()
     except ConvergenceError as e:
         raise RunError(f"{e} (initial configuration, strain {strain0:g})") from None
-    except ValueError as e:
-        raise ConfigError(str(e)) from None
+    except ValueError as e:  # the engine's and the API's checks name keywords: say the config's keys
+        raise ConfigError(config_message(e)) from None
     _prepare_dir(out)
     write_text(os.path.join(out, "config.toml"), dump_toml(cfg))
     write_text(os.path.join(out, "rheology.csv"), header())

@@ -137,6 +137,10 @@ class Simulation:
         if overlap is not None and v["stiffness_law"] == "overlap":
             kn_now = initial_kn(overlap, float(np.min(suspension.radii)), viscosity, shear_rate,
                                 target if control == "stress" else None)
+            if not (math.isfinite(kn_now) and kn_now > 0.0):  # the starting stiffness of the overlap target
+                scale = "stress" if control == "stress" else "shear_rate"
+                raise ValueError(f"overlap: the starting stiffness from overlap = {overlap:g}, viscosity and "
+                                 f"{scale} is {kn_now:g}; give them within range, or a fixed kn")
         else:
             kn_now = v["kn"]
         kt_now = v["kt_ratio"] * kn_now if v["kt"] is None else v["kt"]

@@ -50,6 +50,8 @@ inline constexpr Bound any{};
 inline constexpr Bound positive{0.0, kInf, true, false};
 inline constexpr Bound nonneg{0.0, kInf, false, false};
 inline constexpr Bound at_least(double v) { return {v, kInf, false, false}; }
+// an int field (the value is cast to int: larger ones would wrap)
+inline constexpr Bound int_at_least(double v) { return {v, 2147483647.0, false, false}; }
 inline constexpr Bound unit_open{0.0, 1.0, true, true};
 inline constexpr Bound overlap{0.0, 0.5, false, true};  // a fraction of the smaller radius; 0: kn fixed
 }  // namespace bound
@@ -84,8 +86,8 @@ inline std::vector<EngineOption> make_options() {
       POLYLUB_OPT("stress", number, dynamics.stress, bound::any),
       POLYLUB_OPT("einstein", flag, dynamics.einstein, bound::any),
       POLYLUB_OPT("tol", number, dynamics.solver.tol, bound::unit_open),
-      POLYLUB_OPT("max_iter", integer, dynamics.solver.max_iter, bound::at_least(1)),
-      POLYLUB_OPT("threads", integer, dynamics.threads, bound::nonneg),
+      POLYLUB_OPT("max_iter", integer, dynamics.solver.max_iter, bound::int_at_least(1)),
+      POLYLUB_OPT("threads", integer, dynamics.threads, bound::int_at_least(0)),
       POLYLUB_OPT("lubrication", flag, lubrication.enabled, bound::any),
       POLYLUB_ENUM("form", lubrication.form, Form, std::begin(kFormNames), std::end(kFormNames)),
       POLYLUB_ENUM("order", lubrication.order, Order, std::begin(kOrderNames), std::end(kOrderNames)),
@@ -113,7 +115,7 @@ inline std::vector<EngineOption> make_options() {
       POLYLUB_OPT("lubrication_dashpot", flag, contact.lubrication_dashpot, bound::any),
       POLYLUB_ENUM("contact_scheme", contact_solve.scheme, ContactScheme, "implicit", "explicit"),
       POLYLUB_OPT("set_tol", number, contact_solve.set_tol, bound::unit_open),
-      POLYLUB_OPT("max_passes", integer, contact_solve.max_passes, bound::at_least(2)),
+      POLYLUB_OPT("max_passes", integer, contact_solve.max_passes, bound::int_at_least(2)),
       POLYLUB_OPT("overlap", number, stiffness.overlap, bound::overlap),
       POLYLUB_OPT("overlap_memory", number, stiffness.memory, bound::positive),
       POLYLUB_OPT("overlap_relax", number, stiffness.relax, bound::positive),
