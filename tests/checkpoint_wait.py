@@ -3,6 +3,7 @@
 import time
 
 from polylub.checkpoint import load_checkpoint
+from polylub.config import ConfigError
 
 
 def wait_for_checkpoint(path, proc, cond, timeout=300):
@@ -13,9 +14,9 @@ def wait_for_checkpoint(path, proc, cond, timeout=300):
             return False
         try:
             _, meta = load_checkpoint(path)
-            if cond(meta):
-                return True
-        except Exception:  # not written yet, or being replaced
-            pass
+        except ConfigError:  # not written yet (load_checkpoint names every read error so)
+            meta = None
+        if meta is not None and cond(meta):  # a failing condition is the test's failure, not a retry
+            return True
         time.sleep(0.01)
     raise AssertionError("no checkpoint appeared")

@@ -416,8 +416,15 @@ def test_bad_input_raises_value_error_naming_argument(over, pattern):
 
 
 def test_overlap_allowed_with_h_min():
-    out = RK.result_tuple(_call(x2=np.array([0, 0, 2.3]), h_min=1e-3))
-    assert all(np.all(np.isfinite(v)) for v in out)
+    """An overlapping pair with the floor regularisation is the pair at the floored gap xi = h_min (the scalars
+    see max(xi, h_min), the geometry is the true one, and this motion has no affine part)."""
+    h_min = 1e-3
+    over = RK.result_tuple(_call(x2=np.array([0, 0, 2.3]), h_min=h_min))
+    at = RK.result_tuple(_call(x2=np.array([0, 0, 2.4 * (1.0 + 0.5 * h_min)]), h_min=h_min))
+    assert all(np.all(np.isfinite(v)) for v in over)
+    for u, v in zip(over, at):
+        np.testing.assert_allclose(u, v, rtol=1e-12, atol=1e-12 * np.max(np.abs(at[0])))
+    assert np.linalg.norm(over[0]) > 100.0  # the near-contact X_A ~ 1/xi resistance of U1 = (1, 1, 1)
 
 
 @pytest.mark.parametrize("over,pattern", [

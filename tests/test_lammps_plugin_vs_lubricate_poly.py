@@ -14,6 +14,7 @@ import pytest
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.join(os.path.dirname(HERE), "lammps", "python"))
 
+import polylub  # noqa: E402
 import polylub_lammps as pl  # noqa: E402
 
 pytestmark = pytest.mark.skipif(pl.import_lammps() is None,
@@ -58,7 +59,14 @@ def test_fluid_spin_under_fix_deform():
 def test_default_mixing():
     m = sbs.mixing()
     assert np.all(np.isnan(m["lubricate_poly_F1"]))
-    assert np.all(np.isfinite(m["polylub_F1"])) and np.linalg.norm(m["polylub_F1"]) > 0
+    # polylub's one pair_coeff * * covers the 1-2 pair: the overlapping pair floored at h_min, as the pair API
+    # gives it for the same pair (the near-field pair alone, no Stokes drag)
+    q = m["pair"]
+    ref = polylub.pair_lubrication(*(np.array(q[k]) for k in ("x1", "x2")), q["a"], q["b"],
+                                   *(np.array(q[k]) for k in ("U1", "U2", "w1", "w2")), h_min=q["h_min"],
+                                   pair_only=True)
+    np.testing.assert_allclose(m["polylub_F1"], ref.F1, rtol=1e-9)
+    assert np.linalg.norm(ref.F1) > 10.0  # the floored near-contact resistance
 
 
 def test_omp_threads(record_property):

@@ -3,6 +3,7 @@
 maps onto the same config in polylub's units (lfdem.py, from ../shared/spec/lfdem.md §1.2-1.3, §3.5, §6.2)
 and runs with one command; what polylub cannot reproduce is exit 2 with one line naming the key."""
 
+import hashlib
 import math
 import os
 import subprocess
@@ -23,6 +24,8 @@ SIX_PI = 6 * math.pi
 with open(os.path.join(HERE, "..", "examples", "lfdem_p_mu0.txt"), encoding="utf-8") as _f:
     P_MU0 = _f.read()
 
+#: sha256 of ../shared/bench/lfdem/p_mu0.txt
+P_MU0_SHA256 = "4a570bd0fb93d0c6ef019c545f8f01ff3be2aeb88638e689dca32aea7c101d1d"
 #: LF_DEM's strain-zero stress of the benchmark (issue 15)
 LFDEM_ZERO = dict(eta_r=28.1306, N1=-2.46287, N2=1.60687, pressure=-2.90441)
 
@@ -33,6 +36,8 @@ def test_the_example_is_the_benchmark_file():
     if os.path.exists(bench):
         with open(bench, encoding="utf-8") as f:
             assert f.read() == P_MU0
+    # without ../shared (a fresh clone) the copy is checked against the benchmark file's digest
+    assert hashlib.sha256(P_MU0.encode("utf-8")).hexdigest() == P_MU0_SHA256
     assert "friction_model = 0;" in P_MU0 and "kn = 10000h;" in P_MU0 and "time_end = 5h;" in P_MU0
 
 

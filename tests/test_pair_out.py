@@ -107,6 +107,16 @@ def test_geometry_errors_name_the_pair(use_out):
         polylub.pair_lubrication(**q, **kw)
     r = polylub.pair_lubrication(**q, h_min=1e-3, **kw)  # floored: finite
     assert np.all(np.isfinite(r.F1))
+    # ... and, without the affine flow (whose relative velocity E·r would see the separation), the pair moved
+    # out to the floored gap xi = h_min: the floor sets the scalars, the true geometry only n
+    still = dict(E=np.zeros((3, 3)), Omega=np.zeros(3))
+    f = dict(q, x2=q["x2"].copy(), **still)
+    f["x2"][2] = q["x1"][2] + d / np.linalg.norm(d) * (p["a"][2] + p["b"][2]) * (1.0 + 0.5e-3)
+    over = polylub.pair_lubrication(**dict(q, **still), h_min=1e-3)
+    at = polylub.pair_lubrication(**f, h_min=1e-3)
+    for name in ("F1", "F2", "T1", "T2", "S1", "S2"):
+        np.testing.assert_allclose(getattr(over, name), getattr(at, name), rtol=1e-10, atol=1e-10, err_msg=name)
+    assert np.linalg.norm(over.F1[2]) > 10.0 * np.linalg.norm(over.F1[0])  # the near-contact pair dominates
 
 
 def test_bad_values_name_the_argument():

@@ -57,14 +57,21 @@ def test_stiffness_trajectories_smoke():
     """validation/stiffness_trajectories.py: the stiff runs follow the stiffest over a short strain."""
     import stiffness_trajectories as st
 
-    rows = st.run(40, 0.5, 0.03, 1.0, 0, points=6)
+    rows = st.run(40, 0.5, 0.03, 1.0, 0, points=6)  # each against kn = 1e9, the last case
     assert [r["stiffness"] for r in rows] == [c[0] for c in st.CASES]
-    steps = st.run(40, 0.5, 0.02, 1.0, 0, points=4, cases=st.STEPS)
-    assert steps[-1]["median_dev"] == 0.0 and len(steps) == len(st.STEPS)
-    by = {r["stiffness"]: r for r in rows}
-    assert by["kn = 1e9"]["median_dev"] == 0.0
-    assert by["kn = 1e8"]["median_dev"] < 0.05
+    by = {r["stiffness"]: r["median_dev"] for r in rows}
+    # the stiff springs follow the stiffest (here 2e-4 and 2e-3 of eta_r), and the default target more
+    # closely than the former one (2e-3 against 1e-2): the rigid limit's convergence, in miniature
+    assert by["kn = 1e8"] < 0.005 and by["kn = 1e7"] < 0.005
+    assert by["overlap 2e-4 (the default)"] < 0.006
+    assert by["overlap 2e-4 (the default)"] < by["overlap 1e-3 (the former default)"]
     assert all(r["mean_eta_r"] > 1.0 for r in rows)
+    # the step: the default and the halved one follow the quartered one (here 4e-4 and 2e-4), the halved
+    # one more closely
+    steps = st.run(40, 0.5, 0.02, 1.0, 0, points=4, cases=st.STEPS)
+    assert [r["stiffness"] for r in steps] == [c[0] for c in st.STEPS]
+    d1, d05 = steps[0]["median_dev"], steps[1]["median_dev"]
+    assert d1 < 0.003 and d05 < 0.003 and d05 <= d1
 
 
 def test_rigid_branches_collector(tmp_path, monkeypatch):

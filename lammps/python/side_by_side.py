@@ -87,15 +87,15 @@ def fluid_spin(half_widths=(6.0, 10.700518607932132, 20.0), gdot=0.1, a=1.0, b=1
 def mixing(a=1.0, b=1.4, gap=-0.003):
     """An overlapping 1-2 pair; lubricate/poly given only its 1-1 and 2-2
     cutoffs (geometric mixing) versus polylub's single pair_coeff * *."""
-    z = np.zeros(3)
     rng = np.random.default_rng(2)
     U1, U2, w1, w2 = rng.normal(size=(4, 3))
     x1, x2 = _pair(a, b, gap, nvec=(0.3, 0.5, -0.2))
     lp = pl.two_body(a, b, x1, x2, U1, U2, w1, w2,
                      pl.lubricate_poly_cmds(a, b, a + b, inner=1.001, mixed=True))
     pu = pl.two_body(a, b, x1, x2, U1, U2, w1, w2, pl.polylub_cmds(h_min=0.002))
-    del z
-    return dict(gap=gap, lubricate_poly_F1=lp["F1"].tolist(), polylub_F1=pu["F1"].tolist())
+    return dict(gap=gap, lubricate_poly_F1=lp["F1"].tolist(), polylub_F1=pu["F1"].tolist(),
+                pair=dict(x1=x1.tolist(), x2=x2.tolist(), a=a, b=b, U1=U1.tolist(), U2=U2.tolist(),
+                          w1=w1.tolist(), w2=w2.tolist(), h_min=0.002))
 
 
 OMP_IN = """

@@ -133,8 +133,20 @@ TEST(PackingRadii, LognormalMeanTruncationDeterminism) {
   EXPECT_EQ(r, lognormal_radii(20000, 0.3, 7));
   EXPECT_NE(r, lognormal_radii(20000, 0.3, 8));
   EXPECT_EQ(lognormal_radii(5, 0.0, 1), std::vector<double>(5, 1.0));
-  const auto wide = lognormal_radii(20000, 0.3, 7, 0.0);  // untruncated
-  EXPECT_GT(wide.size(), 0u);
+  const auto wide = lognormal_radii(20000, 0.3, 7, 0.0);  // untruncated: the full normal in ln a
+  ASSERT_EQ(wide.size(), 20000u);
+  double wm = 0, wl = 0, wv = 0, beyond = 0;
+  for (double a : wide) { wm += a; wl += std::log(a); }
+  wm /= 20000.0;
+  wl /= 20000.0;
+  for (double a : wide) {
+    wv += (std::log(a) - wl) * (std::log(a) - wl);
+    beyond += std::fabs(std::log(a) - wl) > 3 * 0.3;
+  }
+  EXPECT_NEAR(wm, 1.0, 1e-12);
+  EXPECT_NEAR(std::sqrt(wv / 20000.0), 0.3, 0.006);
+  EXPECT_GT(beyond, 20.0);  // 0.27 % of a normal lies beyond 3 sigma: 54 expected, none when truncated
+  EXPECT_LT(beyond, 100.0);
 }
 
 TEST(Packing, PhiExactAndNoOverlapsBidisperse) {
