@@ -99,6 +99,16 @@ inline void lubrication_dashpot_force(const ContactParams& p, const PairGeometry
   T2 = c.YB21 * dUxn - tangential(n, c.YC21 * w1 + c.YC22 * w2);
 }
 
+// LF_DEM's source of its contact dashpot for the affine motion (../shared/spec/lfdem.md §3.5): the exact
+// force f∞ of lubrication_dashpot_force for the affine relative velocity dU∞ and spin Ω∞ of both spheres, with
+// LF_DEM's torques T1 = a1 n×f∞ and T2 = a2 n×f∞ in place of the exact torque rows.
+inline void lubrication_dashpot_affine_source(const ContactParams& p, const PairGeometry& g, const Vec3& dU,
+                                              const Vec3& omega, Vec3& F1, Vec3& T1, Vec3& T2) noexcept {
+  lubrication_dashpot_force(p, g, dU, omega, omega, F1, T1, T2);
+  T1 = g.a1 * cross(g.n, F1);
+  T2 = g.a2 * cross(g.n, F1);
+}
+
 inline ContactCoefficients implicit_coefficients(const ContactParams& p, const PairGeometry& g,
                                                  const ActiveState& s, double dt) noexcept {
   ContactCoefficients c;

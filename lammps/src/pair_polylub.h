@@ -53,12 +53,15 @@ class PairPolylub : public Pair {
 
  protected:
   // settings
-  double mu_ = 1.0, h_min_ = 1e-3, h_max_ = 1.0;
-  int order_ = 1;  // polylub::Order: 0 leading, 1 log, 2 full
-  int in_contact_ = 0;      // polylub::ContactLubrication: 0 frozen, 1 off (pair.hpp, carries_lubrication)
-  int regularization_ = 0;  // polylub::Regularization: 0 floor, 1 shift (pair.hpp, regularized_gap)
+  // (mu, h_min and h_max are pair_style's required arguments; the options' defaults are the core's PairOptions)
+  double mu_ = 1.0, h_min_ = 0.0, h_max_ = 0.0;
+  int order_ = static_cast<int>(polylub::PairOptions{}.order);  // polylub::Order: 0 leading, 1 log, 2 full
+  // polylub::ContactLubrication: 0 frozen, 1 off (pair.hpp, carries_lubrication)
+  int in_contact_ = static_cast<int>(polylub::PairOptions{}.in_contact);
+  // polylub::Regularization: 0 floor, 1 shift (pair.hpp, regularized_gap)
+  int regularization_ = static_cast<int>(polylub::PairOptions{}.regularization);
   int form_ = 1;            // polylub::Form (forms.hpp); 1 = simplified, the SIMD path
-  bool drag_ = false, strain_correction_ = false;
+  bool drag_ = false, strain_correction_ = polylub::PairOptions{}.strain_correction;
 
   // per-type largest radius (index 1..ntypes), set in init_style()
   std::vector<double> maxrad_;

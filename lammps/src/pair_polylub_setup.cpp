@@ -104,11 +104,12 @@ void PairPolylub::settings(int narg, char **arg)
   mu_ = utils::numeric(FLERR, arg[0], false, lmp);
   h_min_ = utils::numeric(FLERR, arg[1], false, lmp);
   h_max_ = utils::numeric(FLERR, arg[2], false, lmp);
-  order_ = 1;
+  const polylub::PairOptions defaults{};  // the core's defaults of the keywords not given
+  order_ = static_cast<int>(defaults.order);
   drag_ = false;
-  strain_correction_ = false;
-  regularization_ = 0;
-  in_contact_ = 0;
+  strain_correction_ = defaults.strain_correction;
+  regularization_ = static_cast<int>(defaults.regularization);
+  in_contact_ = static_cast<int>(defaults.in_contact);
   form_ = static_cast<int>(polylub::Form::simplified);
 
   for (int iarg = 3; iarg < narg; iarg += 2) {

@@ -26,7 +26,8 @@ import math
 import os
 
 from .io.lfdem_params import read_lfdem_params
-from .presets import LFDEM
+from .presets import (LFDEM, lubricated_normal_dashpot, lubricated_tangential_dashpot, relaxation_normal_dashpot,
+                      relaxation_tangential_dashpot)
 
 __all__ = ["lfdem_config", "LfdemError"]
 
@@ -136,19 +137,19 @@ def lfdem_config(path, configuration=None) -> dict:
         contact.update(critical_load=_6PI * _hydro(p, "critical_load", src), critical_load_shifted=True)
     tn, tt = _hydro(p, "contact_relaxation_time", src), _hydro(p, "contact_relaxation_time_tan", src)
     if tn > 0:
-        contact["dashpot"] = _6PI * 4.0 * kn * tn
+        contact["dashpot"] = relaxation_normal_dashpot(_6PI * kn, tn)
     else:
         _fail_if(lub == "none", src, "contact_relaxation_time", "must be > 0 without lubrication (as in LF_DEM)")
-        contact["dashpot"] = _6PI / delta  # c_n = 1/δ, lubrication's value at contact
+        contact["dashpot"] = lubricated_normal_dashpot(delta)  # lubrication's value at contact
     if fm == 0 and lub != "tangential":
         contact["tangential_dashpot"] = 0.0
     elif lub != "none":
         _fail_if(tt > 0, src, "contact_relaxation_time_tan", "must be <= 0 with lubrication (as in LF_DEM)")
-        contact["tangential_dashpot"] = _6PI * math.log(1.0 / delta) if delta < 1 else 0.0
+        contact["tangential_dashpot"] = lubricated_tangential_dashpot(delta)
     else:
         _fail_if(not tt > 0, src, "contact_relaxation_time_tan",
                  "must be > 0 for a frictional run without lubrication (as in LF_DEM)")
-        contact["tangential_dashpot"] = _6PI * 6.0 * kt * tt
+        contact["tangential_dashpot"] = relaxation_tangential_dashpot(_6PI * kt, tt)
     if p["auto_determine_knkt"]:  # LF_DEM's stiffness control (spec §4.5), from the file's kn and kt
         tan = p["disp_tan_target"]
         contact.update(stiffness_law="lfdem", overlap=p["overlap_target"], tangential_target=max(tan, 0.0),

@@ -28,6 +28,28 @@ __all__ = ["PRESETS", "LFDEM", "preset_values", "simulation_kwargs"]
 #: LF_DEM's defaults in its own units (spec §1.3), the one home of these numbers
 LFDEM = dict(kn=2000.0, contact_relaxation_time=1e-3, lub_reduce_parameter=1e-3, lub_max_gap=0.5, disp_max=1e-3)
 
+
+# LF_DEM's contact dashpots (../shared/spec/lfdem.md §3.5), the one home of their rules; any consistent units
+# (the stiffness times the time is a resistance), the lubricated ones in units of the viscosity times 6π a.
+def relaxation_normal_dashpot(kn, relaxation_time):
+    """c_n = 4 kn t_n (LF_DEM's contact_relaxation_time t_n)."""
+    return 4.0 * kn * relaxation_time
+
+
+def relaxation_tangential_dashpot(kt, relaxation_time):
+    """c_t = 6 kt t_t (LF_DEM's contact_relaxation_time_tan t_t; only without lubrication)."""
+    return 6.0 * kt * relaxation_time
+
+
+def lubricated_normal_dashpot(delta, viscosity=1.0):
+    """c_n = 6π μ / δ, lubrication's X_A at contact (no relaxation time given)."""
+    return 6.0 * math.pi * viscosity / delta
+
+
+def lubricated_tangential_dashpot(delta, viscosity=1.0):
+    """c_t = 6π μ ln(1/δ) with lubrication on (0 for δ >= 1)."""
+    return 6.0 * math.pi * viscosity * math.log(1.0 / delta) if delta < 1.0 else 0.0
+
 #: preset -> {section.key: value} (the values that do not depend on the flow)
 PRESETS = {
     "polylub": {},
@@ -49,7 +71,7 @@ def _flow_scaled(name, shear_rate, viscosity, given):
         return {}
     out = {}
     if "contact.tangential_dashpot" not in given:
-        out["contact.tangential_dashpot"] = 6.0 * math.pi * viscosity * math.log(1.0 / LFDEM["lub_reduce_parameter"])
+        out["contact.tangential_dashpot"] = lubricated_tangential_dashpot(LFDEM["lub_reduce_parameter"], viscosity)
     # an overlap target replaces kn, except under LF_DEM's own stiffness law, which starts from kn
     target = "contact.overlap" in given and given.get("contact.stiffness_law", "overlap") == "overlap"
     need_rate = [k for k in ("contact.kn", "contact.dashpot") if k not in given and not
@@ -63,7 +85,7 @@ def _flow_scaled(name, shear_rate, viscosity, given):
         if not target:
             out["contact.kn"] = kn
     if "contact.dashpot" not in given:
-        out["contact.dashpot"] = 4.0 * kn * LFDEM["contact_relaxation_time"] / abs(shear_rate)
+        out["contact.dashpot"] = relaxation_normal_dashpot(kn, LFDEM["contact_relaxation_time"] / abs(shear_rate))
     return out
 
 

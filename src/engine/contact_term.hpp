@@ -257,11 +257,8 @@ class ContactTerm final : public Term {
     // the forces of the pair moving affinely at unit rate: U1 = 0, U2 = d_y e_x, ω = Ω∞
     const LinearFlow unit = unit_;
     if (p_.lubrication_dashpot) {  // LF_DEM's: the exact force, its torques a_i n×f (spec §3.5)
-      Vec3 T1, T2;
-      contact::lubrication_dashpot_force(p_, r.g, unit.relative_velocity(r.R * r.n), unit.omega(), unit.omega(),
-                                         aff_[k].F1, T1, T2);
-      aff_[k].T1 = r.g.a1 * cross(r.n, aff_[k].F1);
-      aff_[k].T2 = r.g.a2 * cross(r.n, aff_[k].F1);
+      contact::lubrication_dashpot_affine_source(p_, r.g, unit.relative_velocity(r.R * r.n), unit.omega(),
+                                                 aff_[k].F1, aff_[k].T1, aff_[k].T2);
       return;
     }
     const contact::ContactKinematics ka =

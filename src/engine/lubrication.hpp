@@ -53,12 +53,12 @@ using polylub::Regularization;  // pair.hpp: floor or shift (regularized_gap)
 struct LubricationParams {
   bool enabled = true;
   Form form = Form::simplified;
-  Order order = Order::log;
-  Regularization regularization = Regularization::floor;
-  ContactLubrication in_contact = ContactLubrication::frozen;
-  double h_min = 1e-3;  // dimensionless gap ξ
+  Order order = PairOptions{}.order;  // the core's defaults (pair.hpp)
+  Regularization regularization = PairOptions{}.regularization;
+  ContactLubrication in_contact = PairOptions{}.in_contact;
+  double h_min = 1e-3;  // dimensionless gap ξ (the pair API's default is none: the engine's spheres touch)
   double h_max = 0.5;   // cut-off, dimensionless gap ξ
-  bool strain_correction = false;  // simplified form: physics.md §3 caveat
+  bool strain_correction = PairOptions{}.strain_correction;  // simplified form: physics.md §3 caveat
   double mu = 1.0;
 
   // Throws std::invalid_argument whose message starts with the field name.
