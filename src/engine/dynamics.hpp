@@ -288,7 +288,7 @@ class ForceBalance {
   // The predicted rate is the last pass's (a new configuration: the last step's), and X̂'s warm start is
   // the last V, extrapolated over the steps as rate control's is.  Until the eighteenth session V1 and
   // V0 = A⁻¹b0 were each solved to the pass's tolerance at every pass: twice the solves, from warm starts that
-  // the set's changes spoil for V0 and V1 separately while they hardly move V (docs/engine.md §5).
+  // the set's changes spoil for V0 and V1 separately while they hardly move V (docs/engine.md §4).
   void solve_stress(const std::vector<NearPair>& near, const std::vector<double>& a, double V, std::int64_t step,
                     Evaluation& ev, bool first, double tol, bool resume) {
     const std::size_t n = a.size();
