@@ -14,10 +14,12 @@
 // (lubrication.hpp, contact_term.hpp), b0 = springs, friction and repulsion.
 // The system is linear in γ̇, so
 //  * rate control (γ̇ fixed): one solve of A V = γ̇ b1 + b0;
-//  * stress control (σ_xy fixed): two solves, A V1 = b1 and A V0 = b0; the
-//    stress is affine in γ̇, σ_xy(γ̇) = σ0 + γ̇ σ1 (σ1 from V1 at unit rate
-//    with the solvent and Einstein parts, σ0 from V0 at rate 0 with the spring
-//    and repulsion virials), so γ̇ = (σ_target − σ0)/σ1 and V = V0 + γ̇ V1.
+//  * stress control (σ_xy fixed): the stress is affine in γ̇, σ_xy(γ̇) =
+//    σ(X; γ̂) + (γ̇ − γ̂) σ1, with A X = γ̂ b1 + b0 at a predicted rate γ̂ and
+//    A V1 = b1 (σ1 from V1 at unit rate with the solvent and Einstein parts,
+//    σ(X; γ̂) with the spring and repulsion virials), so γ̇ follows and
+//    V = X + (γ̇ − γ̂) V1: one solve to the tolerance, and V1 as far as the
+//    correction needs (solve_stress).
 // A solve that does not reach the tolerance throws ConvergenceError with the
 // step, the residual and the worst pair.
 #pragma once
