@@ -122,7 +122,7 @@ def test_unreadable_and_corrupt_files(tmp_path):
     c.write_text(f'[system]\ndistribution = "file"\nfile = "{bad_data}"\n[run]\nstrain = 0.01\n')
     p = polylub_cmd("run", str(c), "--out", str(tmp_path / "o"))
     assert_one_line_error(p, "neg.data")
-    assert_one_line_error(polylub_cmd("resume", str(tmp_path / "nowhere")), "nowhere")
+    assert_one_line_error(polylub_cmd("resume", str(tmp_path / "nowhere")), "nowhere", "no such run directory")
     assert_one_line_error(polylub_cmd("plot", str(tmp_path)), str(tmp_path))
 
 

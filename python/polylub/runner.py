@@ -372,6 +372,8 @@ def run_stages(cfg) -> list:
 
 def resume_run(out, quiet=False, log=None, strain=None):
     """Continues the run in ``out`` from its checkpoint (to ``strain`` in total if given)."""
+    if not os.path.isdir(out):
+        raise ConfigError(f"{out}: no such run directory")
     state, meta = load_checkpoint(os.path.join(out, "checkpoint", "state.npz"))
     path = os.path.join(out, "rheology.csv")
     try:
