@@ -87,7 +87,10 @@ engine::SimulationParams parse_params(const nb::dict& o) {
         x = engine::choice_index(opt, nb::cast<std::string>(v));
         break;
       case K::flag: x = nb::cast<bool>(v) ? 1.0 : 0.0; break;
-      case K::integer: x = static_cast<double>(nb::cast<long long>(v)); break;
+      case K::integer:  // checked before the cast to the int field, which would wrap
+        x = static_cast<double>(nb::cast<long long>(v));
+        engine::check_value(opt, x);
+        break;
       case K::number: x = nb::cast<double>(v); break;
     }
     opt.set(p, x);

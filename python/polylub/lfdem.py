@@ -26,7 +26,7 @@ import math
 import os
 
 from .io.lfdem_params import read_lfdem_params
-from .presets import (LFDEM, lubricated_normal_dashpot, lubricated_tangential_dashpot, relaxation_normal_dashpot,
+from .presets import (LFDEM, PRESETS, lubricated_normal_dashpot, lubricated_tangential_dashpot, relaxation_normal_dashpot,
                       relaxation_tangential_dashpot)
 
 __all__ = ["lfdem_config", "LfdemError"]
@@ -36,7 +36,7 @@ _6PI = 6.0 * math.pi
 #: LF_DEM's defaults of the keys below, in its units (spec §1.3; kn and the relaxation time: presets.LFDEM)
 DEFAULTS = dict(lubrication_model="tangential", lub_max_gap=LFDEM["lub_max_gap"],
                 lub_reduce_parameter=LFDEM["lub_reduce_parameter"], sd_coeff=1.0, friction_model=1,
-                mu_static=1.0, mu_dynamic=-1.0, mu_rolling=0.0, kn=(LFDEM["kn"], "h"), kt=(0.5, "kn"),
+                mu_static=1.0, mu_dynamic=-1.0, mu_rolling=0.0, kn=(LFDEM["kn"], "h"), kt=(LFDEM["kt_ratio"], "kn"),
                 contact_relaxation_time=(LFDEM["contact_relaxation_time"], "h"),
                 contact_relaxation_time_tan=(-1.0, "h"), repulsive_length=0.05, interaction_range=-1.0,
                 integration_method=1, fixed_dt=False, dt=(1e-4, "h"), disp_max=LFDEM["disp_max"],
@@ -168,7 +168,8 @@ def lfdem_config(path, configuration=None) -> dict:
     _fail_if(not disp > 0, src, "disp_max", f"must be > 0, got {disp:g}")
     cap = disp if "dt_max" not in given else min(disp, _hydro(p, "dt_max", src))
     run = {"integrator": "predictor_corrector" if im == 1 else "euler", "step_length": disp / amin,
-           "max_displacement": 1.0, "max_strain_step": cap, "strain": _hydro(p, "time_end", src)}
+           "max_displacement": PRESETS["lfdem"]["run.max_displacement"], "max_strain_step": cap,
+           "strain": _hydro(p, "time_end", src)}
     if p["fixed_dt"]:
         run["dt"] = _hydro(p, "dt", src)
     output = {"rheology_every": _hydro(p, "time_interval_output_data", src),

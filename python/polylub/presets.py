@@ -26,7 +26,8 @@ import math
 __all__ = ["PRESETS", "LFDEM", "preset_values", "simulation_kwargs"]
 
 #: LF_DEM's defaults in its own units (spec §1.3), the one home of these numbers
-LFDEM = dict(kn=2000.0, contact_relaxation_time=1e-3, lub_reduce_parameter=1e-3, lub_max_gap=0.5, disp_max=1e-3)
+LFDEM = dict(kn=2000.0, kt_ratio=0.5, contact_relaxation_time=1e-3, lub_reduce_parameter=1e-3, lub_max_gap=0.5,
+             disp_max=1e-3)
 
 
 # LF_DEM's contact dashpots (../shared/spec/lfdem.md §3.5), the one home of their rules; any consistent units
@@ -58,7 +59,7 @@ PRESETS = {
         "lubrication.h_min": LFDEM["lub_reduce_parameter"], "lubrication.h_max": LFDEM["lub_max_gap"],
         "lubrication.in_contact": "off", "lubrication.strain_correction": False, "lubrication.einstein": False,
         "contact.scheme": "explicit", "contact.mean_radius_springs": True, "contact.lubrication_dashpot": True,
-        "contact.kt_ratio": 0.5,
+        "contact.kt_ratio": LFDEM["kt_ratio"],
         "run.integrator": "predictor_corrector", "run.step_length": LFDEM["disp_max"], "run.max_displacement": 1.0,
         "run.max_strain_step": LFDEM["disp_max"],
     },

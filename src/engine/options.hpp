@@ -162,15 +162,15 @@ inline int choice_index(const EngineOption& o, const std::string& value) {
 // Every number and integer option within its bound (std::invalid_argument
 // "name: must be > 0, got -1").  The relations between options (h_min <
 // h_max, a non-zero rate under rate control, ...) are checked by the structs.
+inline void check_value(const EngineOption& o, double v) {
+  if (o.bound.admits(v)) return;
+  std::ostringstream m;
+  m << o.name << ": " << o.bound.rule(v) << ", got " << v;
+  throw std::invalid_argument(m.str());
+}
 inline void check_options(const SimulationParams& p) {
-  for (const EngineOption& o : engine_options()) {
-    if (o.kind != EngineOption::Kind::number && o.kind != EngineOption::Kind::integer) continue;
-    const double v = o.get(p);
-    if (o.bound.admits(v)) continue;
-    std::ostringstream m;
-    m << o.name << ": " << o.bound.rule(v) << ", got " << v;
-    throw std::invalid_argument(m.str());
-  }
+  for (const EngineOption& o : engine_options())
+    if (o.kind == EngineOption::Kind::number || o.kind == EngineOption::Kind::integer) check_value(o, o.get(p));
 }
 
 }  // namespace polylub::engine
