@@ -112,11 +112,13 @@ def markdown(points, rows):
                  f"{'–' if r['steady_from'] is None else format(r['steady_from'], '.2g')}"
                  f"{'' if r['steady'] else ' (not steady)'} | {r['steps'] / r['strain']:,.0f} "
                  f"| {'–' if r['wall_s'] is None else format(r['wall_s'] / 60, '.0f')} |")
-    L += ["", "| φ | σa²/F_CL | seeds | η_r | γ̇μa²/F_CL | frictional fraction | N2 | Π |", "|---|---|---|---|---|---|---|---|"]
+    L += ["", "| φ | σa²/F_CL | seeds | η_r | γ̇μa²/F_CL | frictional fraction | N2 | Π | every seed steady |",
+          "|---|---|---|---|---|---|---|---|---|"]
     for m in rows:
         L.append(f"| {m['phi']:.2f} | {m['stress']:g} | {', '.join(map(str, m['seeds']))} | {_pm(m['eta_r'], m['eta_r_err'])} "
                  f"| {_pm(m['shear_rate'], m['shear_rate_err'])} | {m['frictional_fraction']:.2f} "
-                 f"| {_pm(m['N2'], m['N2_err'])} | {_pm(m['pressure'], m['pressure_err'])} |")
+                 f"| {_pm(m['N2'], m['N2_err'])} | {_pm(m['pressure'], m['pressure_err'])} "
+                 f"| {'yes' if m['steady'] else 'no'} |")
     L += ["", "| φ | σa²/F_CL from → to | rate change |", "|---|---|---|"]
     for phi, lo, hi, g, e in slopes(rows):
         L.append(f"| {phi:.2f} | {lo:g} → {hi:g} | {100 * g:+.0f} ± {100 * e:.0f} % |")
@@ -125,8 +127,9 @@ def markdown(points, rows):
 
 def plot(rows, path):
     from plot_validation import plot_thickening
+    from thickening_rigid import refs  # the rate-controlled branches: frictionless and mu_s = 1, rigid limit
     phis = sorted({m["phi"] for m in rows})
-    plot_thickening(rows, path, None, phis=phis,
+    plot_thickening(rows, path, refs(), phis=phis, ref_names=(r"$\mu_s$ = 0", r"$\mu_s$ = 1 (rigid limit)"),
                     title=r"rigid limit (overlap target 2e-4): critical load $F_{CL}$, $\mu_s$ = 1, repulsion "
                           r"$0.5F_{CL}e^{-h/0.05a}$, stress control, N = 500, seed means")
 
