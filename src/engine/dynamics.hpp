@@ -142,7 +142,8 @@ class ForceBalance {
     for (;; ++pass) {
       if (!assembled) assemble(near, a, step, pass == 0, implicit && passes > 1);
       assembled = true;
-      solve_all(near, a, V, step, ev, pass == 0 && !same_config, refined ? 0.0 : trial, resume);
+      solve_all(near, a, V, step, ev, pass == 0 && !same_config, refined ? 0.0 : trial, resume,
+                pass + 1 >= contact_->solve_params().frozen_from());
       resume = false;
       std::size_t worst = 0;
       const std::size_t changed =
@@ -263,7 +264,7 @@ class ForceBalance {
   // tol > 0: a trial pass of the contact set, whose solves keep their CG for the refined pass; resume: that
   // pass, on the matrix and sources of the last one, continuing them (solver.hpp, solve).
   void solve_all(const std::vector<NearPair>& near, const std::vector<double>& a, double V, std::int64_t step,
-                 Evaluation& ev, bool first, double tol, bool resume = false) {
+                 Evaluation& ev, bool first, double tol, bool resume = false, bool frozen = false) {
     const std::size_t n = a.size();
     ev.residual = 0.0;  // of this pass's solves
     if (p_.control == Control::rate) {
@@ -274,7 +275,7 @@ class ForceBalance {
       unpack(guess_, ev.U, ev.w);
       return;
     }
-    solve_stress(near, a, V, step, ev, first, tol, resume);
+    solve_stress(near, a, V, step, ev, first, tol, resume, frozen);
   }
 
   // Stress control (σ_xy = σ_t).  At a given set the balance is linear in γ̇ and the stress affine in it:
@@ -283,7 +284,9 @@ class ForceBalance {
   // residual of V is r̂ + Δ r1: V1 only corrects the rate, and its error enters times Δ, which the prediction
   // keeps small.  So the pass's tolerance is carried by the one solve at γ̂, and
   //  * a trial pass of the contact set solves X̂ only and corrects with the V1 last solved (of an earlier
-  //    pass or step), as the next pass's prediction; the set's iteration converges the rate with the states;
+  //    pass or step), as the next pass's prediction; the set's iteration converges the rate with the states
+  //    (once the set is frozen, `frozen`, a trial pass is solved as the final one is, at the trial tolerance:
+  //    the one-way flips of the freeze then see the solution of their own matrix);
   //  * the final pass (the refined one, or the only one) solves V1 on its matrix as far as
   //    |Δ| ‖r1‖ ≤ θ tol ‖b‖ needs, X̂ to (1 − θ) tol, and if the rate had to move too far for that, solves
   //    again at γ̂ + Δ from V (then Δ is at rounding level).
@@ -292,9 +295,9 @@ class ForceBalance {
   // V0 = A⁻¹b0 were each solved to the pass's tolerance at every pass: twice the solves, from warm starts that
   // the set's changes spoil for V0 and V1 separately while they hardly move V (docs/engine.md §4).
   void solve_stress(const std::vector<NearPair>& near, const std::vector<double>& a, double V, std::int64_t step,
-                    Evaluation& ev, bool first, double tol, bool resume) {
+                    Evaluation& ev, bool first, double tol, bool resume, bool frozen) {
     const std::size_t n = a.size();
-    const bool trial = tol > 0.0;
+    const bool trial = tol > 0.0, exact = !trial || frozen;  // exact: V1 of this matrix
     const double tol_pass = trial ? tol : p_.solver.tol;
     std::vector<Vec3>& U = stress_U_;
     std::vector<Vec3>& w = stress_w_;
@@ -325,11 +328,11 @@ class ForceBalance {
       rhs_.resize(6 * n);
       for (std::size_t k = 0; k < 6 * n; ++k) rhs_[k] = g * b1_[k] + b0_[k];
       const SolveReport rep = solve(rhs_, guess_, step, near, ev, first && round == 0,
-                                    trial ? tol : (1.0 - kRateShare) * tol_pass, resume && round == 0);
+                                    exact ? (1.0 - kRateShare) * tol_pass : tol_pass, resume && round == 0);
       rate_solved_ = g;
       const double sh = stress_of(guess_, g, true);
       d = (p_.stress - sh) / s1_;
-      if (!trial && v1_gen_ != solver_.generation()) {
+      if (exact && v1_gen_ != solver_.generation()) {
         // V1 on this matrix, as far as the expected correction needs (its warm start: the last V1)
         const double need = kRateShare * tol_pass * bnorm(g + d) / (std::fabs(d) * std::sqrt(b11));
         solve_v1(std::max(tol_pass, std::min(kRateTolMax, kRateAim * need)));
@@ -337,7 +340,7 @@ class ForceBalance {
       }
       const double r1 = std::fabs(d) * v1_residual_ * std::sqrt(b11);
       bound = (rep.residual * bnorm(g) + (v1_gen_ == solver_.generation() ? r1 : 0.0)) / bnorm(g + d);
-      if (trial || r1 <= kRateShare * tol_pass * bnorm(g + d) || !(bound > 0.0)) break;
+      if (!exact || r1 <= kRateShare * tol_pass * bnorm(g + d) || !(bound > 0.0)) break;
       if (round >= 3)
         fail(step, "stress control: the rate did not settle (the correction " + std::to_string(d) +
                        " at rate " + std::to_string(g) + ")", bound, 0, near);
