@@ -37,6 +37,10 @@ def runs(tmp_path):
     _write(tmp_path, "thickening_rigid_n500_phi056_seed1/s0.3", _summary(0.56, 0.3, 1, 250.0, 10.0, 0.00110, 5e-5))
     # the same point twice: the longer run (an extension) wins
     _write(tmp_path, "thickening_rigid_n500/s0.3", _summary(0.56, 0.3, 1, 999.0, 1.0, 0.00999, 1e-5, strain=2.0))
+    # a run the detector does not call steady: listed, not averaged
+    ns = _summary(0.56, 0.1, 7, 500.0, 1.0, 0.01, 1e-5)
+    ns["steady"]["stationary"] = False
+    _write(tmp_path, "thickening_rigid_n500_phi056_seed7/s0.1", ns)
     # not N = 500 thickening points: ignored
     _write(tmp_path, "thickening_rigid_n500_x/a", _summary(0.56, 0.3, 3, 1.0, 1.0, 1.0, 1.0, n=200))
     _write(tmp_path, "thickening_rigid_n500_x/b", _summary(0.56, 0.3, 4, 1.0, 1.0, 1.0, 1.0, control="rate"))
@@ -46,7 +50,8 @@ def runs(tmp_path):
 
 
 def test_runs_keeps_the_n500_stress_controlled_points_and_the_longer_run(runs):
-    assert sorted(runs) == [(0.56, 0.1, 1), (0.56, 0.1, 2), (0.56, 0.3, 1)]
+    assert sorted(runs) == [(0.56, 0.1, 1), (0.56, 0.1, 2), (0.56, 0.1, 7), (0.56, 0.3, 1)]
+    assert not runs[0.56, 0.1, 7]["steady"]
     assert runs[0.56, 0.3, 1]["eta_r"] == 250.0 and runs[0.56, 0.3, 1]["strain"] == 3.0
 
 
@@ -73,5 +78,6 @@ def test_rate_change_and_its_error(runs):
 
 def test_markdown_lists_every_run_and_mean(runs):
     text = t5.markdown(runs, t5.means(runs))
-    assert text.count("| 0.56 | 0.1 |") == 3 and text.count("| 0.56 | 0.3 |") == 2
+    assert text.count("| 0.56 | 0.1 |") == 4 and text.count("| 0.56 | 0.3 |") == 2
+    assert "(not steady)" in text
     assert "| 0.56 | 0.1 → 0.3 | -12 ± 5 % |" in text

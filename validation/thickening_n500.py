@@ -64,10 +64,12 @@ def runs(root, n=500):
 
 
 def means(points):
-    """Seed means by (phi, stress), sorted."""
+    """Seed means by (phi, stress), sorted, over the runs the detector calls steady (the others are listed by
+    ``markdown`` but not averaged: their averages are not to be published)."""
     by = {}
     for (phi, stress, _), r in points.items():
-        by.setdefault((phi, stress), []).append(r)
+        if r["steady"]:
+            by.setdefault((phi, stress), []).append(r)
     out = []
     for (phi, stress), rs in sorted(by.items()):
         m = dict(phi=phi, stress=stress, seeds=sorted(r["seed"] for r in rs), steady=all(r["steady"] for r in rs))
@@ -86,12 +88,12 @@ def rate_change(a, b):
 
 
 def slopes(rows):
-    """The rate's change between neighbouring stresses of each phi, and from its lowest to its highest stress
-    when there are more than two: [(phi, stress_lo, stress_hi, change, error)]."""
+    """The rate's change between neighbouring stresses of each phi, and from its lowest stress to each of the
+    others: [(phi, stress_lo, stress_hi, change, error)]."""
     out = []
     for phi in sorted({m["phi"] for m in rows}):
         r = [m for m in rows if m["phi"] == phi]
-        pairs = list(zip(r, r[1:])) + ([(r[0], r[-1])] if len(r) > 2 else [])
+        pairs = list(zip(r, r[1:])) + [(r[0], b) for b in r[2:]]  # neighbours, and from the lowest stress
         out += [(phi, a["stress"], b["stress"], *rate_change(a, b)) for a, b in pairs]
     return out
 
