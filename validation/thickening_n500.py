@@ -27,7 +27,7 @@ import sys
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, HERE)
 
-from run_validation import RUNS, seed_mean  # noqa: E402
+from run_validation import RUNS, _pm, seed_mean  # noqa: E402
 
 QUANTITIES = ("eta_r", "shear_rate", "N1", "N2", "pressure", "frictional_fraction", "contact_number")
 
@@ -96,10 +96,6 @@ def slopes(rows):
         pairs = list(zip(r, r[1:])) + [(r[0], b) for b in r[2:]]  # neighbours, and from the lowest stress
         out += [(phi, a["stress"], b["stress"], *rate_change(a, b)) for a, b in pairs]
     return out
-
-
-def _pm(v, e, digits=3):
-    return f"{v:.{digits}g} ± {e:.2g}" if e == e else f"{v:.{digits}g}"
 
 
 def markdown(points, rows):

@@ -58,12 +58,6 @@ class Interrupted(Exception):
         self.signum = signum
 
 
-# the packing's argument names (packing.hpp, suspension.py) as the [system] keys
-_SYSTEM_NAMES = {"n": "system.n", "phi": "system.phi", "seed": "system.seed", "size_ratio": "system.size_ratio",
-                 "large_fraction": "system.large_fraction", "polydispersity": "system.polydispersity",
-                 "box_aspect": "system.aspect", "aspect": "system.aspect"}
-
-
 def build_suspension(cfg) -> tuple:
     """(Suspension, starting strain) of the [system] section."""
     s = cfg["system"]
@@ -74,7 +68,9 @@ def build_suspension(cfg) -> tuple:
         if s["distribution"] == "lognormal":
             return Suspension.lognormal(s["n"], s["phi"], s["polydispersity"], s["seed"], aspect=s["aspect"]), 0.0
     except (ValueError, TypeError) as e:  # TypeError: an argument the binding cannot take
-        raise ConfigError(config_message(e, _SYSTEM_NAMES)) from None
+        # the packing's argument names (packing.hpp, suspension.py) are the [system] keys; its box_aspect is aspect
+        names = {k: f"system.{k}" for k in s} | {"box_aspect": "system.aspect"}
+        raise ConfigError(config_message(e, names)) from None
     from .io import load
     fr = load(s["file"])
     return Suspension(fr.positions, fr.radii, fr.box), float(fr.strain)

@@ -142,13 +142,12 @@ class ForceBalance {
     for (;; ++pass) {
       if (!assembled) assemble(near, a, step, pass == 0, implicit && passes > 1);
       assembled = true;
-      solve_all(near, a, V, step, ev, pass == 0 && !same_config, refined ? 0.0 : trial, resume,
-                pass + 1 >= contact_->solve_params().frozen_from());
+      const bool frozen = pass + 1 >= contact_->solve_params().frozen_from();
+      solve_all(near, a, V, step, ev, pass == 0 && !same_config, refined ? 0.0 : trial, resume, frozen);
       resume = false;
       std::size_t worst = 0;
-      const std::size_t changed =
-          contact_->update_states(near, ev.U, ev.w, ev.rate,
-                                 pass + 1 >= contact_->solve_params().frozen_from() ? ContactTerm::SetMode::freeze : ContactTerm::SetMode::free, worst);
+      const std::size_t changed = contact_->update_states(
+          near, ev.U, ev.w, ev.rate, frozen ? ContactTerm::SetMode::freeze : ContactTerm::SetMode::free, worst);
       if (changed == 0 && refined) break;
       if (changed == 0) {
         refined = true;  // the set holds at the trial tolerance: refine on the same matrix,
@@ -305,10 +304,8 @@ class ForceBalance {
       unpack(x, U, w);
       return conjugate_stress(TermSolution{near, a.data(), U, w, rate, springs, V, threads_});
     };
-    if (first) v1_first_ = true;  // V1's first solve at this configuration carries its warm start over the steps
-    auto solve_v1 = [&](double t) {
-      const SolveReport rep = solve(b1_, guess1_, step, near, ev, v1_first_, t);
-      v1_first_ = false;
+    auto solve_v1 = [&](double t) {  // its first solve at a step carries its warm start over the steps (solve)
+      const SolveReport rep = solve(b1_, guess1_, step, near, ev, true, t);
       v1_gen_ = solver_.generation();
       v1_residual_ = rep.residual;
       s1_ = stress_of(guess1_, 1.0, false);
@@ -339,7 +336,7 @@ class ForceBalance {
         d = (p_.stress - sh) / s1_;
       }
       const double r1 = std::fabs(d) * v1_residual_ * std::sqrt(b11);
-      bound = (rep.residual * bnorm(g) + (v1_gen_ == solver_.generation() ? r1 : 0.0)) / bnorm(g + d);
+      bound = (rep.residual * bnorm(g) + (exact ? r1 : 0.0)) / bnorm(g + d);
       if (!exact || r1 <= kRateShare * tol_pass * bnorm(g + d) || !(bound > 0.0)) break;
       if (round >= 3)
         fail(step, "stress control: the rate did not settle (the correction " + std::to_string(d) +
@@ -479,13 +476,11 @@ class ForceBalance {
   std::vector<double> b0_base_, b1_base_;  // the sources of the terms assembled once per configuration
   std::vector<double> b0_, b1_, rhs_, guess_, guess1_;
   // Stress control (solve_stress): σ1 of the last V1 = guess1_, the matrix it was solved on and its residual,
-  // the predicted rate, the rate X̂ = guess_ was last solved at, and whether V1 is yet to be solved at this
-  // configuration.  kRateShare: the share of the tolerance left to the rate's correction; kRateTolMax: V1's
+  // the predicted rate and the rate X̂ = guess_ was last solved at.  kRateShare: the share of the tolerance left to the rate's correction; kRateTolMax: V1's
   // loosest tolerance; kRateAim: V1's aim below what the correction needs.
   double s1_ = std::numeric_limits<double>::quiet_NaN(), rate_hat_ = std::numeric_limits<double>::quiet_NaN(),
          rate_solved_ = std::numeric_limits<double>::quiet_NaN(), v1_residual_ = 0.0;
   std::uint64_t v1_gen_ = ~std::uint64_t{0};
-  bool v1_first_ = true;
   std::vector<Vec3> stress_U_, stress_w_;
   static constexpr double kRateShare = 0.2, kRateTolMax = 1e-3, kRateAim = 0.8;
   // The warm starts' memory, per solution vector (guess_, guess1_): the solution of the step
