@@ -30,13 +30,15 @@ Out to_numpy(std::vector<double>&& v, std::initializer_list<size_t> shape) {
   return Out(data->data(), shape.size(), shape.begin(), owner);
 }
 
-// Returns (positions (n,3), radii (n,), box (3,), min_gap).
+// Returns (positions (n,3), radii (n,), box (3,), min_gap); spatial: renumbered along a Morton curve
+// (engine::sort_spatially), otherwise in the order of the radii given.
 nb::tuple random_packing(std::vector<double> radii, double phi, std::array<double, 3> aspect,
-                         std::uint64_t seed) {
+                         std::uint64_t seed, bool spatial) {
   engine::PackingResult r;
   {
     nb::gil_scoped_release release;
     r = engine::generate_packing(std::move(radii), phi, aspect, seed);
+    if (spatial) engine::sort_spatially(r);
   }
   const size_t n = r.radii.size();
   std::vector<double> pos(3 * n);
@@ -446,7 +448,8 @@ void bind_engine(nb::module_& m) {
   m.def("lognormal_radii", &engine::lognormal_radii, nb::arg("n"), nb::arg("sigma"), nb::arg("seed"),
         nb::arg("truncate") = 3.0, "Lognormal radii with mean 1, cut at ±truncate·sigma.");
   m.def("random_packing", &random_packing, nb::arg("radii"), nb::arg("phi"), nb::arg("aspect"),
-        nb::arg("seed"), "Random non-overlapping periodic packing at volume fraction phi.");
+        nb::arg("seed"), nb::arg("spatial") = false,
+        "Random non-overlapping periodic packing at volume fraction phi (spatial: in Morton order).");
 
   nb::exception<engine::ConvergenceError>(m, "ConvergenceError", PyExc_RuntimeError);
   m.def("record_fields", []() {

@@ -81,3 +81,40 @@ def test_markdown_lists_every_run_and_mean(runs):
     assert text.count("| 0.56 | 0.1 |") == 4 and text.count("| 0.56 | 0.3 |") == 2
     assert "(not steady)" in text
     assert "| 0.56 | 0.1 → 0.3 | -12 ± 5 % |" in text
+
+
+def test_the_record_keeps_its_points_and_a_run_at_least_as_long_replaces_them(runs, tmp_path):
+    # the record of an earlier collection: seed 1 at 0.1 ran 3 strain units then (the same run as on disk),
+    # seed 3 at 0.3 has no directory any more, seed 2 at 0.1 ran longer than the run found now
+    old = {k: dict(v) for k, v in runs.items()}
+    old[0.56, 0.1, 1]["eta_r"] = -1.0
+    old[0.56, 0.1, 2]["strain"], old[0.56, 0.1, 2]["eta_r"] = 5.0, 77.0
+    gone = dict(old[0.56, 0.3, 1], seed=3, eta_r=240.0)
+    old[0.56, 0.3, 3] = gone
+    path = tmp_path / "record.json"
+    path.write_text(json.dumps(dict(runs=list(old.values()), means=[])))
+    rec = t5.stored(str(path))
+    assert sorted(rec) == sorted(old) and rec[0.56, 0.3, 3]["eta_r"] == 240.0
+    m = t5.merge(rec, runs)
+    assert sorted(m) == sorted(set(runs) | {(0.56, 0.3, 3)})
+    assert m[0.56, 0.1, 1]["eta_r"] == 80.0  # the same length: the run collected again
+    assert m[0.56, 0.1, 2]["eta_r"] == 77.0 and m[0.56, 0.1, 2]["strain"] == 5.0  # the record's longer run
+    assert m[0.56, 0.3, 3]["eta_r"] == 240.0  # kept without its directory
+    assert [r["seeds"] for r in t5.means(m)] == [[1, 2], [1, 3]]
+    assert t5.stored(str(tmp_path / "none.json")) == {}
+
+
+def test_main_merges_the_record_and_writes_it_atomically(runs, tmp_path, monkeypatch):
+    here = tmp_path / "here"
+    here.mkdir()
+    rec = dict(runs=[dict(runs[0.56, 0.1, 1], seed=9)], means=[])
+    (here / "thickening_rigid_n500.json").write_text(json.dumps(rec))
+    monkeypatch.setattr(t5, "HERE", str(here))
+    root = os.path.dirname(os.path.dirname(next(iter(runs.values()))["path"])) if False else None
+    assert t5.main(["--runs", str(tmp_path), "--no-plot"]) == 0
+    out = json.loads((here / "thickening_rigid_n500.json").read_text())
+    assert {(r["phi"], r["stress"], r["seed"]) for r in out["runs"]} == set(runs) | {(0.56, 0.1, 9)}
+    assert not (here / "thickening_rigid_n500.json.tmp").exists()
+    assert t5.main(["--runs", str(tmp_path), "--no-plot", "--fresh"]) == 0
+    out = json.loads((here / "thickening_rigid_n500.json").read_text())
+    assert {(r["phi"], r["stress"], r["seed"]) for r in out["runs"]} == set(runs)

@@ -8,12 +8,16 @@ extended with ``polylub resume DIR --strain T``), kept anywhere under validation
 
 This collects them:
 
-    .venv/bin/python validation/thickening_n500.py [--runs DIR]
+    .venv/bin/python validation/thickening_n500.py [--runs DIR] [--fresh]
 
 writes validation/thickening_rigid_n500.json (the runs and the seed means) and
 docs/img/validation_thickening_rigid_n500.png, and prints both tables in markdown.  The seed mean's error is
 that of the flow curves (run_validation.seed_mean): the larger of the propagated block errors and the seeds'
 standard error.  The rate's error decides whether the flow curve has a branch of negative slope (S-shape).
+
+The run directories are not kept in git; the JSON is the record.  So the points already in it are kept
+(``merge``) unless a run of the same point under --runs is at least as long, and seeds added in a later
+session (on another machine) join those of the earlier ones; --fresh collects the run directories only.
 """
 
 from __future__ import annotations
@@ -60,6 +64,26 @@ def runs(root, n=500):
             row[q + "_err"] = st.get(q + "_err")
         if key not in out or row["strain"] > out[key]["strain"]:
             out[key] = row
+    return out
+
+
+def stored(path):
+    """{(phi, stress, seed): run row} of the record at path (the ``runs`` of an earlier collection); {} if
+    there is none."""
+    if not os.path.exists(path):
+        return {}
+    with open(path, encoding="utf-8") as f:
+        rows = json.load(f)["runs"]
+    return {(r["phi"], r["stress"], r["seed"]): r for r in rows}
+
+
+def merge(record, found):
+    """The record's points with the runs found: of two rows of the same point the longer run is kept, and a
+    found run of the same length replaces the record's row (it is the same run, collected again)."""
+    out = dict(record)
+    for k, r in found.items():
+        if k not in out or r["strain"] >= out[k]["strain"]:
+            out[k] = r
     return out
 
 
@@ -136,14 +160,18 @@ def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--runs", default=RUNS, help="the directory that holds thickening_rigid_n500*/")
     ap.add_argument("--no-plot", action="store_true")
+    ap.add_argument("--fresh", action="store_true", help="ignore the points of the record (the JSON)")
     a = ap.parse_args(argv)
-    pts = runs(a.runs)
+    record = os.path.join(HERE, "thickening_rigid_n500.json")
+    pts = merge({} if a.fresh else stored(record), runs(a.runs))
     if not pts:
         print(f"no N = 500 thickening runs under {a.runs}", file=sys.stderr)
         return 1
     rows = means(pts)
-    with open(os.path.join(HERE, "thickening_rigid_n500.json"), "w", encoding="utf-8") as f:
+    tmp = record + ".tmp"
+    with open(tmp, "w", encoding="utf-8") as f:
         json.dump(dict(runs=[pts[k] for k in sorted(pts)], means=rows), f, indent=1)
+    os.replace(tmp, record)
     if not a.no_plot:
         from plot_validation import IMG
         plot(rows, os.path.join(IMG, "validation_thickening_rigid_n500.png"))

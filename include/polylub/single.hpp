@@ -7,6 +7,11 @@
 //   S = (20/3)πμa³ E∞   (its stresslet: the Einstein term; independent of U, ω)   (S2)
 //   V = (4/3)πa³        (its volume: the volume fraction)                        (S3)
 //
+// and the fluid around the spheres carries the solvent's stress (Batchelor 1970,
+// eq. 4.11, the term without particles):
+//
+//   σ^f = 2μ E∞                                                                   (S4)
+//
 // The coefficients below are the ones the engine, the plugin and the tests
 // use; nothing else writes them.
 #pragma once
@@ -25,5 +30,7 @@ inline constexpr double einstein_stresslet(double mu, double a) noexcept {
 }
 // (4/3)π Σa³: the volume of spheres whose cubed radii sum to sum_a3       (S3)
 inline constexpr double spheres_volume(double sum_a3) noexcept { return (4.0 * kPi / 3.0) * sum_a3; }
+// 2μ: σ^f = solvent_stress_coefficient E∞                                  (S4)
+inline constexpr double solvent_stress_coefficient(double mu) noexcept { return 2.0 * mu; }
 
 }  // namespace polylub::single

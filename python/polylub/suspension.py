@@ -43,11 +43,13 @@ def _aspect(aspect) -> list:
     return [float(v) for v in a]
 
 
-def _pack(radii, phi, aspect, seed) -> "Suspension":
+def _pack(radii, phi, aspect, seed, spatial) -> "Suspension":
+    """The packing of these radii; spatial: the spheres numbered along a Morton curve of their centres (for
+    radii that are drawn: memory locality at large N), otherwise in the order of the radii given."""
     if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
         raise ValueError(f"seed: expected a non-negative integer, got {seed!r}")
     try:
-        pos, rad, box, _ = _core.random_packing(list(map(float, radii)), phi, aspect, int(seed))
+        pos, rad, box, _ = _core.random_packing(list(map(float, radii)), phi, aspect, int(seed), bool(spatial))
     except _core.PackingError as e:  # phi cannot be reached
         raise ValueError(f"phi: {e}") from None
     return Suspension(pos, rad, box)
@@ -89,37 +91,41 @@ class Suspension:
 
         Radii 1 and ``size_ratio``; ``large_fraction`` is the volume fraction of
         the large spheres among all spheres.  Seeded and reproducible
-        (docs/packing.md); densities up to about 0.65 are reachable.
+        (docs/packing.md); densities up to about 0.65 are reachable.  The
+        spheres are numbered along a Morton curve of their centres (small and
+        large mixed), so that neighbours in space are neighbours in memory.
         """
         n = _count(n)
         phi = _phi(phi)
         sr = _check(_row("system.size_ratio"), size_ratio, "size_ratio")
         lf = _check(_row("system.large_fraction"), large_fraction, "large_fraction")
         radii = _core.bidisperse_radii(n, sr, lf)
-        return _pack(radii, phi, _aspect(aspect), seed)
+        return _pack(radii, phi, _aspect(aspect), seed, spatial=True)
 
     @classmethod
     def lognormal(cls, n, phi, sigma=_D("system.polydispersity"), seed=_D("system.seed"), truncate=3.0,
                   aspect=tuple(_D("system.aspect"))) -> "Suspension":
         """Random packing of lognormal radii (ln a ~ N(0, sigma^2) cut at
-        +-truncate*sigma, rescaled to mean 1)."""
+        +-truncate*sigma, rescaled to mean 1), numbered along a Morton curve
+        of their centres (as ``random``)."""
         n = _count(n)
         phi = _phi(phi)
         s = _check(_row("system.polydispersity"), sigma, "sigma")
         if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
             raise ValueError(f"seed: expected a non-negative integer, got {seed!r}")
         radii = _core.lognormal_radii(n, float(s), int(seed), float(truncate))
-        return _pack(radii, phi, _aspect(aspect), seed)
+        return _pack(radii, phi, _aspect(aspect), seed, spatial=True)
 
     @classmethod
     def from_radii(cls, radii, phi, seed=_D("system.seed"), aspect=tuple(_D("system.aspect"))) -> "Suspension":
-        """Random packing of the given radii at volume fraction ``phi``."""
+        """Random packing of the given radii at volume fraction ``phi``; sphere k
+        has radius ``radii[k]``."""
         rad = as_float_array(radii, "radii")
         if rad.ndim != 1 or rad.size == 0:
             raise ValueError(f"radii: expected a non-empty 1-d array, got shape {rad.shape}")
         if np.any(rad <= 0):
             raise ValueError(f"radii: every radius must be > 0 (min {rad.min():g})")
-        return _pack(rad, _phi(phi), _aspect(aspect), seed)
+        return _pack(rad, _phi(phi), _aspect(aspect), seed, spatial=False)
 
     # -- properties ---------------------------------------------------------
     @property

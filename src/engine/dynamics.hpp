@@ -35,6 +35,7 @@
 #include <vector>
 
 #include "engine/dynamics_params.hpp"
+#include "engine/morton.hpp"
 #include "engine/neighbors.hpp"
 #include "engine/resistance_matrix.hpp"
 #include "engine/solver.hpp"
@@ -126,7 +127,7 @@ class ForceBalance {
     const double V = box.volume();
     const TermSetup setup{near, a.data(), n, V, unit_, base, kin, dt, dt_next, threads_};
     for (const auto& t : terms_) t->prepare(setup);
-    morton_keys(box, x, keys_);
+    morton_keys(box.lengths(), x, keys_);  // the solver's spatial numbering (morton.hpp)
 
     ev.solves = 0;
     ev.iterations = 0;
@@ -431,28 +432,6 @@ class ForceBalance {
     if (wi >= 0) m << ", worst pair (" << wi << ", " << wj << ") with gap h = " << hmin;
     else m << " (no pairs)";
     throw ConvergenceError(m.str(), step, residual, wi, wj);
-  }
-
-  // Morton (Z-order) key of every centre, 10 bits per axis: the solver's
-  // spatial numbering (memory locality only; results do not depend on it).
-  static void morton_keys(const LeesEdwardsBox& box, const std::vector<Vec3>& x, std::vector<std::uint64_t>& key) {
-    auto spread = [](std::uint64_t v) {
-      v &= 0x3ff;
-      v = (v | (v << 16)) & 0x30000ffULL;
-      v = (v | (v << 8)) & 0x300f00fULL;
-      v = (v | (v << 4)) & 0x30c30c3ULL;
-      v = (v | (v << 2)) & 0x9249249ULL;
-      return v;
-    };
-    const Vec3 L = box.lengths();
-    auto cell = [](double v, double len) {
-      double f = v / len;
-      f -= std::floor(f);
-      return static_cast<std::uint64_t>(std::min(1023.0, std::max(0.0, f * 1024.0)));
-    };
-    key.resize(x.size());
-    for (std::size_t i = 0; i < x.size(); ++i)
-      key[i] = spread(cell(x[i].x, L.x)) | (spread(cell(x[i].y, L.y)) << 1) | (spread(cell(x[i].z, L.z)) << 2);
   }
 
   static void unpack(const std::vector<double>& v, std::vector<Vec3>& U, std::vector<Vec3>& w) {

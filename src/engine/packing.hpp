@@ -32,6 +32,7 @@
 #include <utility>
 #include <vector>
 
+#include "engine/morton.hpp"
 #include "polylub/single.hpp"
 #include "polylub/vec.hpp"
 
@@ -442,10 +443,29 @@ inline PackingResult generate_packing(std::vector<double> radii, double phi, std
   return res;
 }
 
-// Convenience for the Python Suspension.random(n, phi, size_ratio, large_fraction, seed).
+// The spheres renumbered along a Morton curve of their centres (morton.hpp),
+// positions and radii together: spheres that are close in space are close in
+// memory, so that the engine's pair loops and the solver's rows stream through
+// the caches at large N (docs/benchmarks.md, "Nineteenth session").  For the
+// generators whose radii are drawn, not given (their order carries nothing).
+inline void sort_spatially(PackingResult& r) {
+  const std::vector<std::size_t> o = morton_order(Vec3{r.box[0], r.box[1], r.box[2]}, r.positions);
+  std::vector<Vec3> x(o.size());
+  std::vector<double> a(o.size());
+  for (std::size_t k = 0; k < o.size(); ++k) {
+    x[k] = r.positions[o[k]];
+    a[k] = r.radii[o[k]];
+  }
+  r.positions = std::move(x);
+  r.radii = std::move(a);
+}
+
+// Convenience for the Python Suspension.random(n, phi, size_ratio, large_fraction, seed), in spatial order.
 inline PackingResult random_bidisperse_packing(std::size_t n, double phi, double size_ratio = 1.4, double large_fraction = 0.5,
                                                std::uint64_t seed = 0, const PackingOptions& opt = {}) {
-  return generate_packing(bidisperse_radii(n, size_ratio, large_fraction), phi, {1, 1, 1}, seed, opt);
+  PackingResult r = generate_packing(bidisperse_radii(n, size_ratio, large_fraction), phi, {1, 1, 1}, seed, opt);
+  sort_spatially(r);
+  return r;
 }
 
 }  // namespace polylub::engine

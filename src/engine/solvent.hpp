@@ -1,4 +1,4 @@
-// polylub engine: the solvent's stress, 2μE∞ (Batchelor 1970; stress.hpp).
+// polylub engine: the solvent's stress, 2μE∞ (include/polylub/single.hpp, (S4); stress.hpp).
 // A term with no resistance and no source: the fluctuation unknowns
 // (state.hpp) do not load the solvent's mean stress.
 #pragma once
@@ -7,10 +7,11 @@
 #include <vector>
 
 #include "engine/term.hpp"
+#include "polylub/single.hpp"
 
 namespace polylub::engine {
 
-inline Sym3 solvent_stress(double mu, const Sym3& E) noexcept { return (2.0 * mu) * E; }
+inline Sym3 solvent_stress(double mu, const Sym3& E) noexcept { return single::solvent_stress_coefficient(mu) * E; }
 
 class SolventTerm final : public Term {
  public:

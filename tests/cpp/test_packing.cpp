@@ -2,12 +2,15 @@
 // periodic images), composition, determinism, phi = 0.64 at N = 500, errors.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <functional>
 #include <string>
 
 #include "engine/packing.hpp"
+#include "polylub/single.hpp"
 
 using namespace polylub::engine;
 using polylub::Vec3;
@@ -83,6 +86,19 @@ TEST(SphereVolume, UnitSphereAndSums) {
   EXPECT_NEAR(polylub::engine::packing_detail::sphere_volume({1.0, 2.0}), 9.0 * 4.18879020478639098, 1e-13);
 }
 
+// (S1), (S2), (S4) against Stokes's and Einstein's coefficients written out (6π = 18.8495559215387594,
+// 8π = 25.1327412287183459, (20/3)π = 20.9439510239319549; the solvent 2μ), at μ = 0.7, a = 1.3.
+TEST(SingleSphere, StokesEinsteinAndSolventCoefficients) {
+  const double mu = 0.7, a = 1.3;
+  EXPECT_NEAR(polylub::single::translational_drag(mu, a), 18.8495559215387594 * mu * a, 1e-13);
+  EXPECT_NEAR(polylub::single::rotational_drag(mu, a), 25.1327412287183459 * mu * a * a * a, 1e-13);
+  EXPECT_NEAR(polylub::single::einstein_stresslet(mu, a), 20.9439510239319549 * mu * a * a * a, 1e-13);
+  EXPECT_EQ(polylub::single::solvent_stress_coefficient(mu), 1.4);
+  // 2.5 φ: the Einstein viscosity, (20/3)π a³ / ((4/3)π a³) / 2 of the solvent's 2μ
+  EXPECT_NEAR(polylub::single::einstein_stresslet(mu, a) / polylub::single::spheres_volume(a * a * a) /
+                  polylub::single::solvent_stress_coefficient(mu), 2.5, 1e-14);
+}
+
 TEST(PackingRadii, BidisperseCountsMatchVolumeFraction) {
   for (std::size_t n : {10u, 101u, 500u, 4000u})
     for (double f : {0.0, 0.1, 0.5, 0.8, 1.0}) {
@@ -152,11 +168,62 @@ TEST(PackingRadii, LognormalMeanTruncationDeterminism) {
 TEST(Packing, PhiExactAndNoOverlapsBidisperse) {
   const auto res = random_bidisperse_packing(400, 0.5, 1.4, 0.5, 3);
   ASSERT_EQ(res.positions.size(), 400u);
-  EXPECT_EQ(res.radii, bidisperse_radii(400, 1.4, 0.5));
+  std::vector<double> sorted = res.radii;  // the radii, renumbered (sort_spatially)
+  std::sort(sorted.begin(), sorted.end());
+  EXPECT_EQ(sorted, bidisperse_radii(400, 1.4, 0.5));
   EXPECT_DOUBLE_EQ(res.box[0], res.box[1]);
   EXPECT_DOUBLE_EQ(res.box[0], res.box[2]);
   EXPECT_NEAR(large_volume_fraction(res.radii, 1.4), 0.5, 5e-3);
   expect_valid(res, 0.5);
+}
+
+// The bidisperse generator is generate_packing renumbered along a Morton curve: the same spheres, numbered by
+// the key of their centres in a grid of 1024 cells per axis, its bits interleaved x y z from the lowest (the key
+// here built bit by bit, not by the masks of morton.hpp), ties by the original index.  Spheres close in number
+// are then close in space: the mean distance between consecutive spheres is a few radii, against about a third
+// of the box edge (0.66 L for uniform random points, up to periodicity) in the generator's own order.
+TEST(PackingOrder, RandomBidisperseIsTheGeneratedPackingInMortonOrder) {
+  const auto res = random_bidisperse_packing(400, 0.5, 1.4, 0.5, 3);
+  const auto raw = generate_packing(bidisperse_radii(400, 1.4, 0.5), 0.5, {1, 1, 1}, 3);
+  auto key = [&](const Vec3& x) {
+    const double c[3] = {x.x, x.y, x.z};
+    std::uint64_t k = 0;
+    for (int d = 0; d < 3; ++d) {
+      double f = c[d] / raw.box[d];
+      f -= std::floor(f);
+      const auto cell = static_cast<std::uint64_t>(std::min(1023.0, f * 1024.0));
+      for (int b = 0; b < 10; ++b) k |= ((cell >> b) & 1u) << (3 * b + d);
+    }
+    return k;
+  };
+  std::vector<std::size_t> o(raw.positions.size());
+  for (std::size_t i = 0; i < o.size(); ++i) o[i] = i;
+  std::stable_sort(o.begin(), o.end(), [&](std::size_t a, std::size_t b) { return key(raw.positions[a]) < key(raw.positions[b]); });
+  ASSERT_EQ(res.positions.size(), o.size());
+  double near = 0, far = 0;
+  auto dist = [&](const Vec3& p, const Vec3& q) {
+    double s = 0;
+    const double d[3] = {p.x - q.x, p.y - q.y, p.z - q.z};
+    for (int k = 0; k < 3; ++k) {
+      const double t = d[k] - raw.box[k] * std::round(d[k] / raw.box[k]);
+      s += t * t;
+    }
+    return std::sqrt(s);
+  };
+  for (std::size_t k = 0; k < o.size(); ++k) {
+    EXPECT_EQ(res.positions[k].x, raw.positions[o[k]].x);
+    EXPECT_EQ(res.positions[k].y, raw.positions[o[k]].y);
+    EXPECT_EQ(res.positions[k].z, raw.positions[o[k]].z);
+    EXPECT_EQ(res.radii[k], raw.radii[o[k]]);
+    if (k > 0) {
+      near += dist(res.positions[k], res.positions[k - 1]);
+      far += dist(raw.positions[k], raw.positions[k - 1]);
+    }
+  }
+  near /= static_cast<double>(o.size() - 1);
+  far /= static_cast<double>(o.size() - 1);
+  EXPECT_LT(near, 4.0);                // a few radii (the box edge is 11.5 here)
+  EXPECT_GT(far, 0.4 * raw.box[0]);    // the generator's own order: random in space
 }
 
 TEST(Packing, LognormalOrthorhombicAndExplicitRadii) {
