@@ -85,3 +85,31 @@ def test_auto_threads_follow_the_problem_size():
     assert polylub.Simulation(small, threads=3).threads == 3
     big = polylub.Simulation(polylub.Suspension.random(4000, 0.3, seed=0))
     assert 1 <= big.threads <= 2
+
+
+def _morton_key(x, box):
+    """The Morton key of docs/packing.md written bit by bit: 1024 cells per axis, bits interleaved x y z."""
+    k = 0
+    for d in range(3):
+        f = x[d] / box[d]
+        cell = min(1023, int((f - np.floor(f)) * 1024.0))
+        for b in range(10):
+            k |= ((cell >> b) & 1) << (3 * b + d)
+    return k
+
+
+def test_drawn_packings_are_numbered_in_morton_order_and_given_radii_keep_theirs():
+    radii = polylub._core.bidisperse_radii(120, 1.4, 0.5)
+    given = polylub.Suspension.from_radii(radii, 0.4, seed=5)
+    np.testing.assert_array_equal(given.radii, radii)  # sphere k has radii[k]: small first, then large
+    drawn = polylub.Suspension.random(120, 0.4, seed=5)
+    keys = [_morton_key(x, drawn.box) for x in drawn.positions]
+    assert keys == sorted(keys)
+    # the same packing as from_radii with that seed, renumbered: each sphere of one is a sphere of the other
+    order = sorted(range(120), key=lambda i: (_morton_key(given.positions[i], given.box), i))
+    np.testing.assert_array_equal(drawn.positions, given.positions[order])
+    np.testing.assert_array_equal(drawn.radii, given.radii[order])
+    np.testing.assert_array_equal(drawn.box, given.box)
+    logn = polylub.Suspension.lognormal(120, 0.4, sigma=0.2, seed=3)
+    keys = [_morton_key(x, logn.box) for x in logn.positions]
+    assert keys == sorted(keys)

@@ -87,7 +87,7 @@ def test_the_record_keeps_its_points_and_a_run_at_least_as_long_replaces_them(ru
     # the record of an earlier collection: seed 1 at 0.1 ran 3 strain units then (the same run as on disk),
     # seed 3 at 0.3 has no directory any more, seed 2 at 0.1 ran longer than the run found now
     old = {k: dict(v) for k, v in runs.items()}
-    old[0.56, 0.1, 1]["eta_r"] = -1.0
+    old[0.56, 0.1, 1]["eta_r"], old[0.56, 0.1, 1]["strain"] = -1.0, 3.0002  # a run overshoots its end
     old[0.56, 0.1, 2]["strain"], old[0.56, 0.1, 2]["eta_r"] = 5.0, 77.0
     gone = dict(old[0.56, 0.3, 1], seed=3, eta_r=240.0)
     old[0.56, 0.3, 3] = gone
@@ -110,7 +110,6 @@ def test_main_merges_the_record_and_writes_it_atomically(runs, tmp_path, monkeyp
     rec = dict(runs=[dict(runs[0.56, 0.1, 1], seed=9)], means=[])
     (here / "thickening_rigid_n500.json").write_text(json.dumps(rec))
     monkeypatch.setattr(t5, "HERE", str(here))
-    root = os.path.dirname(os.path.dirname(next(iter(runs.values()))["path"])) if False else None
     assert t5.main(["--runs", str(tmp_path), "--no-plot"]) == 0
     out = json.loads((here / "thickening_rigid_n500.json").read_text())
     assert {(r["phi"], r["stress"], r["seed"]) for r in out["runs"]} == set(runs) | {(0.56, 0.1, 9)}

@@ -79,10 +79,11 @@ def stored(path):
 
 def merge(record, found):
     """The record's points with the runs found: of two rows of the same point the longer run is kept, and a
-    found run of the same length replaces the record's row (it is the same run, collected again)."""
+    found run of the same length (to 1e-3 strain: a run stops at the first step past its end) replaces the
+    record's row (the run collected again, or a rerun of the same point)."""
     out = dict(record)
     for k, r in found.items():
-        if k not in out or r["strain"] >= out[k]["strain"]:
+        if k not in out or r["strain"] >= out[k]["strain"] - 1e-3:
             out[k] = r
     return out
 

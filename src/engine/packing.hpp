@@ -54,7 +54,7 @@ struct PackingOptions {
 
 struct PackingResult {
   std::vector<Vec3> positions;   // wrapped into [0, L)
-  std::vector<double> radii;     // the input radii, same order
+  std::vector<double> radii;     // the input radii, same order (unless sort_spatially renumbered them)
   std::array<double, 3> box{};   // box lengths Lx, Ly, Lz
   double phi = 0;                // Σ (4/3)π a³ / (Lx Ly Lz)
   double min_gap = 0;            // smallest surface gap h_ij = r_ij − a_i − a_j (+inf if none found)

@@ -181,7 +181,7 @@ TEST(Packing, PhiExactAndNoOverlapsBidisperse) {
 // the key of their centres in a grid of 1024 cells per axis, its bits interleaved x y z from the lowest (the key
 // here built bit by bit, not by the masks of morton.hpp), ties by the original index.  Spheres close in number
 // are then close in space: the mean distance between consecutive spheres is a few radii, against about a third
-// of the box edge (0.66 L for uniform random points, up to periodicity) in the generator's own order.
+// of the box edge (about 0.48 L for uniform random points in the periodic box) in the generator's own order.
 TEST(PackingOrder, RandomBidisperseIsTheGeneratedPackingInMortonOrder) {
   const auto res = random_bidisperse_packing(400, 0.5, 1.4, 0.5, 3);
   const auto raw = generate_packing(bidisperse_radii(400, 1.4, 0.5), 0.5, {1, 1, 1}, 3);
