@@ -113,7 +113,7 @@ def test_main_merges_the_record_and_writes_it_atomically(runs, tmp_path, monkeyp
     assert t5.main(["--runs", str(tmp_path), "--no-plot"]) == 0
     out = json.loads((here / "thickening_rigid_n500.json").read_text())
     assert {(r["phi"], r["stress"], r["seed"]) for r in out["runs"]} == set(runs) | {(0.56, 0.1, 9)}
-    assert not (here / "thickening_rigid_n500.json.tmp").exists()
+    assert sorted(p.name for p in here.iterdir()) == ["thickening_rigid_n500.json"]  # no temporary left
     assert t5.main(["--runs", str(tmp_path), "--no-plot", "--fresh"]) == 0
     out = json.loads((here / "thickening_rigid_n500.json").read_text())
     assert {(r["phi"], r["stress"], r["seed"]) for r in out["runs"]} == set(runs)

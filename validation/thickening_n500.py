@@ -33,6 +33,8 @@ sys.path.insert(0, HERE)
 
 from run_validation import RUNS, _pm, seed_mean  # noqa: E402
 
+from polylub._atomic import atomic_write_text  # noqa: E402
+
 QUANTITIES = ("eta_r", "shear_rate", "N1", "N2", "pressure", "frictional_fraction", "contact_number")
 
 
@@ -169,10 +171,7 @@ def main(argv=None):
         print(f"no N = 500 thickening runs under {a.runs}", file=sys.stderr)
         return 1
     rows = means(pts)
-    tmp = record + ".tmp"
-    with open(tmp, "w", encoding="utf-8") as f:
-        json.dump(dict(runs=[pts[k] for k in sorted(pts)], means=rows), f, indent=1)
-    os.replace(tmp, record)
+    atomic_write_text(record, json.dumps(dict(runs=[pts[k] for k in sorted(pts)], means=rows), indent=1))
     if not a.no_plot:
         from plot_validation import IMG
         plot(rows, os.path.join(IMG, "validation_thickening_rigid_n500.png"))
