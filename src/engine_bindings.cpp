@@ -451,6 +451,10 @@ void bind_engine(nb::module_& m) {
         nb::arg("seed"), nb::arg("spatial") = false,
         "Random non-overlapping periodic packing at volume fraction phi (spatial: in Morton order).");
 
+  m.def("initial_kn", &engine::initial_kn, nb::arg("overlap"), nb::arg("a_min"), nb::arg("viscosity"),
+        nb::arg("shear_rate"), nb::arg("stress_control"), nb::arg("stress"),
+        "The kn an overlap-controlled run starts from (stiffness.hpp).");
+
   nb::exception<engine::ConvergenceError>(m, "ConvergenceError", PyExc_RuntimeError);
   m.def("record_fields", []() {
           nb::list out;

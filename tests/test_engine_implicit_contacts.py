@@ -59,6 +59,22 @@ def test_overlap_target_sets_the_stiffness():
         polylub.Simulation(s, tangential_dashpot=-1.0)
 
 
+def test_overlap_target_starts_from_the_load_of_a_hundred_stokes_forces():
+    """The starting kn (src/engine/stiffness.hpp, initial_kn): the load F of 100 Stokes forces 6 pi mu a^2
+    gamma_dot on the smallest sphere (stress control: 10 of 6 pi a^2 sigma) at the target overlap, kn =
+    F/(overlap a_min), kt = kt_ratio kn; written out here from the docstring's formula."""
+    s = polylub.Suspension.random(40, 0.3, seed=2)
+    s = polylub.Suspension(s.positions, 0.7 * s.radii, s.box)  # a_min = 0.7
+    a = 0.7
+    cases = [(dict(shear_rate=-0.5, viscosity=2.0), 100 * 6 * np.pi * 2.0 * a**2 * 0.5),
+             (dict(control="stress", stress=3.0, critical_load=0.1), 10 * 6 * np.pi * a**2 * 3.0)]
+    for kw, force in cases:
+        sim = polylub.Simulation(s, friction=1.0, overlap=0.02, kt_ratio=0.25, threads=1, **kw)
+        _, kn, kt = sim.checkpoint()["run_state"][:3]
+        assert kn == pytest.approx(force / (0.02 * a), rel=1e-14)
+        assert kt == pytest.approx(0.25 * kn, rel=1e-14)
+
+
 def test_stiff_contacts_keep_their_set_converged_and_their_step():
     """At kn = 1e8 a set that does not hold within half of max_passes halves
     the step (the solve is repeated at it): almost every step ends with a

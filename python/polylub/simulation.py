@@ -35,14 +35,11 @@ DEFAULT_TOL = kw_default("tol")  # the engine's (src/engine/solver.hpp), converg
 
 
 def initial_kn(overlap, a_min, viscosity, shear_rate, stress=None) -> float:
-    """The stiffness an overlap-controlled run starts from: the load of
-    100 Stokes forces 6 pi mu a^2 gamma_dot (stress control: 10 sigma 6 pi a^2)
-    at the target overlap; the control then adapts it within a few tenths of
-    a strain."""
-    force = 100.0 * 6.0 * math.pi * viscosity * a_min**2 * abs(shear_rate)
-    if stress is not None:
-        force = 10.0 * 6.0 * math.pi * a_min**2 * abs(stress)
-    return force / (overlap * a_min)
+    """The stiffness an overlap-controlled run starts from (the engine's, src/engine/stiffness.hpp): the load
+    of 100 Stokes forces 6 pi mu a^2 gamma_dot (stress control: 10 sigma 6 pi a^2) at the target overlap; the
+    control then adapts it within a few tenths of a strain."""
+    return _core.initial_kn(overlap, a_min, viscosity, shear_rate, stress is not None,
+                            0.0 if stress is None else stress)
 
 
 def _number(value, name, *, positive=False, nonneg=False, nonzero=False) -> float:

@@ -35,6 +35,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "polylub/single.hpp"
+
 namespace polylub::engine {
 
 enum class StiffnessLaw : int { overlap = 0, lfdem = 1 };
@@ -58,6 +60,20 @@ struct StiffnessParams {
       throw std::invalid_argument("kt_max: need 0 <= kt_min <= kt_max < inf");
   }
 };
+
+// The stiffness an overlap-controlled run (law overlap) starts from: the kn
+// that takes a load of 100 Stokes forces F = 100·6πμ a_min² |γ̇| (S1), or under
+// stress control 10 σ·6π a_min² (|σ| the target), to the target overlap
+// δ = overlap·a_min (Hooke, F = kn δ).  The control then adapts kn within a
+// few tenths of a strain (docs/contact.md §6).  Not finite or ≤ 0 when the
+// scales are out of range; the caller reports that.
+inline double initial_kn(double overlap, double a_min, double viscosity, double shear_rate, bool stress_control,
+                         double stress) noexcept {
+  // 100 (10) times the Stokes force 6π a²(μ|γ̇| or |σ|) of (S1) on a_min at the flow's speed a_min|γ̇|
+  const double force = stress_control ? 10.0 * 6.0 * polylub::kPi * (a_min * a_min) * std::fabs(stress)
+                                      : 100.0 * 6.0 * polylub::kPi * viscosity * (a_min * a_min) * std::fabs(shear_rate);
+  return force / (overlap * a_min);
+}
 
 // The controller's state (a checkpoint stores it).
 struct StiffnessState {
