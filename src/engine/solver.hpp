@@ -4,16 +4,18 @@
 //  * Symmetric A (every form but "lammps_poly"): conjugate gradients with a
 //    symmetric block Gauss–Seidel (SGS) preconditioner in Eisenstat's form
 //    (one forward and one backward sweep per iteration, the cost of one
-//    product with A), in a multicolour order; `Preconditioner::jacobi` is
+//    product with A), in a chunked multicolour order; `Preconditioner::jacobi` is
 //    plain block-Jacobi PCG.  Non-symmetric A: BiCGSTAB (van der Vorst 1992)
 //    with block Jacobi.  Measured iterations: docs/engine.md §5.
 //  * The tolerance is on the TRUE relative residual ‖b − A V‖/‖b‖: the SGS
 //    solve is an iterative refinement against it, the others are checked
 //    against it at the end and resumed if they disagree.
-//  * Internally the bodies are renumbered: by colour, and within a colour in
-//    the caller's spatial order (a Morton key), so that the sweeps stream
-//    through the block storage and touch nearby vector entries.  Every
-//    reduction is deterministic (parallel.hpp, colour_blocks): bit-identical
+//  * Internally the bodies are renumbered: in chunks of `SolverParams::chunk`
+//    bodies consecutive in the caller's spatial order (a Morton key), each
+//    chunk by colour, and within a colour in the spatial order, so that the
+//    sweeps stream through the block storage and a chunk's sweep finds its
+//    neighbours' entries still in the cache.  Every
+//    reduction is deterministic (parallel.hpp, segment_blocks): bit-identical
 //    results for any thread count.
 //  * Compact rows (the simplified form) are stored as groups of four entries
 //    evaluated in SIMD lanes (block_kernels.hpp, CompactGroup); the CG vector
@@ -47,6 +49,9 @@ struct SolverParams {
   double tol = 1e-5;
   int max_iter = 5000;  // iterations per solve
   Preconditioner preconditioner = Preconditioner::sgs;
+  // Bodies per chunk of the sweeps' order (number(), below): 4096 measured best on the 2-core hosts
+  // (docs/benchmarks.md, "Twentieth session"); the tests set small chunks to exercise several.
+  std::size_t chunk = 4096;
 };
 
 struct SolveReport {
@@ -114,7 +119,12 @@ class Solver {
     done = true;
     return n;
   }
-  int colors() const noexcept { return sgs_ ? static_cast<int>(color_start_.size()) - 1 : 0; }
+  // Colours of the most coloured chunk (0 without SGS), and the segments (chunk, colour) of a sweep.
+  int colors() const noexcept { return sgs_ ? ncol_ : 0; }
+  std::size_t segments() const noexcept { return sgs_ ? seg_start_.size() - 1 : 0; }
+  // The sweep order (body of each internal row) and where each segment starts in it, [0, …, n] (tests).
+  const std::vector<std::size_t>& sweep_order() const noexcept { return order_; }
+  const std::vector<std::size_t>& segment_starts() const noexcept { return seg_start_; }
 
   // Solves A x = b; x holds the initial guess on entry.  tol > 0 replaces
   // the configured tolerance for this solve (the contact set's trial passes).
@@ -171,8 +181,17 @@ class Solver {
 
  private:
   // ---- numbering ------------------------------------------------------------
-  // Greedy colouring in spatial order, then bodies sorted by (colour, spatial
-  // rank); without SGS a single "colour".
+  // The bodies in spatial order (by (key, index)) are cut into chunks of
+  // p_.chunk; each chunk is coloured greedily in that order among its own
+  // couplings; the sweep order is (chunk, colour, spatial rank), and a
+  // segment (one colour of one chunk) holds rows that are not coupled, so a
+  // sweep is parallel within a segment.  Rows coupled across chunks see each
+  // other in the sweep order like rows of different colours (Gauss–Seidel in
+  // any order is symmetric Gauss–Seidel; Eisenstat's form needs no more).
+  // The global multicolour order (one chunk) runs a colour's rows spread over
+  // the whole box one after the other, so that at N = 10⁵ a row's neighbours
+  // of other colours were last touched a whole sweep of ~100 MB earlier; a
+  // chunk's segments follow one another within a few MB.  No SGS: one segment.
   void number(const BlockMatrix& A, const std::vector<std::uint64_t>* key) {
     const std::size_t n = A.bodies();
     std::vector<std::size_t>& sp = sp_;
@@ -185,6 +204,10 @@ class Solver {
       std::sort(kb.begin(), kb.end());
       for (std::size_t b = 0; b < n; ++b) sp[b] = kb[b].second;
     }
+    const std::size_t chunk = sgs_ ? std::max<std::size_t>(p_.chunk, 1) : std::max<std::size_t>(n, 1);
+    std::vector<std::size_t>& ch = chunk_of_;  // body → its chunk
+    ch.resize(n);
+    for (std::size_t k = 0; k < n; ++k) ch[sp[k]] = k / chunk;
     std::vector<int>& col = col_;
     col.assign(n, 0);
     int ncol = 1;
@@ -197,7 +220,7 @@ class Solver {
           bool lower;
           A.entry_pair(e, k, lower, c);
           const int q = col[c];
-          if (q >= 0) {
+          if (q >= 0 && ch[c] == ch[b]) {  // a coloured neighbour of the same chunk
             if (mark.size() <= static_cast<std::size_t>(q)) mark.resize(q + 1, n);
             mark[q] = b;
           }
@@ -208,17 +231,25 @@ class Solver {
         ncol = std::max(ncol, q + 1);
       }
     }
-    color_start_.assign(ncol + 1, 0);
-    for (std::size_t b = 0; b < n; ++b) ++color_start_[col[b] + 1];
-    for (int q = 0; q < ncol; ++q) color_start_[q + 1] += color_start_[q];
-    bbase_.assign(ncol + 1, 0);  // reduction blocks of the sweeps, colour by colour
-    for (int q = 0; q < ncol; ++q)
-      bbase_[q + 1] = bbase_[q] + (color_start_[q + 1] - color_start_[q] + kBlock - 1) / kBlock;
-    bsum_.resize(bbase_[ncol]);
+    ncol_ = ncol;
+    // segments (chunk, colour), in that order; the empty ones dropped
+    const std::size_t nseg = ((n + chunk - 1) / chunk) * static_cast<std::size_t>(ncol);
+    auto seg = [&](std::size_t b) { return ch[b] * static_cast<std::size_t>(ncol) + static_cast<std::size_t>(col[b]); };
+    std::vector<std::size_t>& fill = fill_;
+    fill.assign(nseg + 1, 0);
+    for (std::size_t b = 0; b < n; ++b) ++fill[seg(b) + 1];
+    for (std::size_t g = 0; g < nseg; ++g) fill[g + 1] += fill[g];
+    seg_start_.assign(1, 0);
+    for (std::size_t g = 0; g < nseg; ++g)
+      if (fill[g + 1] > fill[g]) seg_start_.push_back(fill[g + 1]);
+    const std::size_t ns = seg_start_.size() - 1;
+    bbase_.assign(ns + 1, 0);  // reduction blocks of the sweeps, segment by segment
+    for (std::size_t q = 0; q < ns; ++q)
+      bbase_[q + 1] = bbase_[q] + (seg_start_[q + 1] - seg_start_[q] + kBlock - 1) / kBlock;
+    bsum_.resize(bbase_[ns]);
     order_.resize(n);
     pos_.resize(n);
-    std::vector<std::size_t> fill(color_start_.begin(), color_start_.end() - 1);
-    for (std::size_t b : sp) order_[fill[col[b]]++] = b;
+    for (std::size_t b : sp) order_[fill[seg(b)]++] = b;
     for (std::size_t p = 0; p < n; ++p) pos_[order_[p]] = p;
   }
   void to_internal(const std::vector<double>& v, std::vector<double>& w) const {
@@ -233,8 +264,8 @@ class Solver {
   }
 
   // Row storage in internal numbering: per row its blocks (column-major,
-  // oriented for the row), the neighbours of an earlier colour first (slots
-  // [row_, mid_)), then those of a later colour ([mid_, row_+1)).  Compact
+  // oriented for the row), the neighbours earlier in the sweep order first
+  // (slots [row_, mid_)), then the later ones ([mid_, row_+1)).  Compact
   // rows store groups of four entries (CompactGroup; slot e is lane e % 4 of
   // group e / 4), each half padded with zero entries pointing at the row.
   void build_rows(const BlockMatrix& A) {
@@ -297,7 +328,7 @@ class Solver {
   }
 
   // The rank-one couplings (A.rank_ones(), sliding contacts) per internal row,
-  // the earlier colours first ([xrow_, xmid_)), then the later ([xmid_, xrow_+1)),
+  // the earlier rows first ([xrow_, xmid_)), then the later ([xmid_, xrow_+1)),
   // in the order of the list: deterministic.
   struct Extra {
     std::uint32_t col;
@@ -342,7 +373,7 @@ class Solver {
     }
     return acc;
   }
-  // acc + the earlier-colour (lower) or later-colour (upper) half of row p times x
+  // acc + the earlier (lower) or later (upper) half of row p times x
   R6 lower_madd(std::size_t p, const double* x, R6 acc) const noexcept {
     return extra_madd(xrow_[p], xmid_[p], x, row_madd(row_[p], mid_[p], x, acc));
   }
@@ -391,17 +422,17 @@ class Solver {
   }
 
   // ---- symmetric block Gauss–Seidel, Eisenstat's form ----------------------
-  // A = L + D + Lᵀ in the colour order (bodies of one colour are not coupled,
-  // so a sweep is parallel within a colour, and deterministic).
+  // A = L + D + Lᵀ in the sweep order (the rows of one segment are not
+  // coupled, so a sweep is parallel within a segment, and deterministic).
   void forward(const double* r, double* y) const {  // y = (D + L)⁻¹ r
-    for (std::size_t q = 0; q + 1 < color_start_.size(); ++q)
-      par_for(color_start_[q + 1] - color_start_[q], threads_,
-              [&](std::size_t k) { sweep_row(color_start_[q] + k, r, y, true); });
+    for (std::size_t q = 0; q + 1 < seg_start_.size(); ++q)
+      par_for(seg_start_[q + 1] - seg_start_[q], threads_,
+              [&](std::size_t k) { sweep_row(seg_start_[q] + k, r, y, true); });
   }
   void backward(const double* u, double* t) const {  // t = (D + Lᵀ)⁻¹ u
-    for (std::size_t q = color_start_.size() - 1; q-- > 0;)
-      par_for(color_start_[q + 1] - color_start_[q], threads_,
-              [&](std::size_t k) { sweep_row(color_start_[q + 1] - 1 - k, u, t, false); });
+    for (std::size_t q = seg_start_.size() - 1; q-- > 0;)
+      par_for(seg_start_[q + 1] - seg_start_[q], threads_,
+              [&](std::size_t k) { sweep_row(seg_start_[q + 1] - 1 - k, u, t, false); });
   }
   void sweep_row(std::size_t p, const double* r, double* y, bool lower) const {
     const R6 acc = lower ? lower_madd(p, y, zero6()) : upper_madd(p, y, zero6());
@@ -418,15 +449,15 @@ class Solver {
   // forms F u also applies the CG update of its row: y += α p, r −= α Â p,
   // z −= α D̃ Â p (z = D̃ r, the preconditioned residual).  Symmetric for Ã
   // without a product with D; the refinement in sgs_cg corrects for Ã ≠ A.
-  // The dot products are summed in fixed blocks of rows (colour_blocks):
+  // The dot products are summed in fixed blocks of rows (segment_blocks):
   // deterministic.
   //
   // backward_step: p ← z + β p, t = Fᵀ p, y_ ← u; returns p·Â p.
   double backward_step(double beta) {
     double *pv = p_vec_.data(), *t = t_.data(), *y = y_.data();
     const double* z = z_.data();
-    for (std::size_t c = color_start_.size() - 1; c-- > 0;)
-      colour_blocks(c, true, [&](std::size_t p) {
+    for (std::size_t c = seg_start_.size() - 1; c-- > 0;)
+      segment_blocks(c, true, [&](std::size_t p) {
         const R6 u = upper_madd(p, t, zero6());
         const R6 v = load6(z + 6 * p) + beta * load6(pv + 6 * p), tp = colmajor_mul(inv_[p], v - u);
         store6(pv + 6 * p, v);
@@ -440,8 +471,8 @@ class Solver {
   double forward_step(double alpha) {
     const double *pv = p_vec_.data(), *t = t_.data();
     double *y = y_.data(), *yt = yt_.data(), *r = r_.data(), *z = z_.data();
-    for (std::size_t c = 0; c + 1 < color_start_.size(); ++c)
-      colour_blocks(c, false, [&](std::size_t p) {
+    for (std::size_t c = 0; c + 1 < seg_start_.size(); ++c)
+      segment_blocks(c, false, [&](std::size_t p) {
         const std::size_t o = 6 * p;
         const R6 l = lower_madd(p, y, zero6());
         const R6 fu = colmajor_mul(inv_[p], load6(y + o) - l), v = load6(pv + o);
@@ -454,18 +485,18 @@ class Solver {
       });
     return blocks_total();
   }
-  // The rows of colour c (in reverse when `reverse`) in fixed blocks of
+  // The rows of segment c (in reverse when `reverse`) in fixed blocks of
   // kBlock rows, parallel over the blocks; f(p) returns a row's six products,
   // summed per block in row order into bsum_.  The blocks do not depend on
   // the thread count, nor does blocks_total(): deterministic.
   static constexpr std::size_t kBlock = 32;
   // A sweep's row (its compact entries, an inverse, the CG update) weighs as
   // much as this many rows of the engine's simple loops (par_for_work): the
-  // colours of a sweep go parallel from par_threshold()/8 rows (512).
+  // segments of a sweep go parallel from par_threshold()/8 rows (512).
   static constexpr std::size_t kSweepWork = 8;
   template <class F>
-  void colour_blocks(std::size_t c, bool reverse, F&& f) {
-    const std::size_t c0 = color_start_[c], len = color_start_[c + 1] - c0, nb = (len + kBlock - 1) / kBlock;
+  void segment_blocks(std::size_t c, bool reverse, F&& f) {
+    const std::size_t c0 = seg_start_[c], len = seg_start_[c + 1] - c0, nb = (len + kBlock - 1) / kBlock;
     R6* out = bsum_.data() + bbase_[c];
     par_for_work(nb, kSweepWork * len, threads_, [&](std::size_t j) {
       R6 s = zero6();
@@ -533,9 +564,9 @@ class Solver {
         if (rep.residual <= tol_ || pass == 10 || rep.iterations >= p_.max_iter || rep.indefinite) return;
         rn = rep.residual * bnorm;
         // r̂ = F (b − A x) in place (a row reads only its own entry of r), z = D̃ r̂
-        for (std::size_t c = 0; c + 1 < color_start_.size(); ++c)
-          par_for(color_start_[c + 1] - color_start_[c], threads_, [&](std::size_t k) {
-            const std::size_t p = color_start_[c] + k;
+        for (std::size_t c = 0; c + 1 < seg_start_.size(); ++c)
+          par_for(seg_start_[c + 1] - seg_start_[c], threads_, [&](std::size_t k) {
+            const std::size_t p = seg_start_[c] + k;
             const R6 v = load6(r_.data() + 6 * p) - lower_madd(p, r_.data(), zero6()),
                      rh = colmajor_mul(inv_[p], v);
             store6(r_.data() + 6 * p, rh);
@@ -676,7 +707,9 @@ class Solver {
   std::vector<std::size_t> sp_;  // numbering scratch
   std::vector<std::pair<std::uint64_t, std::size_t>> kb_;
   std::vector<int> col_;
-  std::vector<std::size_t> color_start_, order_, pos_;  // order_[p] = body, pos_[body] = p
+  std::vector<std::size_t> chunk_of_, fill_;
+  int ncol_ = 0;
+  std::vector<std::size_t> seg_start_, order_, pos_;  // order_[p] = body, pos_[body] = p
   std::vector<std::size_t> row_, mid_, bbase_;
   std::vector<R6> bsum_;
   std::vector<std::uint32_t> rcol_;

@@ -5,6 +5,7 @@
 // the neighbour list's fast minimum image against LeesEdwardsBox::min_image.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 #include <vector>
@@ -276,6 +277,69 @@ TEST(EngineSolver, SgsNeedsFewerIterationsThanJacobiAndIsThreadIndependent) {
   EXPECT_EQ(sol[0], sol[1]);  // bit-identical for 1 and 2 threads
   EXPECT_LT(its[0], its[1]);
   EXPECT_GT(its[0], 0);
+}
+
+TEST(EngineSolver, ChunkedSweepOrderHasUncoupledSegmentsAndSolvesThreadIndependently) {
+  // Chunks of 16 bodies (the engine's are 4096) in a system of 150 with sliding contacts' rank-one couplings:
+  // every segment of the sweep order lies in one chunk (16 consecutive bodies in the key's order) and holds no
+  // two coupled bodies; the solve matches the one-chunk (global multicolour) order's and the dense reference,
+  // bit-identically for 1 and 2 threads.
+  EngineSystem s;
+  engine_system(150, 4, s, true, true);
+  const std::size_t n = s.A.bodies(), saved = par_threshold();
+  std::vector<std::size_t> rank(n);
+  {
+    std::vector<std::pair<std::uint64_t, std::size_t>> kb(n);
+    for (std::size_t b = 0; b < n; ++b) kb[b] = {s.key[b], b};
+    std::sort(kb.begin(), kb.end());
+    for (std::size_t k = 0; k < n; ++k) rank[kb[k].second] = k;
+  }
+  const std::vector<double> ref = dense_solve(dense_of(s.A), s.b);
+  std::vector<double> sol[3];
+  int k = 0;
+  for (std::size_t chunk : {std::size_t{16}, std::size_t{1} << 20})
+    for (int threads : {1, 2}) {
+      if (chunk > n && threads == 2) continue;
+      SolverParams sp;
+      sp.tol = 1e-10;
+      sp.chunk = chunk;
+      par_threshold() = threads == 2 ? 0 : saved;  // every loop parallel, the sweeps' blocks included
+      Solver sv(sp);
+      ASSERT_EQ(sv.set_matrix(s.A, threads, &s.key), n);
+      const std::vector<std::size_t>& order = sv.sweep_order();
+      const std::vector<std::size_t>& start = sv.segment_starts();
+      ASSERT_EQ(start.back(), n);
+      std::vector<std::size_t> seg(n);
+      for (std::size_t q = 0; q + 1 < start.size(); ++q)
+        for (std::size_t p = start[q]; p < start[q + 1]; ++p) {
+          seg[order[p]] = q;
+          EXPECT_EQ(rank[order[p]] / chunk, rank[order[start[q]]] / chunk);  // one chunk per segment
+        }
+      for (std::size_t b = 0; b < n; ++b)
+        for (std::size_t e = s.A.entries_begin(b); e < s.A.entries_end(b); ++e) {
+          std::size_t kp, c;
+          bool lower;
+          s.A.entry_pair(e, kp, lower, c);
+          EXPECT_NE(seg[b], seg[c]) << "bodies " << b << " and " << c << " coupled within a segment";
+        }
+      if (chunk == 16) EXPECT_GT(sv.segments(), static_cast<std::size_t>(sv.colors()) * 5);
+      else EXPECT_EQ(sv.segments(), static_cast<std::size_t>(sv.colors()));
+      std::vector<double> x(s.b.size(), 0.0);
+      const SolveReport r = sv.solve(s.b, x);
+      EXPECT_TRUE(r.converged) << r.residual;
+      sol[k++] = x;
+    }
+  par_threshold() = saved;
+  EXPECT_EQ(sol[0], sol[1]);  // bit-identical for 1 and 2 threads
+  double d_chunk = 0.0, d_global = 0.0, sc = 0.0;
+  for (std::size_t i = 0; i < ref.size(); ++i) {
+    d_chunk = std::max(d_chunk, std::fabs(sol[0][i] - ref[i]));
+    d_global = std::max(d_global, std::fabs(sol[2][i] - ref[i]));
+    sc = std::max(sc, std::fabs(ref[i]));
+  }
+  EXPECT_LT(d_chunk, 1e-6 * sc);
+  EXPECT_LT(d_global, 1e-6 * sc);
+  EXPECT_NE(sol[0], sol[2]);  // the orders differ, so do the iterates
 }
 
 TEST(EngineSolver, ResumedSolveContinuesTheTrialCgToTheTighterTolerance) {
