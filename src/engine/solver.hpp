@@ -185,9 +185,9 @@ class Solver {
   // p_.chunk; each chunk is coloured greedily in that order among its own
   // couplings; the sweep order is (chunk, colour, spatial rank), and a
   // segment (one colour of one chunk) holds rows that are not coupled, so a
-  // sweep is parallel within a segment.  Rows coupled across chunks see each
-  // other in the sweep order like rows of different colours (Gauss–Seidel in
-  // any order is symmetric Gauss–Seidel; Eisenstat's form needs no more).
+  // sweep is parallel within a segment.  Rows coupled across chunks meet in
+  // the sweep order like rows of different colours: symmetric Gauss–Seidel,
+  // and Eisenstat's form of it, hold for any order of the rows.
   // The global multicolour order (one chunk) runs a colour's rows spread over
   // the whole box one after the other, so that at N = 10⁵ a row's neighbours
   // of other colours were last touched a whole sweep of ~100 MB earlier; a
