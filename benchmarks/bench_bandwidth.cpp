@@ -17,7 +17,7 @@
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
-#include <vector>
+#include <memory>
 
 namespace {
 
@@ -28,14 +28,16 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  const std::size_t mib = argc > 1 ? std::strtoul(argv[1], nullptr, 10) : 128;
+  const long mib = argc > 1 ? std::strtol(argv[1], nullptr, 10) : 128;
   const int reps = argc > 2 ? std::atoi(argv[2]) : 10;
-  if (mib < 1 || reps < 1) {
+  if (mib < 1 || mib > (1L << 20) || reps < 1) {
     std::fprintf(stderr, "usage: bench_bandwidth [mib >= 1] [reps >= 1]\n");
     return 2;
   }
-  const long n = static_cast<long>(mib * 1024 * 1024 / sizeof(double));
-  std::vector<double> a(n), b(n), c(n);
+  const long n = mib * 1024 * 1024 / static_cast<long>(sizeof(double));
+  // uninitialised, so that the first touch is the threads' (below)
+  std::unique_ptr<double[]> pa(new double[n]), pb(new double[n]), pc(new double[n]);
+  double *a = pa.get(), *b = pb.get(), *c = pc.get();
   const char* names[5] = {"read", "copy", "scale", "add", "triad"};
   const double words[5] = {1, 2, 2, 3, 3};
   double best[2][5] = {};
@@ -74,7 +76,7 @@ int main(int argc, char** argv) {
         best[t - 1][k] = std::max(best[t - 1][k], words[k] * 8.0 * static_cast<double>(n) / w / 1e9);
       }
   }
-  std::printf("arrays of %zu MiB, best of %d\n%-6s %12s %12s %8s\n", mib, reps, "kernel", "1 thread", "2 threads",
+  std::printf("arrays of %ld MiB, best of %d\n%-6s %14s %14s %8s\n", mib, reps, "kernel", "1 thread", "2 threads",
               "ratio");
   for (int k = 0; k < 5; ++k)
     std::printf("%-6s %9.2f GB/s %9.2f GB/s %8.2f\n", names[k], best[0][k], best[1][k], best[1][k] / best[0][k]);

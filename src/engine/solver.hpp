@@ -49,7 +49,7 @@ struct SolverParams {
   double tol = 1e-5;
   int max_iter = 5000;  // iterations per solve
   Preconditioner preconditioner = Preconditioner::sgs;
-  // Bodies per chunk of the sweeps' order (number(), below): 4096 measured best on the 2-core hosts
+  // Bodies per chunk of the sweeps' order (number(), below): 4096 chosen on the 2-core hosts
   // (docs/benchmarks.md, "Twentieth session"); the tests set small chunks to exercise several.
   std::size_t chunk = 4096;
 };
@@ -424,15 +424,10 @@ class Solver {
   // ---- symmetric block Gauss–Seidel, Eisenstat's form ----------------------
   // A = L + D + Lᵀ in the sweep order (the rows of one segment are not
   // coupled, so a sweep is parallel within a segment, and deterministic).
-  void forward(const double* r, double* y) const {  // y = (D + L)⁻¹ r
-    for (std::size_t q = 0; q + 1 < seg_start_.size(); ++q)
-      par_for(seg_start_[q + 1] - seg_start_[q], threads_,
-              [&](std::size_t k) { sweep_row(seg_start_[q] + k, r, y, true); });
-  }
   void backward(const double* u, double* t) const {  // t = (D + Lᵀ)⁻¹ u
     for (std::size_t q = seg_start_.size() - 1; q-- > 0;)
-      par_for(seg_start_[q + 1] - seg_start_[q], threads_,
-              [&](std::size_t k) { sweep_row(seg_start_[q + 1] - 1 - k, u, t, false); });
+      par_for_work(seg_start_[q + 1] - seg_start_[q], kSweepWork * (seg_start_[q + 1] - seg_start_[q]), threads_,
+                   [&](std::size_t k) { sweep_row(seg_start_[q + 1] - 1 - k, u, t, false); });
   }
   void sweep_row(std::size_t p, const double* r, double* y, bool lower) const {
     const R6 acc = lower ? lower_madd(p, y, zero6()) : upper_madd(p, y, zero6());
@@ -565,7 +560,8 @@ class Solver {
         rn = rep.residual * bnorm;
         // r̂ = F (b − A x) in place (a row reads only its own entry of r), z = D̃ r̂
         for (std::size_t c = 0; c + 1 < seg_start_.size(); ++c)
-          par_for(seg_start_[c + 1] - seg_start_[c], threads_, [&](std::size_t k) {
+          par_for_work(seg_start_[c + 1] - seg_start_[c], kSweepWork * (seg_start_[c + 1] - seg_start_[c]), threads_,
+                       [&](std::size_t k) {
             const std::size_t p = seg_start_[c] + k;
             const R6 v = load6(r_.data() + 6 * p) - lower_madd(p, r_.data(), zero6()),
                      rh = colmajor_mul(inv_[p], v);

@@ -35,7 +35,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "polylub/single.hpp"
+#include "polylub/resistance.hpp"  // kPi
 
 namespace polylub::engine {
 
@@ -69,7 +69,8 @@ struct StiffnessParams {
 // scales are out of range; the caller reports that.
 inline double initial_kn(double overlap, double a_min, double viscosity, double shear_rate, bool stress_control,
                          double stress) noexcept {
-  // 100 (10) times the Stokes force 6π a²(μ|γ̇| or |σ|) of (S1) on a_min at the flow's speed a_min|γ̇|
+  // 100 (10) times the Stokes force 6π a²(μ|γ̇| or |σ|) of (S1, polylub/single.hpp) on a_min at the
+  // flow's speed a_min|γ̇|
   const double force = stress_control ? 10.0 * 6.0 * polylub::kPi * (a_min * a_min) * std::fabs(stress)
                                       : 100.0 * 6.0 * polylub::kPi * viscosity * (a_min * a_min) * std::fabs(shear_rate);
   return force / (overlap * a_min);

@@ -281,8 +281,9 @@ TEST(EngineSolver, SgsNeedsFewerIterationsThanJacobiAndIsThreadIndependent) {
 
 TEST(EngineSolver, ChunkedSweepOrderHasUncoupledSegmentsAndSolvesThreadIndependently) {
   // Chunks of 16 bodies (the engine's are 4096) in a system of 150 with sliding contacts' rank-one couplings:
-  // every segment of the sweep order lies in one chunk (16 consecutive bodies in the key's order) and holds no
-  // two coupled bodies; the solve matches the one-chunk (global multicolour) order's and the dense reference,
+  // the segments of the sweep order follow the chunks, each lies in one chunk (16 consecutive bodies in the
+  // key's order), in the key's order, and holds no two coupled bodies; chunks of one body are the key's order;
+  // one chunk (of n or more) is one order; every solve matches the dense reference, the chunked one
   // bit-identically for 1 and 2 threads.
   EngineSystem s;
   engine_system(150, 4, s, true, true);
@@ -295,11 +296,12 @@ TEST(EngineSolver, ChunkedSweepOrderHasUncoupledSegmentsAndSolvesThreadIndepende
     for (std::size_t k = 0; k < n; ++k) rank[kb[k].second] = k;
   }
   const std::vector<double> ref = dense_solve(dense_of(s.A), s.b);
-  std::vector<double> sol[3];
+  std::vector<double> sol[4];
+  std::vector<std::size_t> global_order;
   int k = 0;
-  for (std::size_t chunk : {std::size_t{16}, std::size_t{1} << 20})
+  for (std::size_t chunk : {std::size_t{16}, std::size_t{1} << 20, n, std::size_t{1}})
     for (int threads : {1, 2}) {
-      if (chunk > n && threads == 2) continue;
+      if (chunk != 16 && threads == 2) continue;
       SolverParams sp;
       sp.tol = 1e-10;
       sp.chunk = chunk;
@@ -310,11 +312,26 @@ TEST(EngineSolver, ChunkedSweepOrderHasUncoupledSegmentsAndSolvesThreadIndepende
       const std::vector<std::size_t>& start = sv.segment_starts();
       ASSERT_EQ(start.back(), n);
       std::vector<std::size_t> seg(n);
-      for (std::size_t q = 0; q + 1 < start.size(); ++q)
+      for (std::size_t q = 0; q + 1 < start.size(); ++q) {
+        if (q > 0) {
+          EXPECT_LE(rank[order[start[q - 1]]] / chunk, rank[order[start[q]]] / chunk);  // chunk by chunk
+        }
         for (std::size_t p = start[q]; p < start[q + 1]; ++p) {
           seg[order[p]] = q;
           EXPECT_EQ(rank[order[p]] / chunk, rank[order[start[q]]] / chunk);  // one chunk per segment
+          if (p > start[q]) {
+            EXPECT_LT(rank[order[p - 1]], rank[order[p]]);  // in the key's order within it
+          }
         }
+      }
+      if (chunk == 1) {  // chunks of one body: a sequential Gauss–Seidel in the key's order
+        EXPECT_EQ(sv.segments(), n);
+        for (std::size_t p = 0; p < n; ++p) EXPECT_EQ(rank[order[p]], p);
+      }
+      if (chunk >= n) {  // one chunk: the global multicolour order, whatever the chunk size beyond n
+        if (global_order.empty()) global_order = order;
+        EXPECT_EQ(order, global_order);
+      }
       for (std::size_t b = 0; b < n; ++b)
         for (std::size_t e = s.A.entries_begin(b); e < s.A.entries_end(b); ++e) {
           std::size_t kp, c;
@@ -322,23 +339,32 @@ TEST(EngineSolver, ChunkedSweepOrderHasUncoupledSegmentsAndSolvesThreadIndepende
           s.A.entry_pair(e, kp, lower, c);
           EXPECT_NE(seg[b], seg[c]) << "bodies " << b << " and " << c << " coupled within a segment";
         }
-      if (chunk == 16) EXPECT_GT(sv.segments(), static_cast<std::size_t>(sv.colors()) * 5);
-      else EXPECT_EQ(sv.segments(), static_cast<std::size_t>(sv.colors()));
+      if (chunk == 16) {
+        EXPECT_GT(sv.segments(), static_cast<std::size_t>(sv.colors()) * 5);
+      } else if (chunk >= n) {
+        EXPECT_EQ(sv.segments(), static_cast<std::size_t>(sv.colors()));
+      }
       std::vector<double> x(s.b.size(), 0.0);
       const SolveReport r = sv.solve(s.b, x);
       EXPECT_TRUE(r.converged) << r.residual;
-      sol[k++] = x;
+      if (chunk == n) {
+        EXPECT_EQ(x, sol[2]);  // the same order, the same solve
+      } else {
+        sol[k++] = x;
+      }
     }
   par_threshold() = saved;
   EXPECT_EQ(sol[0], sol[1]);  // bit-identical for 1 and 2 threads
-  double d_chunk = 0.0, d_global = 0.0, sc = 0.0;
+  double d_chunk = 0.0, d_global = 0.0, d_seq = 0.0, sc = 0.0;
   for (std::size_t i = 0; i < ref.size(); ++i) {
     d_chunk = std::max(d_chunk, std::fabs(sol[0][i] - ref[i]));
     d_global = std::max(d_global, std::fabs(sol[2][i] - ref[i]));
+    d_seq = std::max(d_seq, std::fabs(sol[3][i] - ref[i]));
     sc = std::max(sc, std::fabs(ref[i]));
   }
   EXPECT_LT(d_chunk, 1e-6 * sc);
   EXPECT_LT(d_global, 1e-6 * sc);
+  EXPECT_LT(d_seq, 1e-6 * sc);
   EXPECT_NE(sol[0], sol[2]);  // the orders differ, so do the iterates
 }
 
