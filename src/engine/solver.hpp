@@ -12,7 +12,7 @@
 //    against it at the end and resumed if they disagree.
 //  * Internally the bodies are renumbered: in chunks of `SolverParams::chunk`
 //    bodies consecutive in the caller's spatial order (a Morton key), each
-//    chunk by colour, and within a colour in the spatial order, so that the
+//    chunk by colour, and within a colour in the spatial order (sweep_order.hpp), so that the
 //    sweeps stream through the block storage and a chunk's sweep finds its
 //    neighbours' entries still in the cache.  Every
 //    reduction is deterministic (parallel.hpp, segment_blocks): bit-identical
@@ -27,7 +27,6 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
-#include <numeric>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -35,6 +34,7 @@
 #include "engine/block_kernels.hpp"
 #include "engine/parallel.hpp"
 #include "engine/resistance_matrix.hpp"
+#include "engine/sweep_order.hpp"
 
 namespace polylub::engine {
 
@@ -49,7 +49,7 @@ struct SolverParams {
   double tol = 1e-5;
   int max_iter = 5000;  // iterations per solve
   Preconditioner preconditioner = Preconditioner::sgs;
-  // Bodies per chunk of the sweeps' order (number(), below): 4096 chosen on the 2-core hosts
+  // Bodies per chunk of the sweeps' order (sweep_order.hpp): 4096 chosen on the 2-core hosts
   // (docs/benchmarks.md, "Twentieth session"); the tests set small chunks to exercise several.
   std::size_t chunk = 4096;
 };
@@ -88,11 +88,11 @@ class Solver {
     const bool was_sgs = sgs_;
     sgs_ = A.symmetric() && p_.preconditioner == Preconditioner::sgs;
     for (const BlockFactor& f : fac_) sgs_ = sgs_ && !f.lu;
-    if (!same_pattern || sgs_ != was_sgs || order_.size() != n) number(A, key);
+    if (!same_pattern || sgs_ != was_sgs || sweep_.order.size() != n) number(A, key);
     build_rows(A);
     build_extras(A);
     inv_.resize(n);
-    par_for(n, threads, [&](std::size_t p) { fac_[order_[p]].inverse(inv_[p]); });  // column-major
+    par_for(n, threads, [&](std::size_t p) { fac_[sweep_.order[p]].inverse(inv_[p]); });  // column-major
     return n;
   }
   // A matrix that differs from the last one set only in the diagonal blocks
@@ -111,7 +111,7 @@ class Solver {
       if (fac_[b].lu != was_lu) return n;  // the preconditioner's kind may change: set it afresh
     }
     for (std::size_t b : bodies) {
-      const std::size_t p = pos_[b];
+      const std::size_t p = sweep_.pos[b];
       fac_[b].inverse(inv_[p]);
       fill_row(A, p);
     }
@@ -120,11 +120,11 @@ class Solver {
     return n;
   }
   // Colours of the most coloured chunk (0 without SGS), and the segments (chunk, colour) of a sweep.
-  int colors() const noexcept { return sgs_ ? ncol_ : 0; }
-  std::size_t segments() const noexcept { return sgs_ ? seg_start_.size() - 1 : 0; }
+  int colors() const noexcept { return sgs_ ? sweep_.colours : 0; }
+  std::size_t segments() const noexcept { return sgs_ ? sweep_.seg_start.size() - 1 : 0; }
   // The sweep order (body of each internal row) and where each segment starts in it, [0, …, n] (tests).
-  const std::vector<std::size_t>& sweep_order() const noexcept { return order_; }
-  const std::vector<std::size_t>& segment_starts() const noexcept { return seg_start_; }
+  const std::vector<std::size_t>& sweep_order() const noexcept { return sweep_.order; }
+  const std::vector<std::size_t>& segment_starts() const noexcept { return sweep_.seg_start; }
 
   // Solves A x = b; x holds the initial guess on entry.  tol > 0 replaces
   // the configured tolerance for this solve (the contact set's trial passes).
@@ -180,86 +180,24 @@ class Solver {
   }
 
  private:
-  // ---- numbering ------------------------------------------------------------
-  // The bodies in spatial order (by (key, index)) are cut into chunks of
-  // p_.chunk; each chunk is coloured greedily in that order among its own
-  // couplings; the sweep order is (chunk, colour, spatial rank), and a
-  // segment (one colour of one chunk) holds rows that are not coupled, so a
-  // sweep is parallel within a segment.  Rows coupled across chunks meet in
-  // the sweep order like rows of different colours: symmetric Gauss–Seidel,
-  // and Eisenstat's form of it, hold for any order of the rows.
-  // The global multicolour order (one chunk) runs a colour's rows spread over
-  // the whole box one after the other, so that at N = 10⁵ a row's neighbours
-  // of other colours were last touched a whole sweep of ~100 MB earlier; a
-  // chunk's segments follow one another within a few MB.  No SGS: one segment.
+  // ---- numbering (sweep_order.hpp) ------------------------------------------
+  // The sweep order, and the reduction blocks of its segments; no SGS: one segment in the key's order.
   void number(const BlockMatrix& A, const std::vector<std::uint64_t>* key) {
-    const std::size_t n = A.bodies();
-    std::vector<std::size_t>& sp = sp_;
-    sp.resize(n);
-    std::iota(sp.begin(), sp.end(), std::size_t{0});
-    if (key && key->size() == n) {  // by (key, index): the stable order by key
-      std::vector<std::pair<std::uint64_t, std::size_t>>& kb = kb_;
-      kb.resize(n);
-      for (std::size_t b = 0; b < n; ++b) kb[b] = {(*key)[b], b};
-      std::sort(kb.begin(), kb.end());
-      for (std::size_t b = 0; b < n; ++b) sp[b] = kb[b].second;
-    }
-    const std::size_t chunk = sgs_ ? std::max<std::size_t>(p_.chunk, 1) : std::max<std::size_t>(n, 1);
-    std::vector<std::size_t>& ch = chunk_of_;  // body → its chunk
-    ch.resize(n);
-    for (std::size_t k = 0; k < n; ++k) ch[sp[k]] = k / chunk;
-    std::vector<int>& col = col_;
-    col.assign(n, 0);
-    int ncol = 1;
-    if (sgs_) {
-      std::fill(col.begin(), col.end(), -1);
-      std::vector<std::size_t> mark;
-      for (std::size_t b : sp) {
-        for (std::size_t e = A.entries_begin(b); e < A.entries_end(b); ++e) {
-          std::size_t k, c;
-          bool lower;
-          A.entry_pair(e, k, lower, c);
-          const int q = col[c];
-          if (q >= 0 && ch[c] == ch[b]) {  // a coloured neighbour of the same chunk
-            if (mark.size() <= static_cast<std::size_t>(q)) mark.resize(q + 1, n);
-            mark[q] = b;
-          }
-        }
-        int q = 0;
-        while (static_cast<std::size_t>(q) < mark.size() && mark[q] == b) ++q;
-        col[b] = q;
-        ncol = std::max(ncol, q + 1);
-      }
-    }
-    ncol_ = ncol;
-    // segments (chunk, colour), in that order; the empty ones dropped
-    const std::size_t nseg = ((n + chunk - 1) / chunk) * static_cast<std::size_t>(ncol);
-    auto seg = [&](std::size_t b) { return ch[b] * static_cast<std::size_t>(ncol) + static_cast<std::size_t>(col[b]); };
-    std::vector<std::size_t>& fill = fill_;
-    fill.assign(nseg + 1, 0);
-    for (std::size_t b = 0; b < n; ++b) ++fill[seg(b) + 1];
-    for (std::size_t g = 0; g < nseg; ++g) fill[g + 1] += fill[g];
-    seg_start_.assign(1, 0);
-    for (std::size_t g = 0; g < nseg; ++g)
-      if (fill[g + 1] > fill[g]) seg_start_.push_back(fill[g + 1]);
-    const std::size_t ns = seg_start_.size() - 1;
+    sweep_.build(A, key, sgs_ ? p_.chunk : A.bodies(), sgs_);
+    const std::vector<std::size_t>& st = sweep_.seg_start;
+    const std::size_t ns = st.size() - 1;
     bbase_.assign(ns + 1, 0);  // reduction blocks of the sweeps, segment by segment
-    for (std::size_t q = 0; q < ns; ++q)
-      bbase_[q + 1] = bbase_[q] + (seg_start_[q + 1] - seg_start_[q] + kBlock - 1) / kBlock;
+    for (std::size_t q = 0; q < ns; ++q) bbase_[q + 1] = bbase_[q] + (st[q + 1] - st[q] + kBlock - 1) / kBlock;
     bsum_.resize(bbase_[ns]);
-    order_.resize(n);
-    pos_.resize(n);
-    for (std::size_t b : sp) order_[fill[seg(b)]++] = b;
-    for (std::size_t p = 0; p < n; ++p) pos_[order_[p]] = p;
   }
   void to_internal(const std::vector<double>& v, std::vector<double>& w) const {
-    par_for(order_.size(), threads_, [&](std::size_t p) {
-      for (int t = 0; t < 6; ++t) w[6 * p + t] = v[6 * order_[p] + t];
+    par_for(sweep_.order.size(), threads_, [&](std::size_t p) {
+      for (int t = 0; t < 6; ++t) w[6 * p + t] = v[6 * sweep_.order[p] + t];
     });
   }
   void from_internal(const std::vector<double>& w, std::vector<double>& v) const {
-    par_for(order_.size(), threads_, [&](std::size_t p) {
-      for (int t = 0; t < 6; ++t) v[6 * order_[p] + t] = w[6 * p + t];
+    par_for(sweep_.order.size(), threads_, [&](std::size_t p) {
+      for (int t = 0; t < 6; ++t) v[6 * sweep_.order[p] + t] = w[6 * p + t];
     });
   }
 
@@ -275,13 +213,13 @@ class Solver {
     row_.assign(n + 1, 0);
     mid_.resize(n);
     par_for(n, threads_, [&](std::size_t p) {  // halves' lengths, padded
-      const std::size_t b = order_[p];
+      const std::size_t b = sweep_.order[p];
       std::size_t lo = 0, all = A.entries_end(b) - A.entries_begin(b);
       for (std::size_t e = A.entries_begin(b); e < A.entries_end(b); ++e) {
         std::size_t kp, c;
         bool lower;
         A.entry_pair(e, kp, lower, c);
-        lo += pos_[c] < p;
+        lo += sweep_.pos[c] < p;
       }
       mid_[p] = (lo + w - 1) / w * w;
       row_[p + 1] = mid_[p] + (all - lo + w - 1) / w * w;
@@ -298,7 +236,7 @@ class Solver {
   }
   // Row p's diagonal block and entries (build_rows' layout).
   void fill_row(const BlockMatrix& A, std::size_t p) {
-    const std::size_t b = order_[p];
+    const std::size_t b = sweep_.order[p];
     const Block6& D = A.diag(b);
     for (int r = 0; r < 6; ++r)
       for (int c = 0; c < 6; ++c) dcm_[p][6 * c + r] = D[6 * r + c];
@@ -307,7 +245,7 @@ class Solver {
       std::size_t kp, c;
       bool lower;
       A.entry_pair(e, kp, lower, c);
-      const std::size_t q = pos_[c], slot = k[q < p ? 0 : 1]++;
+      const std::size_t q = sweep_.pos[c], slot = k[q < p ? 0 : 1]++;
       rcol_[slot] = static_cast<std::uint32_t>(q);
       if (compact_) {
         cgrp_[slot / 4].set(static_cast<int>(slot % 4), polylub::coupling_row(A.compact_pair(kp), lower));
@@ -344,7 +282,7 @@ class Solver {
     if (r1.empty()) return;
     std::vector<std::size_t> lo(n, 0);
     for (const PairRankOne& e : r1) {
-      const std::size_t p = pos_[A.pair_i(e.k)], q = pos_[A.pair_j(e.k)];
+      const std::size_t p = sweep_.pos[A.pair_i(e.k)], q = sweep_.pos[A.pair_j(e.k)];
       ++xrow_[p + 1];
       ++xrow_[q + 1];
       ++lo[q < p ? p : q];  // the later row sees the earlier one in its lower half
@@ -354,7 +292,7 @@ class Solver {
     for (std::size_t p = 0; p < n; ++p) { xmid_[p] = xrow_[p] + lo[p]; fl[p] = xrow_[p]; fu[p] = xmid_[p]; }
     xent_.resize(xrow_[n]);
     for (const PairRankOne& e : r1) {
-      const std::size_t p = pos_[A.pair_i(e.k)], q = pos_[A.pair_j(e.k)];
+      const std::size_t p = sweep_.pos[A.pair_i(e.k)], q = sweep_.pos[A.pair_j(e.k)];
       Extra& u = xent_[q < p ? fl[p]++ : fu[p]++];  // row of i, column j
       Extra& v = xent_[p < q ? fl[q]++ : fu[q]++];  // row of j, column i
       u.col = static_cast<std::uint32_t>(q);
@@ -393,12 +331,12 @@ class Solver {
 
   // y = A x (internal numbering).
   void multiply(const double* x, double* y) const {
-    par_for(order_.size(), threads_, [&](std::size_t p) { store6(y + 6 * p, row_product(p, x)); });
+    par_for(sweep_.order.size(), threads_, [&](std::size_t p) { store6(y + 6 * p, row_product(p, x)); });
   }
   // r_ = b − A x; returns ‖r_‖/bnorm and the body with the largest residual block.
   double residual_internal(const std::vector<double>& b, const std::vector<double>& x, double bnorm,
                            std::size_t& worst) {
-    const std::size_t n = order_.size();
+    const std::size_t n = sweep_.order.size();
     r_.resize(b.size());
     row_sum_.resize(n);
     par_for(n, threads_, [&](std::size_t p) {
@@ -409,13 +347,13 @@ class Solver {
     double best = -1.0;
     worst = 0;
     for (std::size_t p = 0; p < n; ++p)
-      if (row_sum_[p] > best) { best = row_sum_[p]; worst = order_[p]; }
+      if (row_sum_[p] > best) { best = row_sum_[p]; worst = sweep_.order[p]; }
     return std::sqrt(det_dot(row_sum_.data(), nullptr, n, threads_)) / bnorm;
   }
   double dot(const std::vector<double>& u, const std::vector<double>& v) const {
     return det_dot(u.data(), v.data(), u.size(), threads_);
   }
-  double row_total() const { return det_dot(row_sum_.data(), nullptr, order_.size(), threads_); }
+  double row_total() const { return det_dot(row_sum_.data(), nullptr, sweep_.order.size(), threads_); }
   void precondition(const std::vector<double>& r, std::vector<double>& z) const {
     par_for(inv_.size(), threads_,
             [&](std::size_t p) { store6(z.data() + 6 * p, colmajor_mul(inv_[p], load6(r.data() + 6 * p))); });
@@ -425,9 +363,9 @@ class Solver {
   // A = L + D + Lᵀ in the sweep order (the rows of one segment are not
   // coupled, so a sweep is parallel within a segment, and deterministic).
   void backward(const double* u, double* t) const {  // t = (D + Lᵀ)⁻¹ u
-    for (std::size_t q = seg_start_.size() - 1; q-- > 0;)
-      par_for_work(seg_start_[q + 1] - seg_start_[q], kSweepWork * (seg_start_[q + 1] - seg_start_[q]), threads_,
-                   [&](std::size_t k) { sweep_row(seg_start_[q + 1] - 1 - k, u, t, false); });
+    for (std::size_t q = sweep_.seg_start.size() - 1; q-- > 0;)
+      par_for_work(sweep_.seg_start[q + 1] - sweep_.seg_start[q], kSweepWork * (sweep_.seg_start[q + 1] - sweep_.seg_start[q]), threads_,
+                   [&](std::size_t k) { sweep_row(sweep_.seg_start[q + 1] - 1 - k, u, t, false); });
   }
   void sweep_row(std::size_t p, const double* r, double* y, bool lower) const {
     const R6 acc = lower ? lower_madd(p, y, zero6()) : upper_madd(p, y, zero6());
@@ -451,7 +389,7 @@ class Solver {
   double backward_step(double beta) {
     double *pv = p_vec_.data(), *t = t_.data(), *y = y_.data();
     const double* z = z_.data();
-    for (std::size_t c = seg_start_.size() - 1; c-- > 0;)
+    for (std::size_t c = sweep_.seg_start.size() - 1; c-- > 0;)
       segment_blocks(c, true, [&](std::size_t p) {
         const R6 u = upper_madd(p, t, zero6());
         const R6 v = load6(z + 6 * p) + beta * load6(pv + 6 * p), tp = colmajor_mul(inv_[p], v - u);
@@ -466,7 +404,7 @@ class Solver {
   double forward_step(double alpha) {
     const double *pv = p_vec_.data(), *t = t_.data();
     double *y = y_.data(), *yt = yt_.data(), *r = r_.data(), *z = z_.data();
-    for (std::size_t c = 0; c + 1 < seg_start_.size(); ++c)
+    for (std::size_t c = 0; c + 1 < sweep_.seg_start.size(); ++c)
       segment_blocks(c, false, [&](std::size_t p) {
         const std::size_t o = 6 * p;
         const R6 l = lower_madd(p, y, zero6());
@@ -491,7 +429,7 @@ class Solver {
   static constexpr std::size_t kSweepWork = 8;
   template <class F>
   void segment_blocks(std::size_t c, bool reverse, F&& f) {
-    const std::size_t c0 = seg_start_[c], len = seg_start_[c + 1] - c0, nb = (len + kBlock - 1) / kBlock;
+    const std::size_t c0 = sweep_.seg_start[c], len = sweep_.seg_start[c + 1] - c0, nb = (len + kBlock - 1) / kBlock;
     R6* out = bsum_.data() + bbase_[c];
     par_for_work(nb, kSweepWork * len, threads_, [&](std::size_t j) {
       R6 s = zero6();
@@ -509,7 +447,7 @@ class Solver {
   // ‖(D̃ + L) r̂‖ = ‖z + L r̂‖: the residual b − A x of the current iterate as
   // the CG recurrence has it (r_ = r̂, z_ = D̃ r̂).
   double recurrence_residual() {
-    par_for(order_.size(), threads_, [&](std::size_t p) {
+    par_for(sweep_.order.size(), threads_, [&](std::size_t p) {
       const R6 v = lower_madd(p, r_.data(), load6(z_.data() + 6 * p));
       row_sum_[p] = dot6(v, v);
     });
@@ -559,10 +497,10 @@ class Solver {
         if (rep.residual <= tol_ || pass == 10 || rep.iterations >= p_.max_iter || rep.indefinite) return;
         rn = rep.residual * bnorm;
         // r̂ = F (b − A x) in place (a row reads only its own entry of r), z = D̃ r̂
-        for (std::size_t c = 0; c + 1 < seg_start_.size(); ++c)
-          par_for_work(seg_start_[c + 1] - seg_start_[c], kSweepWork * (seg_start_[c + 1] - seg_start_[c]), threads_,
+        for (std::size_t c = 0; c + 1 < sweep_.seg_start.size(); ++c)
+          par_for_work(sweep_.seg_start[c + 1] - sweep_.seg_start[c], kSweepWork * (sweep_.seg_start[c + 1] - sweep_.seg_start[c]), threads_,
                        [&](std::size_t k) {
-            const std::size_t p = seg_start_[c] + k;
+            const std::size_t p = sweep_.seg_start[c] + k;
             const R6 v = load6(r_.data() + 6 * p) - lower_madd(p, r_.data(), zero6()),
                      rh = colmajor_mul(inv_[p], v);
             store6(r_.data() + 6 * p, rh);
@@ -700,12 +638,7 @@ class Solver {
   bool sgs_ = false;
   std::vector<BlockFactor> fac_;                 // caller's numbering
   std::vector<unsigned char> bad_;
-  std::vector<std::size_t> sp_;  // numbering scratch
-  std::vector<std::pair<std::uint64_t, std::size_t>> kb_;
-  std::vector<int> col_;
-  std::vector<std::size_t> chunk_of_, fill_;
-  int ncol_ = 0;
-  std::vector<std::size_t> seg_start_, order_, pos_;  // order_[p] = body, pos_[body] = p
+  SweepOrder sweep_;  // sweep_.order[p] = body, sweep_.pos[body] = p, the segments
   std::vector<std::size_t> row_, mid_, bbase_;
   std::vector<R6> bsum_;
   std::vector<std::uint32_t> rcol_;
