@@ -117,3 +117,26 @@ def test_main_merges_the_record_and_writes_it_atomically(runs, tmp_path, monkeyp
     assert t5.main(["--runs", str(tmp_path), "--no-plot", "--fresh"]) == 0
     out = json.loads((here / "thickening_rigid_n500.json").read_text())
     assert {(r["phi"], r["stress"], r["seed"]) for r in out["runs"]} == set(runs)
+
+
+def test_a_second_system_size_is_collected_on_its_own(runs, tmp_path, monkeypatch, capsys):
+    # N = 1000 runs beside the N = 500 ones: --n 1000 collects only them, into their own record
+    _write(tmp_path, "thickening_rigid_n1000_phi056_seed1/s0.1", _summary(0.56, 0.1, 1, 70.0, 2.0, 0.00140, 3e-5, n=1000))
+    _write(tmp_path, "thickening_rigid_n1000_phi056_seed1/s0.3", _summary(0.56, 0.3, 1, 240.0, 9.0, 0.00125, 4e-5, n=1000))
+    # a directory of the N = 1000 pattern whose run is not N = 1000: ignored
+    _write(tmp_path, "thickening_rigid_n1000_x/a", _summary(0.56, 0.3, 2, 1.0, 1.0, 1.0, 1.0, n=500))
+    assert sorted(t5.runs(str(tmp_path), n=1000)) == [(0.56, 0.1, 1), (0.56, 0.3, 1)]
+    assert sorted(t5.runs(str(tmp_path))) == sorted(runs)  # N = 500 unchanged by them
+    here = tmp_path / "here"
+    here.mkdir()
+    monkeypatch.setattr(t5, "HERE", str(here))
+    assert t5.main(["--runs", str(tmp_path), "--no-plot", "--n", "1000"]) == 0
+    out = json.loads((here / "thickening_rigid_n1000.json").read_text())
+    assert [(r["phi"], r["stress"], r["seed"], r["eta_r"]) for r in out["runs"]] == [(0.56, 0.1, 1, 70.0),
+                                                                                    (0.56, 0.3, 1, 240.0)]
+    assert "| 0.56 | 0.1 → 0.3 | -11 ± 3 % |" in capsys.readouterr().out
+    assert t5.main(["--runs", str(tmp_path / "none"), "--no-plot", "--n", "1000", "--fresh"]) == 1
+    assert "no N = 1000 thickening runs" in capsys.readouterr().err
+    with pytest.raises(SystemExit) as e:
+        t5.main(["--n", "0", "--no-plot"])
+    assert e.value.code == 2 and "--n: must be a positive number of spheres" in capsys.readouterr().err

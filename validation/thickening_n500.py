@@ -1,4 +1,5 @@
-"""Shear thickening in the rigid limit at N = 500, seed by seed and seed-averaged (docs/validation.md §2.7).
+"""Shear thickening in the rigid limit at N = 500 (or another N), seed by seed and seed-averaged
+(docs/validation.md §2.7).
 
 Each point is one ``polylub run`` of validation/configs/thickening_rigid.toml at N = 500, 3 strain units (some
 extended with ``polylub resume DIR --strain T``), kept anywhere under validation/runs/thickening_rigid_n500*/:
@@ -8,10 +9,12 @@ extended with ``polylub resume DIR --strain T``), kept anywhere under validation
 
 This collects them:
 
-    .venv/bin/python validation/thickening_n500.py [--runs DIR] [--fresh]
+    .venv/bin/python validation/thickening_n500.py [--runs DIR] [--fresh] [--n N]
 
 writes validation/thickening_rigid_n500.json (the runs and the seed means) and
-docs/img/validation_thickening_rigid_n500.png, and prints both tables in markdown.  The seed mean's error is
+docs/img/validation_thickening_rigid_n500.png, and prints both tables in markdown.  With --n N (the second
+system size of the S-shape: N = 1000) it collects thickening_rigid_nN*/ instead, into thickening_rigid_nN.json and
+validation_thickening_rigid_nN.png.  The seed mean's error is
 that of the flow curves (run_validation.seed_mean): the larger of the propagated block errors and the seeds'
 standard error.  The rate's error decides whether the flow curve has a branch of negative slope (S-shape).
 
@@ -46,10 +49,10 @@ def is_thickening_point(s, n=500):
 
 
 def runs(root, n=500):
-    """{(phi, stress, seed): run row} of every point under root/thickening_rigid_n500*/; of two runs of the same
-    point the longer one is kept."""
+    """{(phi, stress, seed): run row} of every point of N = n spheres under root/thickening_rigid_n{n}*/; of two
+    runs of the same point the longer one is kept."""
     out = {}
-    pattern = os.path.join(root, "thickening_rigid_n500*", "**", "summary.json")
+    pattern = os.path.join(root, f"thickening_rigid_n{n}*", "**", "summary.json")
     for path in sorted(glob.glob(pattern, recursive=True)):
         with open(path, encoding="utf-8") as f:
             s = json.load(f)
@@ -150,31 +153,34 @@ def markdown(points, rows):
     return "\n".join(L)
 
 
-def plot(rows, path):
+def plot(rows, path, n=500):
     from plot_validation import plot_thickening
     from thickening_rigid import refs  # the rate-controlled branches: frictionless and mu_s = 1, rigid limit
     phis = sorted({m["phi"] for m in rows})
     plot_thickening(rows, path, refs(), phis=phis, ref_names=(r"$\mu_s$ = 0", r"$\mu_s$ = 1 (rigid limit)"),
                     title=r"rigid limit (overlap target 2e-4): critical load $F_{CL}$, $\mu_s$ = 1, repulsion "
-                          r"$0.5F_{CL}e^{-h/0.05a}$, stress control, N = 500, seed means")
+                          rf"$0.5F_{{CL}}e^{{-h/0.05a}}$, stress control, N = {n}, seed means")
 
 
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--runs", default=RUNS, help="the directory that holds thickening_rigid_n500*/")
+    ap.add_argument("--runs", default=RUNS, help="the directory that holds thickening_rigid_nN*/")
+    ap.add_argument("--n", type=int, default=500, help="the system size collected (default 500)")
     ap.add_argument("--no-plot", action="store_true")
     ap.add_argument("--fresh", action="store_true", help="ignore the points of the record (the JSON)")
     a = ap.parse_args(argv)
-    record = os.path.join(HERE, "thickening_rigid_n500.json")
-    pts = merge({} if a.fresh else stored(record), runs(a.runs))
+    if a.n < 1:
+        ap.error("--n: must be a positive number of spheres")
+    record = os.path.join(HERE, f"thickening_rigid_n{a.n}.json")
+    pts = merge({} if a.fresh else stored(record), runs(a.runs, a.n))
     if not pts:
-        print(f"no N = 500 thickening runs under {a.runs}", file=sys.stderr)
+        print(f"no N = {a.n} thickening runs under {a.runs}", file=sys.stderr)
         return 1
     rows = means(pts)
     atomic_write_text(record, json.dumps(dict(runs=[pts[k] for k in sorted(pts)], means=rows), indent=1))
     if not a.no_plot:
         from plot_validation import IMG
-        plot(rows, os.path.join(IMG, "validation_thickening_rigid_n500.png"))
+        plot(rows, os.path.join(IMG, f"validation_thickening_rigid_n{a.n}.png"), a.n)
     print(markdown(pts, rows))
     return 0
 

@@ -6,14 +6,22 @@
 //   ab_step N phi mu_s kn control(rate|stress) warmup steps [option=value ...]
 // The trailing options are the engine's (options.hpp, by name: overlap=0 scheme=predictor_corrector ...), set
 // after the fixed arguments, so that any configuration of the bindings can be stepped without Python.
+// One option is the driver's own: shuffle=S numbers the packing's spheres in a random order (seed S) instead of
+// the generator's Morton order, the order of a run whose strain has scattered its neighbours in memory;
+// aged=G numbers them by the Morton key of x - G y e_x, the order that a numbering made at strain 0 has after a
+// strain G of affine shear (diffusion not counted).
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
 
+#include <random>
 #include <string>
+#include <vector>
 
 #include "../driver.hpp"
+#include "engine/morton.hpp"
 #include "engine/options.hpp"
 
 using namespace polylub;
@@ -27,7 +35,7 @@ int main(int argc, char** argv) {
   const int n = std::atoi(argv[1]), warm = std::atoi(argv[6]), steps = std::atoi(argv[7]);
   const double phi = std::atof(argv[2]), mu = std::atof(argv[3]), kn = std::atof(argv[4]);
   const bool stress = std::strcmp(argv[5], "stress") == 0;
-  const State st = bench::driver_state(static_cast<std::size_t>(n), phi, 1);
+  State st = bench::driver_state(static_cast<std::size_t>(n), phi, 1);
   SimulationParams sp = bench::driver_params(kn, mu);
   if (stress) {
     sp.dynamics.control = Control::stress;
@@ -39,6 +47,24 @@ int main(int argc, char** argv) {
     if (eq == std::string::npos) {
       std::fprintf(stderr, "ab_step: %s: expected option=value\n", argv[a]);
       return 2;
+    }
+    if (kv.substr(0, eq) == "shuffle" || kv.substr(0, eq) == "aged") {
+      std::vector<std::size_t> o(st.size());
+      if (kv[0] == 's') {
+        for (std::size_t i = 0; i < o.size(); ++i) o[i] = i;
+        std::mt19937_64 g(std::stoull(kv.substr(eq + 1)));
+        std::shuffle(o.begin(), o.end(), g);
+      } else {
+        const double G = std::stod(kv.substr(eq + 1));
+        std::vector<Vec3> back(st.size());
+        for (std::size_t i = 0; i < o.size(); ++i) back[i] = st.x[i] - Vec3{G * st.x[i].y, 0.0, 0.0};
+        o = morton_order(st.box.lengths(), back);
+      }
+      std::vector<Vec3> x(o.size());
+      std::vector<double> r(o.size());
+      for (std::size_t i = 0; i < o.size(); ++i) x[i] = st.x[o[i]], r[i] = st.a[o[i]];
+      st = make_state(x, r, st.box.lengths());
+      continue;
     }
     const EngineOption& o = engine_option(kv.substr(0, eq));
     const std::string v = kv.substr(eq + 1);
