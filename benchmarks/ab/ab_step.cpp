@@ -12,6 +12,7 @@
 // strain G of affine shear (diffusion not counted).
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -21,8 +22,11 @@
 #include <vector>
 
 #include "../driver.hpp"
-#include "engine/morton.hpp"
 #include "engine/options.hpp"
+#if __has_include("engine/morton.hpp")  // ab_build.sh builds revisions older than the Morton key too
+#include "engine/morton.hpp"
+#define AB_STEP_MORTON 1
+#endif
 
 using namespace polylub;
 using namespace polylub::engine;
@@ -48,17 +52,33 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "ab_step: %s: expected option=value\n", argv[a]);
       return 2;
     }
-    if (kv.substr(0, eq) == "shuffle" || kv.substr(0, eq) == "aged") {
+    const std::string key = kv.substr(0, eq), v = kv.substr(eq + 1);
+    if (key == "shuffle" || key == "aged") {
       std::vector<std::size_t> o(st.size());
-      if (kv[0] == 's') {
+      char* end = nullptr;
+      if (key == "shuffle") {
+        const unsigned long long seed = std::strtoull(v.c_str(), &end, 10);
+        if (v.empty() || v[0] == '-' || *end != '\0') {
+          std::fprintf(stderr, "ab_step: shuffle: expected a non-negative integer seed, got '%s'\n", v.c_str());
+          return 2;
+        }
         for (std::size_t i = 0; i < o.size(); ++i) o[i] = i;
-        std::mt19937_64 g(std::stoull(kv.substr(eq + 1)));
+        std::mt19937_64 g(seed);  // std::shuffle's algorithm is the standard library's: one library, one order
         std::shuffle(o.begin(), o.end(), g);
       } else {
-        const double G = std::stod(kv.substr(eq + 1));
+#ifdef AB_STEP_MORTON
+        const double G = std::strtod(v.c_str(), &end);
+        if (v.empty() || *end != '\0' || !std::isfinite(G)) {
+          std::fprintf(stderr, "ab_step: aged: expected a finite strain, got '%s'\n", v.c_str());
+          return 2;
+        }
         std::vector<Vec3> back(st.size());
         for (std::size_t i = 0; i < o.size(); ++i) back[i] = st.x[i] - Vec3{G * st.x[i].y, 0.0, 0.0};
         o = morton_order(st.box.lengths(), back);
+#else
+        std::fprintf(stderr, "ab_step: aged: this revision has no engine/morton.hpp\n");
+        return 2;
+#endif
       }
       std::vector<Vec3> x(o.size());
       std::vector<double> r(o.size());
@@ -66,8 +86,7 @@ int main(int argc, char** argv) {
       st = make_state(x, r, st.box.lengths());
       continue;
     }
-    const EngineOption& o = engine_option(kv.substr(0, eq));
-    const std::string v = kv.substr(eq + 1);
+    const EngineOption& o = engine_option(key);
     o.set(sp, o.kind == EngineOption::Kind::choice ? choice_index(o, v) : std::stod(v));
   }
   Simulation sim(st, sp);
