@@ -18,8 +18,11 @@
 namespace polylub::engine {
 
 // Bodies per thread below which a thread does not pay: on the 2-core
-// development VM two threads give 0.97× one at N = 1,000 and 1.04× at 4,000
-// (1.24× at 16,000, 1.39× at 32,000; docs/benchmarks.md).
+// development VM two threads gave 0.97× one at N = 1,000 and 1.04× at 4,000
+// (1.24× at 16,000, 1.39× at 32,000); on the 2-core AMD host, with the chunked
+// sweeps, 1.06× at 1,000 and 1.1–1.2× at 4,000 (docs/benchmarks.md, "Threads by
+// problem size").  A second thread on a busy core costs more than it gains at
+// small N, so N = 1,000 stays on one.
 inline constexpr std::size_t kBodiesPerThread = 2000;
 
 // Number of threads for `threads`: itself when > 0; otherwise (0: "auto")
