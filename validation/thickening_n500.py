@@ -157,7 +157,8 @@ def plot(rows, path, n=500):
     from plot_validation import plot_thickening
     from thickening_rigid import refs  # the rate-controlled branches: frictionless and mu_s = 1, rigid limit
     phis = sorted({m["phi"] for m in rows})
-    plot_thickening(rows, path, refs(), phis=phis, ref_names=(r"$\mu_s$ = 0", r"$\mu_s$ = 1 (rigid limit)"),
+    at = "" if n == 500 else ", N = 500"  # the rate-controlled branches are those of N = 500 (flow_curves*.csv)
+    plot_thickening(rows, path, refs(), phis=phis, ref_names=(r"$\mu_s$ = 0" + at, r"$\mu_s$ = 1 (rigid limit)" + at),
                     title=r"rigid limit (overlap target 2e-4): critical load $F_{CL}$, $\mu_s$ = 1, repulsion "
                           rf"$0.5F_{{CL}}e^{{-h/0.05a}}$, stress control, N = {n}, seed means")
 
