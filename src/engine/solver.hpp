@@ -183,7 +183,7 @@ class Solver {
   // ---- numbering (sweep_order.hpp) ------------------------------------------
   // The sweep order, and the reduction blocks of its segments; no SGS: one segment in the key's order.
   void number(const BlockMatrix& A, const std::vector<std::uint64_t>* key) {
-    sweep_.build(A, key, sgs_ ? p_.chunk : A.bodies(), sgs_);
+    sweep_.build(A, key, p_.chunk, sgs_);  // without SGS build() makes one segment
     const std::vector<std::size_t>& st = sweep_.seg_start;
     const std::size_t ns = st.size() - 1;
     bbase_.assign(ns + 1, 0);  // reduction blocks of the sweeps, segment by segment
@@ -364,8 +364,7 @@ class Solver {
   // coupled, so a sweep is parallel within a segment, and deterministic).
   void backward(const double* u, double* t) const {  // t = (D + Lᵀ)⁻¹ u
     for (std::size_t q = sweep_.seg_start.size() - 1; q-- > 0;)
-      par_for_work(sweep_.seg_start[q + 1] - sweep_.seg_start[q], kSweepWork * (sweep_.seg_start[q + 1] - sweep_.seg_start[q]), threads_,
-                   [&](std::size_t k) { sweep_row(sweep_.seg_start[q + 1] - 1 - k, u, t, false); });
+      segment_rows(q, true, [&](std::size_t p) { sweep_row(p, u, t, false); });
   }
   void sweep_row(std::size_t p, const double* r, double* y, bool lower) const {
     const R6 acc = lower ? lower_madd(p, y, zero6()) : upper_madd(p, y, zero6());
@@ -427,6 +426,12 @@ class Solver {
   // much as this many rows of the engine's simple loops (par_for_work): the
   // segments of a sweep go parallel from par_threshold()/8 rows (512).
   static constexpr std::size_t kSweepWork = 8;
+  // f(p) for each row p of segment c (in reverse when `reverse`), parallel as a sweep's rows weigh.
+  template <class F>
+  void segment_rows(std::size_t c, bool reverse, F&& f) const {
+    const std::size_t c0 = sweep_.seg_start[c], len = sweep_.seg_start[c + 1] - c0;
+    par_for_work(len, kSweepWork * len, threads_, [&](std::size_t k) { f(reverse ? c0 + len - 1 - k : c0 + k); });
+  }
   template <class F>
   void segment_blocks(std::size_t c, bool reverse, F&& f) {
     const std::size_t c0 = sweep_.seg_start[c], len = sweep_.seg_start[c + 1] - c0, nb = (len + kBlock - 1) / kBlock;
@@ -498,9 +503,7 @@ class Solver {
         rn = rep.residual * bnorm;
         // r̂ = F (b − A x) in place (a row reads only its own entry of r), z = D̃ r̂
         for (std::size_t c = 0; c + 1 < sweep_.seg_start.size(); ++c)
-          par_for_work(sweep_.seg_start[c + 1] - sweep_.seg_start[c], kSweepWork * (sweep_.seg_start[c + 1] - sweep_.seg_start[c]), threads_,
-                       [&](std::size_t k) {
-            const std::size_t p = sweep_.seg_start[c] + k;
+          segment_rows(c, false, [&](std::size_t p) {
             const R6 v = load6(r_.data() + 6 * p) - lower_madd(p, r_.data(), zero6()),
                      rh = colmajor_mul(inv_[p], v);
             store6(r_.data() + 6 * p, rh);
