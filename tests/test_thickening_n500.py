@@ -13,14 +13,15 @@ sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "validation"))
 import thickening_n500 as t5  # noqa: E402
 
 
-def _summary(phi, stress, seed, eta, eta_err, rate, rate_err, strain=3.0, n=500, control="stress", cl=1.0):
+def _summary(phi, stress, seed, eta, eta_err, rate, rate_err, strain=3.0, n=500, control="stress", cl=1.0,
+             overlap=None):
     steady = dict(stationary=True, steady_from=1.0, frictional_fraction=0.5, contact_number=1.5)
     for q, v, e in (("eta_r", eta, eta_err), ("shear_rate", rate, rate_err), ("N1", 0.1, 1.0),
                     ("N2", -eta / 3, 1.0), ("pressure", eta, 2.0)):
         steady[q], steady[q + "_err"] = v, e
     return dict(completed=True, strain=strain, steps=int(1000 * strain), timing=dict(wall_s=600.0),
                 config=dict(system=dict(n=n, phi=phi, seed=seed), flow=dict(control=control, stress=stress),
-                            contact=dict(critical_load=cl)),
+                            contact=dict(critical_load=cl, overlap=overlap)),
                 steady=steady, contacts=dict(kn_mean=4e4, overlap_max=3e-4))
 
 
@@ -136,7 +137,34 @@ def test_a_second_system_size_is_collected_on_its_own(runs, tmp_path, monkeypatc
                                                                                     (0.56, 0.3, 1, 240.0)]
     assert "| 0.56 | 0.1 → 0.3 | -11 ± 3 % |" in capsys.readouterr().out
     assert t5.main(["--runs", str(tmp_path / "none"), "--no-plot", "--n", "1000", "--fresh"]) == 1
-    assert "no N = 1000 thickening runs" in capsys.readouterr().err
+    assert "no thickening_rigid_n1000 runs" in capsys.readouterr().err
     with pytest.raises(SystemExit) as e:
         t5.main(["--n", "0", "--no-plot"])
     assert e.value.code == 2 and "--n: must be a positive number of spheres" in capsys.readouterr().err
+
+
+def test_a_stiffer_overlap_target_is_a_series_of_its_own(runs, tmp_path, monkeypatch, capsys):
+    # runs at contact.overlap = 1e-4 beside the default target's: --overlap 1e-4 collects only them
+    _write(tmp_path, "thickening_rigid_ov1e-4_n500_phi056_seed1/s0.1",
+           _summary(0.56, 0.1, 1, 72.0, 2.0, 0.00140, 3e-5, overlap=1e-4))
+    _write(tmp_path, "thickening_rigid_ov1e-4_n500_phi056_seed1/s0.3",
+           _summary(0.56, 0.3, 1, 260.0, 9.0, 0.00126, 4e-5, overlap=1e-4))
+    # in the series' directory but at another target, or the default: ignored
+    _write(tmp_path, "thickening_rigid_ov1e-4_n500_x/a", _summary(0.56, 0.3, 2, 1.0, 1.0, 1.0, 1.0, overlap=2e-4))
+    _write(tmp_path, "thickening_rigid_ov1e-4_n500_x/b", _summary(0.56, 0.3, 3, 1.0, 1.0, 1.0, 1.0))
+    # a default-series directory holding a run at the stiffer target: not a default point
+    _write(tmp_path, "thickening_rigid_n500_y/a", _summary(0.56, 0.3, 9, 1.0, 1.0, 1.0, 1.0, overlap=1e-4))
+    assert t5.tag(1e-4) == "ov1e-4_" and t5.tag(None) == ""
+    assert sorted(t5.runs(str(tmp_path), overlap=1e-4)) == [(0.56, 0.1, 1), (0.56, 0.3, 1)]
+    assert sorted(t5.runs(str(tmp_path))) == sorted(runs)  # the default series unchanged by them
+    here = tmp_path / "here"
+    here.mkdir()
+    monkeypatch.setattr(t5, "HERE", str(here))
+    assert t5.main(["--runs", str(tmp_path), "--no-plot", "--overlap", "1e-4"]) == 0
+    out = json.loads((here / "thickening_rigid_ov1e-4_n500.json").read_text())
+    assert [(r["seed"], r["stress"], r["eta_r"]) for r in out["runs"]] == [(1, 0.1, 72.0), (1, 0.3, 260.0)]
+    assert "| 0.56 | 0.1 → 0.3 | -10 ± 3 % |" in capsys.readouterr().out
+    for bad in ("0", "0.5", "-1e-4"):
+        with pytest.raises(SystemExit) as e:
+            t5.main(["--overlap=" + bad, "--no-plot"])
+        assert e.value.code == 2 and "--overlap: must be > 0 and < 0.5" in capsys.readouterr().err

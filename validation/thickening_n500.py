@@ -14,7 +14,9 @@ This collects them:
 writes validation/thickening_rigid_n500.json (the runs and the seed means) and
 docs/img/validation_thickening_rigid_n500.png, and prints both tables in markdown.  With --n N (the second
 system size of the S-shape: N = 1000) it collects thickening_rigid_nN*/ instead, into thickening_rigid_nN.json and
-validation_thickening_rigid_nN.png.  The seed mean's error is
+validation_thickening_rigid_nN.png.  With --overlap X (the S-shape at a stiffer target, contact.overlap = X set
+on each run, directories thickening_rigid_ovX_nN*/ with X written as 1e-4) it collects that series into
+thickening_rigid_ovX_nN.json and validation_thickening_rigid_ovX_nN.png.  The seed mean's error is
 that of the flow curves (run_validation.seed_mean): the larger of the propagated block errors and the seeds'
 standard error.  The rate's error decides whether the flow curve has a branch of negative slope (S-shape).
 
@@ -41,22 +43,30 @@ from polylub._atomic import atomic_write_text  # noqa: E402
 QUANTITIES = ("eta_r", "shear_rate", "N1", "N2", "pressure", "frictional_fraction", "contact_number")
 
 
-def is_thickening_point(s, n=500):
-    """A completed, steady-analysed stress-controlled critical-load run of N spheres."""
+def tag(overlap=None):
+    """The name of a series: "" for the default overlap target, "ov1e-4_" for contact.overlap = 1e-4."""
+    return "" if overlap is None else "ov" + format(overlap, ".0e").replace("e-0", "e-").replace("e+0", "e") + "_"
+
+
+def is_thickening_point(s, n=500, overlap=None):
+    """A completed, steady-analysed stress-controlled critical-load run of N spheres, at the overlap target
+    given (None: the default target, contact.overlap not set)."""
     c = s.get("config", {})
-    return (s.get("completed") and s.get("steady") and c.get("system", {}).get("n") == n
+    ov = c.get("contact", {}).get("overlap")
+    same = ov is None if overlap is None else ov is not None and abs(ov - overlap) <= 1e-9 * overlap
+    return (s.get("completed") and s.get("steady") and c.get("system", {}).get("n") == n and same
             and c.get("flow", {}).get("control") == "stress" and c.get("contact", {}).get("critical_load"))
 
 
-def runs(root, n=500):
-    """{(phi, stress, seed): run row} of every point of N = n spheres under root/thickening_rigid_n{n}*/; of two
-    runs of the same point the longer one is kept."""
+def runs(root, n=500, overlap=None):
+    """{(phi, stress, seed): run row} of every point of N = n spheres under root/thickening_rigid_[ovX_]n{n}*/
+    (the series of the overlap target given); of two runs of the same point the longer one is kept."""
     out = {}
-    pattern = os.path.join(root, f"thickening_rigid_n{n}*", "**", "summary.json")
+    pattern = os.path.join(root, f"thickening_rigid_{tag(overlap)}n{n}*", "**", "summary.json")
     for path in sorted(glob.glob(pattern, recursive=True)):
         with open(path, encoding="utf-8") as f:
             s = json.load(f)
-        if not is_thickening_point(s, n):
+        if not is_thickening_point(s, n, overlap):
             continue
         c, st, con = s["config"], s["steady"], s.get("contacts", {})
         key = (round(c["system"]["phi"], 6), round(c["flow"]["stress"], 9), int(c["system"]["seed"]))
@@ -153,13 +163,13 @@ def markdown(points, rows):
     return "\n".join(L)
 
 
-def plot(rows, path, n=500):
+def plot(rows, path, n=500, overlap=None):
     from plot_validation import plot_thickening
     from thickening_rigid import refs  # the rate-controlled branches: frictionless and mu_s = 1, rigid limit
     phis = sorted({m["phi"] for m in rows})
     at = "" if n == 500 else ", N = 500"  # the rate-controlled branches are those of N = 500 (flow_curves*.csv)
     plot_thickening(rows, path, refs(), phis=phis, ref_names=(r"$\mu_s$ = 0" + at, r"$\mu_s$ = 1 (rigid limit)" + at),
-                    title=r"rigid limit (overlap target 2e-4): critical load $F_{CL}$, $\mu_s$ = 1, repulsion "
+                    title=rf"rigid limit (overlap target {'2e-4' if overlap is None else format(overlap, '.0e')}): critical load $F_{CL}$, $\mu_s$ = 1, repulsion "
                           rf"$0.5F_{{CL}}e^{{-h/0.05a}}$, stress control, N = {n}, seed means")
 
 
@@ -167,21 +177,27 @@ def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--runs", default=RUNS, help="the directory that holds thickening_rigid_nN*/")
     ap.add_argument("--n", type=int, default=500, help="the system size collected (default 500)")
+    ap.add_argument("--overlap", type=float, default=None,
+                    help="collect the series run with contact.overlap = X (thickening_rigid_ovX_nN*/) instead of "
+                         "the default target's")
     ap.add_argument("--no-plot", action="store_true")
     ap.add_argument("--fresh", action="store_true", help="ignore the points of the record (the JSON)")
     a = ap.parse_args(argv)
     if a.n < 1:
         ap.error("--n: must be a positive number of spheres")
-    record = os.path.join(HERE, f"thickening_rigid_n{a.n}.json")
-    pts = merge({} if a.fresh else stored(record), runs(a.runs, a.n))
+    if a.overlap is not None and not 0.0 < a.overlap < 0.5:
+        ap.error("--overlap: must be > 0 and < 0.5 (a fraction of the smaller radius)")
+    name = f"thickening_rigid_{tag(a.overlap)}n{a.n}"
+    record = os.path.join(HERE, name + ".json")
+    pts = merge({} if a.fresh else stored(record), runs(a.runs, a.n, a.overlap))
     if not pts:
-        print(f"no N = {a.n} thickening runs under {a.runs}", file=sys.stderr)
+        print(f"no {name} runs under {a.runs}", file=sys.stderr)
         return 1
     rows = means(pts)
     atomic_write_text(record, json.dumps(dict(runs=[pts[k] for k in sorted(pts)], means=rows), indent=1))
     if not a.no_plot:
         from plot_validation import IMG
-        plot(rows, os.path.join(IMG, f"validation_thickening_rigid_n{a.n}.png"), a.n)
+        plot(rows, os.path.join(IMG, f"validation_{name}.png"), a.n, a.overlap)
     print(markdown(pts, rows))
     return 0
 

@@ -43,19 +43,60 @@ struct PairRankOne {
   double wi[6], wj[6];
 };
 
+// v sized n, or a copy of o, growing its capacity with a margin of 1/8: the pair count creeps up by a few pairs
+// per step, and storage sized exactly would be reallocated, its pages faulted afresh, at almost every step
+// (at N = 10⁵, 31 MB twice per step; docs/benchmarks.md, "Twenty-second session").
+template <class T>
+void reserve_margin(std::vector<T>& v, std::size_t n) {
+  if (n > v.capacity()) v.reserve(n + n / 8);
+}
+template <class T>
+void assign_with_margin(std::vector<T>& v, std::size_t n, const T& value) {
+  reserve_margin(v, n);
+  v.assign(n, value);
+}
+template <class T>
+void copy_with_margin(std::vector<T>& v, const std::vector<T>& o) {
+  reserve_margin(v, o.size());
+  v.assign(o.begin(), o.end());
+}
+
 class BlockMatrix {
  public:
+  BlockMatrix() = default;
+  BlockMatrix(const BlockMatrix&) = default;
+  BlockMatrix(BlockMatrix&&) = default;
+  BlockMatrix& operator=(BlockMatrix&&) = default;
+  // The copy of every configuration (Dynamics' base_), into the storage it has: every member below.
+  BlockMatrix& operator=(const BlockMatrix& o) {
+    if (this == &o) return *this;
+    symmetric_ = o.symmetric_;
+    finalized_ = o.finalized_;
+    compact_ = o.compact_;
+    copy_with_margin(cp_, o.cp_);
+    copy_with_margin(r1_, o.r1_);
+    copy_with_margin(diag_, o.diag_);
+    copy_with_margin(pi_, o.pi_);
+    copy_with_margin(pj_, o.pj_);
+    copy_with_margin(up_, o.up_);
+    copy_with_margin(lo_, o.lo_);
+    copy_with_margin(start_, o.start_);
+    copy_with_margin(entry_, o.entry_);
+    return *this;
+  }
   // compact: the pair couplings are CompactPair records (the simplified form),
   // otherwise dense blocks.
   void reset(std::size_t bodies, std::size_t pairs, bool symmetric, bool compact = false) {
     symmetric_ = symmetric;
     compact_ = compact;
-    diag_.assign(bodies, Block6{});
+    assign_with_margin(diag_, bodies, Block6{});
+    reserve_margin(pi_, pairs);
+    reserve_margin(pj_, pairs);
     pi_.resize(pairs);
     pj_.resize(pairs);
-    up_.assign(compact ? 0 : pairs, Block6{});
-    lo_.assign(symmetric || compact ? 0 : pairs, Block6{});
-    cp_.assign(compact ? pairs : 0, CompactPair{});
+    assign_with_margin(up_, compact ? 0 : pairs, Block6{});
+    assign_with_margin(lo_, symmetric || compact ? 0 : pairs, Block6{});
+    assign_with_margin(cp_, compact ? pairs : 0, CompactPair{});
     r1_.clear();
     finalized_ = false;
   }
