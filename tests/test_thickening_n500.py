@@ -154,7 +154,9 @@ def test_a_stiffer_overlap_target_is_a_series_of_its_own(runs, tmp_path, monkeyp
     _write(tmp_path, "thickening_rigid_ov1e-4_n500_x/b", _summary(0.56, 0.3, 3, 1.0, 1.0, 1.0, 1.0))
     # a default-series directory holding a run at the stiffer target: not a default point
     _write(tmp_path, "thickening_rigid_n500_y/a", _summary(0.56, 0.3, 9, 1.0, 1.0, 1.0, 1.0, overlap=1e-4))
-    assert t5.tag(1e-4) == "ov1e-4_" and t5.tag(None) == ""
+    assert t5.tag(1e-4) == "ov1e-4_" and t5.tag(0.0001) == "ov1e-4_" and t5.tag(None) == ""
+    assert t5.tag(1.5e-4) == "ov1.5e-4_" and t5.tag(2.5e-4) == "ov2.5e-4_"  # distinct targets, distinct series
+    assert sorted(t5.runs(str(tmp_path), overlap=1.5e-4)) == []  # not the 1e-4 series
     assert sorted(t5.runs(str(tmp_path), overlap=1e-4)) == [(0.56, 0.1, 1), (0.56, 0.3, 1)]
     assert sorted(t5.runs(str(tmp_path))) == sorted(runs)  # the default series unchanged by them
     here = tmp_path / "here"

@@ -9,13 +9,13 @@ extended with ``polylub resume DIR --strain T``), kept anywhere under validation
 
 This collects them:
 
-    .venv/bin/python validation/thickening_n500.py [--runs DIR] [--fresh] [--n N]
+    .venv/bin/python validation/thickening_n500.py [--runs DIR] [--fresh] [--n N] [--overlap X]
 
 writes validation/thickening_rigid_n500.json (the runs and the seed means) and
 docs/img/validation_thickening_rigid_n500.png, and prints both tables in markdown.  With --n N (the second
 system size of the S-shape: N = 1000) it collects thickening_rigid_nN*/ instead, into thickening_rigid_nN.json and
 validation_thickening_rigid_nN.png.  With --overlap X (the S-shape at a stiffer target, contact.overlap = X set
-on each run, directories thickening_rigid_ovX_nN*/ with X written as 1e-4) it collects that series into
+on each run, directories thickening_rigid_ovX_nN*/ with X written as 1e-4 or 1.5e-4) it collects that series into
 thickening_rigid_ovX_nN.json and validation_thickening_rigid_ovX_nN.png.  The seed mean's error is
 that of the flow curves (run_validation.seed_mean): the larger of the propagated block errors and the seeds'
 standard error.  The rate's error decides whether the flow curve has a branch of negative slope (S-shape).
@@ -43,9 +43,16 @@ from polylub._atomic import atomic_write_text  # noqa: E402
 QUANTITIES = ("eta_r", "shear_rate", "N1", "N2", "pressure", "frictional_fraction", "contact_number")
 
 
+def short(x):
+    """x in the shortest mantissa-exponent form to 7 digits: 1e-4, 1.5e-4, 2.5e-3."""
+    m, e = format(x, ".6e").split("e")
+    return f"{m.rstrip('0').rstrip('.')}e{int(e)}"
+
+
 def tag(overlap=None):
-    """The name of a series: "" for the default overlap target, "ov1e-4_" for contact.overlap = 1e-4."""
-    return "" if overlap is None else "ov" + format(overlap, ".0e").replace("e-0", "e-").replace("e+0", "e") + "_"
+    """The name of a series: "" for the default overlap target, "ov1e-4_" for contact.overlap = 1e-4 (lossless
+    to 7 digits: 1.5e-4 is "ov1.5e-4_")."""
+    return "" if overlap is None else f"ov{short(overlap)}_"
 
 
 def is_thickening_point(s, n=500, overlap=None):
@@ -169,13 +176,13 @@ def plot(rows, path, n=500, overlap=None):
     phis = sorted({m["phi"] for m in rows})
     at = "" if n == 500 else ", N = 500"  # the rate-controlled branches are those of N = 500 (flow_curves*.csv)
     plot_thickening(rows, path, refs(), phis=phis, ref_names=(r"$\mu_s$ = 0" + at, r"$\mu_s$ = 1 (rigid limit)" + at),
-                    title=rf"rigid limit (overlap target {'2e-4' if overlap is None else format(overlap, '.0e')}): critical load $F_{CL}$, $\mu_s$ = 1, repulsion "
+                    title=rf"rigid limit (overlap target {'2e-4' if overlap is None else short(overlap)}): critical load $F_{CL}$, $\mu_s$ = 1, repulsion "
                           rf"$0.5F_{{CL}}e^{{-h/0.05a}}$, stress control, N = {n}, seed means")
 
 
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--runs", default=RUNS, help="the directory that holds thickening_rigid_nN*/")
+    ap.add_argument("--runs", default=RUNS, help="the directory that holds thickening_rigid_nN*/ (and thickening_rigid_ovX_nN*/)")
     ap.add_argument("--n", type=int, default=500, help="the system size collected (default 500)")
     ap.add_argument("--overlap", type=float, default=None,
                     help="collect the series run with contact.overlap = X (thickening_rigid_ovX_nN*/) instead of "

@@ -8,17 +8,21 @@
 // the ratio B/A.  B is the tree's solver.hpp; A is the revision's, copied to DIR/engine/solver.hpp:
 //
 //   mkdir -p /tmp/old/engine && git show REV:src/engine/solver.hpp > /tmp/old/engine/solver.hpp
-//   c++ -std=gnu++17 -O3 -march=native -fopenmp -Isrc -Iinclude \
-//       -DAB_OLD_SOLVER='"/tmp/old/engine/solver.hpp"' benchmarks/ab/ab_solve.cpp -o /tmp/ab_solve
+//   c++ -std=gnu++17 -O3 -march=native -fopenmp -Isrc -Iinclude -DAB_OLD_SOLVER='"/tmp/old/engine/solver.hpp"'
+//       benchmarks/ab/ab_solve.cpp -o /tmp/ab_solve          (one command line)
 //   /tmp/ab_solve 100000 0.55 0 1e5 3 20 overlap=2e-4      # N phi mu_s kn steps reps [option=value ...]
 //
 // Without AB_OLD_SOLVER both sides are the tree's solver (an A/A run: the ratio shows the method's noise).
 // The revision's header is compiled inside a namespace of its own (ab_old), beside the tree's; it must
-// use only what the tree's headers still declare.
+// use only what the tree's headers still declare, and it runs on the tree's block_kernels.hpp,
+// sweep_order.hpp and parallel.hpp: this compares revisions of solver.hpp alone.  The solves run on the
+// run's threads (one by driver.hpp, or the option threads=N).
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -49,6 +53,13 @@ using namespace polylub::engine;
 
 namespace {
 
+// The whole of s as a number (strtod), or false.
+bool parse_number(const char* s, double& v) {
+  char* end = nullptr;
+  v = std::strtod(s, &end);
+  return *s != '\0' && *end == '\0' && std::isfinite(v);
+}
+
 double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
   return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
@@ -72,12 +83,20 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "usage: ab_solve N phi mu_s kn steps reps [option=value ...]\n");
     return 2;
   }
-  const int n = std::atoi(argv[1]), steps = std::atoi(argv[5]), reps = std::atoi(argv[6]);
-  const double phi = std::atof(argv[2]), mu = std::atof(argv[3]), kn = std::atof(argv[4]);
-  if (n < 2 || steps < 1 || reps < 1) {
-    std::fprintf(stderr, "ab_solve: N >= 2, steps >= 1 and reps >= 1 expected\n");
+  const char* names[] = {"N", "phi", "mu_s", "kn", "steps", "reps"};
+  double arg[6];
+  for (int k = 0; k < 6; ++k)
+    if (!parse_number(argv[k + 1], arg[k])) {
+      std::fprintf(stderr, "ab_solve: %s: expected a number, got '%s'\n", names[k], argv[k + 1]);
+      return 2;
+    }
+  const double phi = arg[1], mu = arg[2], kn = arg[3];
+  if (arg[0] < 2 || arg[4] < 1 || arg[5] < 1 || arg[0] != std::floor(arg[0]) || arg[4] != std::floor(arg[4]) ||
+      arg[5] != std::floor(arg[5])) {
+    std::fprintf(stderr, "ab_solve: N >= 2, steps >= 1 and reps >= 1 must be whole numbers\n");
     return 2;
   }
+  const int n = static_cast<int>(arg[0]), steps = static_cast<int>(arg[4]), reps = static_cast<int>(arg[5]);
   SimulationParams sp = bench::driver_params(kn, mu);
   for (int a = 7; a < argc; ++a) {
     const std::string kv = argv[a];
@@ -86,17 +105,30 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "ab_solve: %s: expected option=value\n", argv[a]);
       return 2;
     }
+    const std::string name = kv.substr(0, eq), v = kv.substr(eq + 1);
     try {
-      const std::string v = kv.substr(eq + 1);
-      const EngineOption& o = engine_option(kv.substr(0, eq));
-      o.set(sp, o.kind == EngineOption::Kind::choice ? choice_index(o, v) : std::stod(v));
+      const EngineOption& o = engine_option(name);
+      double x = 0.0;
+      if (o.kind != EngineOption::Kind::choice && !parse_number(v.c_str(), x)) {
+        std::fprintf(stderr, "ab_solve: %s: expected a number, got '%s'\n", name.c_str(), v.c_str());
+        return 2;
+      }
+      o.set(sp, o.kind == EngineOption::Kind::choice ? choice_index(o, v) : x);
     } catch (const std::exception& e) {
       std::fprintf(stderr, "ab_solve: %s\n", e.what());
       return 2;
     }
   }
-  Simulation sim(bench::driver_state(static_cast<std::size_t>(n), phi, 1), sp);
-  for (int k = 0; k < steps; ++k) sim.step();
+  std::unique_ptr<Simulation> simp;
+  try {  // the engine's checks of the configuration and its options (one line each), as exit 2
+    simp = std::make_unique<Simulation>(bench::driver_state(static_cast<std::size_t>(n), phi, 1), sp);
+    for (int k = 0; k < steps; ++k) simp->step();
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "ab_solve: %s\n", e.what());
+    return 2;
+  }
+  Simulation& sim = *simp;
+  const int threads = sim.balance().threads();  // the run's threads (option threads=, or "auto")
   const BlockMatrix& A = sim.balance().matrix();
   const std::vector<double> b = sim.balance().rhs();
   std::vector<std::uint64_t> key;
@@ -108,7 +140,7 @@ int main(int argc, char** argv) {
   pa.max_iter = p.max_iter;
   SolverA sa(pa);
   Solver sb(p);
-  if (sa.set_matrix(A, 1, &key) != A.bodies() || sb.set_matrix(A, 1, &key) != A.bodies()) {
+  if (sa.set_matrix(A, threads, &key) != A.bodies() || sb.set_matrix(A, threads, &key) != A.bodies()) {
     std::fprintf(stderr, "ab_solve: a singular diagonal block\n");
     return 1;
   }
@@ -130,9 +162,10 @@ int main(int argc, char** argv) {
     dx = std::max(dx, std::abs(xa[k] - xb[k]));
     nx = std::max(nx, std::abs(xa[k]));
   }
-  std::printf("N %d pairs %zu: A %.3f ms (lowest %.3f) %d it residual %.2e | B %.3f ms (lowest %.3f) %d it "
+  if (!(nx > 0.0)) nx = 1.0;  // b = 0: both solutions are zero
+  std::printf("N %d pairs %zu threads %d: A %.3f ms (lowest %.3f) %d it residual %.2e | B %.3f ms (lowest %.3f) %d it "
               "residual %.2e | B/A median %.3f lowest %.3f | max|xA - xB|/max|xA| %.1e\n",
-              n, A.pairs(), median(ta), *std::min_element(ta.begin(), ta.end()), ia, ra, median(tb),
+              n, A.pairs(), threads, median(ta), *std::min_element(ta.begin(), ta.end()), ia, ra, median(tb),
               *std::min_element(tb.begin(), tb.end()), ib, rb, median(tb) / median(ta),
               *std::min_element(tb.begin(), tb.end()) / *std::min_element(ta.begin(), ta.end()), dx / nx);
   return 0;

@@ -10,6 +10,7 @@
 // thread count.
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <cstddef>
 #include <cstdint>
@@ -45,10 +46,10 @@ struct PairRankOne {
 
 // v sized n, or a copy of o, growing its capacity with a margin of 1/8: the pair count creeps up by a few pairs
 // per step, and storage sized exactly would be reallocated, its pages faulted afresh, at almost every step
-// (at N = 10⁵, 31 MB twice per step; docs/benchmarks.md, "Twenty-second session").
+// (at N = 10⁵, 32 MB of fresh pages per step; docs/benchmarks.md, "Twenty-second session").
 template <class T>
 void reserve_margin(std::vector<T>& v, std::size_t n) {
-  if (n > v.capacity()) v.reserve(n + n / 8);
+  if (n > v.capacity()) v.reserve(std::min(n + n / 8, v.max_size()));
 }
 template <class T>
 void assign_with_margin(std::vector<T>& v, std::size_t n, const T& value) {
