@@ -170,3 +170,12 @@ def test_a_stiffer_overlap_target_is_a_series_of_its_own(runs, tmp_path, monkeyp
         with pytest.raises(SystemExit) as e:
             t5.main(["--overlap=" + bad, "--no-plot"])
         assert e.value.code == 2 and "--overlap: must be > 0 and < 0.5" in capsys.readouterr().err
+
+
+def test_the_figure_of_a_series_is_drawn(runs, tmp_path):
+    # the figure's title names the series' overlap target; a narrow rate axis gets plain tick labels
+    rows = t5.means(runs)
+    for overlap in (None, 1e-4):
+        path = tmp_path / f"thickening_{overlap}.png"
+        t5.plot(rows, str(path), 500, overlap)
+        assert path.stat().st_size > 10_000

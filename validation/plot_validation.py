@@ -143,6 +143,12 @@ def plot_thickening(rows, path, refs=None, phis=(0.50, 0.54), ref_names=(r"$\mu_
     ax.set_yscale("log")
     cx.set_xscale("log")
     cx.set_yscale("log")
+    lo, hi = cx.get_xlim()
+    if hi < 10 * lo:  # under a decade the log axis labels its minor ticks, over each other: four plain ticks
+        from matplotlib.ticker import FixedLocator, FormatStrFormatter, NullFormatter
+        cx.xaxis.set_major_locator(FixedLocator([float(f"{t:.2g}") for t in np.geomspace(lo, hi, 6)[1:-1]]))
+        cx.xaxis.set_major_formatter(FormatStrFormatter("%.2g"))
+        cx.xaxis.set_minor_formatter(NullFormatter())
     cx.set_xlabel(r"$\dot\gamma\,\mu a^2 / F_{CL}$ (steady mean)")
     cx.set_ylabel(r"$\sigma a^2 / F_{CL}$ (imposed)")
     cx.set_title("flow curve: a negative slope is discontinuous thickening", fontsize=8)
