@@ -28,7 +28,7 @@
 
 #include "../driver.hpp"
 #include "engine/morton.hpp"
-#include "engine/options.hpp"
+#include "option_arg.hpp"
 #include "engine/solver.hpp"
 
 #ifdef AB_OLD_SOLVER
@@ -99,23 +99,13 @@ int main(int argc, char** argv) {
   const int n = static_cast<int>(arg[0]), steps = static_cast<int>(arg[4]), reps = static_cast<int>(arg[5]);
   SimulationParams sp = bench::driver_params(kn, mu);
   for (int a = 7; a < argc; ++a) {
-    const std::string kv = argv[a];
-    const auto eq = kv.find('=');
-    if (eq == std::string::npos) {
+    std::string name, v;
+    if (!bench::split_option(argv[a], name, v)) {
       std::fprintf(stderr, "ab_solve: %s: expected option=value\n", argv[a]);
       return 2;
     }
-    const std::string name = kv.substr(0, eq), v = kv.substr(eq + 1);
-    try {
-      const EngineOption& o = engine_option(name);
-      double x = 0.0;
-      if (o.kind != EngineOption::Kind::choice && !parse_number(v.c_str(), x)) {
-        std::fprintf(stderr, "ab_solve: %s: expected a number, got '%s'\n", name.c_str(), v.c_str());
-        return 2;
-      }
-      o.set(sp, o.kind == EngineOption::Kind::choice ? choice_index(o, v) : x);
-    } catch (const std::exception& e) {
-      std::fprintf(stderr, "ab_solve: %s\n", e.what());
+    if (const std::string e = bench::set_option_arg(sp, name, v); !e.empty()) {
+      std::fprintf(stderr, "ab_solve: %s\n", e.c_str());
       return 2;
     }
   }

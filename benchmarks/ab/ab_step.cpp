@@ -22,7 +22,7 @@
 #include <vector>
 
 #include "../driver.hpp"
-#include "engine/options.hpp"
+#include "option_arg.hpp"
 #if __has_include("engine/morton.hpp")  // ab_build.sh builds revisions older than the Morton key too
 #include "engine/morton.hpp"
 #define AB_STEP_MORTON 1
@@ -46,13 +46,11 @@ int main(int argc, char** argv) {
     sp.dynamics.stress = 50.0;
   }
   for (int a = 8; a < argc; ++a) {
-    const std::string kv = argv[a];
-    const auto eq = kv.find('=');
-    if (eq == std::string::npos) {
+    std::string key, v;
+    if (!bench::split_option(argv[a], key, v)) {
       std::fprintf(stderr, "ab_step: %s: expected option=value\n", argv[a]);
       return 2;
     }
-    const std::string key = kv.substr(0, eq), v = kv.substr(eq + 1);
     if (key == "shuffle" || key == "aged") {
       std::vector<std::size_t> o(st.size());
       char* end = nullptr;
@@ -86,8 +84,10 @@ int main(int argc, char** argv) {
       st = make_state(x, r, st.box.lengths());
       continue;
     }
-    const EngineOption& o = engine_option(key);
-    o.set(sp, o.kind == EngineOption::Kind::choice ? choice_index(o, v) : std::stod(v));
+    if (const std::string e = bench::set_option_arg(sp, key, v); !e.empty()) {
+      std::fprintf(stderr, "ab_step: %s\n", e.c_str());
+      return 2;
+    }
   }
   Simulation sim(st, sp);
   for (int k = 0; k < warm; ++k) sim.step();
