@@ -138,7 +138,7 @@ class ContactTerm final : public Term {
                const KinematicsList* kin, double dt, const LinearFlow& flow, int threads, double step = 0.0) {
     dt_ = implicit() ? step : 0.0;
     unit_ = flow.at(1.0);
-    select(near, base);
+    select(near, base, kin);
     const std::size_t m = at_.size();
     rec_.resize(m);
     hist_.resize(m);
@@ -153,22 +153,15 @@ class ContactTerm final : public Term {
       r.R = q.r;
       r.n = (1.0 / q.r) * q.d;
       r.g = contact::pair_geometry(a[q.i], a[q.j], r.n, q.h);
-      const std::uint64_t key = pair_key(r.i, r.j);
       contact::ContactHistory h{};
       const contact::ContactKinematics* last = nullptr;  // of the last solve (initial_state)
       bool slid = false;
-      if (q.h < 0.0) {
-        auto it = std::lower_bound(base.begin(), base.end(), key,
-                                   [](const HistoryEntry& e, std::uint64_t v) { return e.key < v; });
-        const bool was_in_contact = it != base.end() && it->key == key;
-        if (was_in_contact) h = it->hist;  // a pair that first touches starts afresh (docs/contact.md §3)
-        if (kin && was_in_contact) {
-          auto kt = std::lower_bound(kin->begin(), kin->end(), key,
-                                     [](const KinematicsEntry& e, std::uint64_t v) { return e.key < v; });
-          if (kt != kin->end() && kt->key == key) {
-            contact::update_history(p_, h, r.g, kt->kin, dt, kt->load, kt->slid);
-            if (warm_guess_) { last = &kt->kin; slid = kt->slid == 1; }
-          }
+      if (q.h < 0.0 && in_base_[k] != kNone) {  // a pair that first touches starts afresh (docs/contact.md §3)
+        h = base[in_base_[k]].hist;
+        if (in_kin_[k] != kNone) {
+          const KinematicsEntry& kt = (*kin)[in_kin_[k]];
+          contact::update_history(p_, h, r.g, kt.kin, dt, kt.load, kt.slid);
+          if (warm_guess_) { last = &kt.kin; slid = kt.slid == 1; }
         }
       }
       hist_[k] = h;
@@ -568,23 +561,31 @@ class ContactTerm final : public Term {
   // The pairs of `near` the term acts on (at_, in the list's order) and the map back (slot_): those in
   // contact, those whose history `base` holds (the step carries it with their kinematics, so the
   // corrector's must be there too), and with repulsion every pair.  Both lists are sorted by key.
-  void select(const std::vector<NearPair>& near, const HistoryList& base) {
+  // The records (at_, slot_) and where each finds its pair in `base` and `kin` (in_base_, in_kin_; kNone:
+  // absent): the list, base and kin are all sorted by key, so one merge finds them.
+  void select(const std::vector<NearPair>& near, const HistoryList& base, const KinematicsList* kin) {
     const std::size_t m = near.size();
     at_.clear();
+    in_base_.clear();
+    in_kin_.clear();
     slot_.assign(m, kNone);
     const bool all = p_.F_R != 0.0;
-    std::size_t p = 0;
+    std::size_t p = 0, t = 0;
     for (std::size_t k = 0; k < m; ++k) {
       const NearPair& q = near[k];
-      bool in = all || q.h < 0.0;
-      if (!in && p < base.size()) {
-        const std::uint64_t key = pair_key(static_cast<std::uint32_t>(q.i), static_cast<std::uint32_t>(q.j));
-        while (p < base.size() && base[p].key < key) ++p;
-        in = p < base.size() && base[p].key == key;
+      const std::uint64_t key = pair_key(static_cast<std::uint32_t>(q.i), static_cast<std::uint32_t>(q.j));
+      while (p < base.size() && base[p].key < key) ++p;
+      const bool carried = p < base.size() && base[p].key == key;
+      if (!(all || q.h < 0.0 || carried)) continue;
+      std::size_t found = kNone;
+      if (kin && carried) {
+        while (t < kin->size() && (*kin)[t].key < key) ++t;
+        if (t < kin->size() && (*kin)[t].key == key) found = t;
       }
-      if (!in) continue;
       slot_[k] = at_.size();
       at_.push_back(static_cast<std::uint32_t>(k));
+      in_base_.push_back(carried ? p : kNone);
+      in_kin_.push_back(found);
     }
   }
   static CompactPair compact_of(const Vec3& n, const contact::ContactCoefficients& c) noexcept {
@@ -603,6 +604,7 @@ class ContactTerm final : public Term {
   static constexpr std::size_t kNone = static_cast<std::size_t>(-1);
   std::vector<std::uint32_t> at_;  // record k is pair at_[k] of the list
   std::vector<std::size_t> slot_;  // list index -> record, or kNone
+  std::vector<std::size_t> in_base_, in_kin_;  // record -> its entry of the carried histories, kinematics (select)
   mutable std::vector<unsigned char> touched_;  // add_to: whether a body has a record
   std::vector<ContactRecord> rec_;
   std::vector<contact::ContactHistory> hist_;
