@@ -560,9 +560,9 @@ class ContactTerm final : public Term {
   }
   // The pairs of `near` the term acts on (at_, in the list's order) and the map back (slot_): those in
   // contact, those whose history `base` holds (the step carries it with their kinematics, so the
-  // corrector's must be there too), and with repulsion every pair.  Both lists are sorted by key.
-  // The records (at_, slot_) and where each finds its pair in `base` and `kin` (in_base_, in_kin_; kNone:
-  // absent): the list, base and kin are all sorted by key, so one merge finds them.
+  // corrector's must be there too), and with repulsion every pair; and where each record finds its pair in
+  // `base` and `kin` (in_base_, in_kin_; kNone: absent).  The list, base and kin are all sorted by key, so one
+  // merge finds them.
   void select(const std::vector<NearPair>& near, const HistoryList& base, const KinematicsList* kin) {
     const std::size_t m = near.size();
     at_.clear();

@@ -27,6 +27,7 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -68,6 +69,10 @@ class Solver {
   const SolverParams& params() const noexcept { return p_; }
   // Counts the matrices set (set_matrix, update_matrix): a solution is of the current matrix while it holds.
   std::uint64_t generation() const noexcept { return gen_; }
+  // Rows of the true residual that the last start of an SGS CG computed (a resumed solve and a zero right-hand
+  // side start none, and leave it as it was): all of them, or those that changed since the solve before when it
+  // could start from that solve's residual (residual_start).
+  std::size_t start_rows() const noexcept { return start_rows_; }
 
   // Factors the diagonal blocks, colours the pair graph and copies A into the
   // solver's row storage.  `key` (optional, one per body): a spatial order.
@@ -115,8 +120,16 @@ class Solver {
       fac_[b].inverse(inv_[p]);
       fill_row(A, p);
     }
+    const bool keep = kept_.valid && kept_.gen + 1 == gen_;
+    if (keep) { xrow_old_.swap(xrow_); xent_old_.swap(xent_); }
     build_extras(A);
     done = true;
+    if (keep) {  // the kept residual stays, but for these rows and those whose rank-one couplings changed
+      kept_.gen = gen_;
+      for (std::size_t b : bodies) kept_.dirty.push_back(sweep_.pos[b]);
+      for (std::size_t p = 0; p < n; ++p)
+        if (!same_extras(p)) kept_.dirty.push_back(p);
+    }
     return n;
   }
   // Colours of the most coloured chunk (0 without SGS), and the segments (chunk, colour) of a sweep.
@@ -166,6 +179,12 @@ class Solver {
       if (rep.converged || rep.iterations >= p_.max_iter || rep.indefinite) break;
     }
     from_internal(xi_, x);
+    if (kept_.pending) {  // the kept residual's b and x (solve's next call writes bi_, xi_ afresh)
+      kept_.b.swap(bi_);
+      kept_.x.swap(xi_);
+      kept_.pending = false;
+      kept_.valid = true;
+    }
     return rep;
   }
 
@@ -301,6 +320,19 @@ class Solver {
       for (int t = 0; t < 6; ++t) { u.a[t] = v.b[t] = e.wi[t]; u.b[t] = v.a[t] = e.wj[t]; }
     }
   }
+  // Whether row p's rank-one couplings are those of the last list (xrow_old_, xent_old_), to the bit.
+  bool same_extras(std::size_t p) const noexcept {
+    if (xrow_old_.size() != xrow_.size()) return false;
+    const std::size_t a0 = xrow_old_[p], a1 = xrow_old_[p + 1], b0 = xrow_[p];
+    if (a1 - a0 != xrow_[p + 1] - b0) return false;
+    for (std::size_t e = 0; e < a1 - a0; ++e) {
+      const Extra &u = xent_old_[a0 + e], &v = xent_[b0 + e];
+      if (u.col != v.col || std::memcmp(&u.c, &v.c, sizeof u.c) != 0 || std::memcmp(u.a, v.a, sizeof u.a) != 0 ||
+          std::memcmp(u.b, v.b, sizeof u.b) != 0)
+        return false;
+    }
+    return true;
+  }
   R6 extra_madd(std::size_t x0, std::size_t x1, const double* x, R6 acc) const noexcept {
     for (std::size_t e = x0; e < x1; ++e) {
       const Extra& u = xent_[e];
@@ -344,6 +376,61 @@ class Solver {
       store6(r_.data() + 6 * p, r);
       row_sum_[p] = dot6(r, r);
     });
+    return residual_norm(bnorm, worst);
+  }
+  // The true residual a solve returned with (r_, row_sum_ of its b and x), kept for the next solve's start
+  // (residual_start), and the rows update_matrix has changed since.
+  struct KeptResidual {
+    bool valid = false, pending = false;  // pending: of the solve in progress, whose b and x are bi_, xi_
+    std::uint64_t gen = 0;  // the matrix it is of (gen_), rows `dirty` aside
+    std::vector<double> r, sq, b, x;
+    std::vector<std::size_t> dirty;
+  };
+  // (b and x are the solve's bi_ and xi_, which solve() hands over when it returns: kept_.pending.)
+  void keep_residual() {
+    kept_.r.swap(r_);  // r_ and row_sum_ are written before they are read again
+    kept_.sq.swap(row_sum_);
+    kept_.dirty.clear();
+    kept_.gen = gen_;
+    kept_.pending = true;
+  }
+  // r_ = b − A x at a solve's start: from the residual kept by the last solve when x is that solve's to the bit
+  // and only a few rows of A (update_matrix) and of b have changed since (the later passes of the contact set),
+  // recomputing those rows only; else the full product.  The rows are the ones the full product gives, so the
+  // result is the same to the bit.
+  double residual_start(const std::vector<double>& b, const std::vector<double>& x, double bnorm,
+                        std::size_t& worst) {
+    const std::size_t n = sweep_.order.size();
+    const bool usable = kept_.valid && kept_.gen == gen_ && kept_.x.size() == x.size() && kept_.b.size() == b.size() &&
+                        kept_.sq.size() == n && std::memcmp(kept_.x.data(), x.data(), x.size() * sizeof(double)) == 0;
+    kept_.valid = false;
+    start_rows_ = n;
+    if (!usable) return residual_internal(b, x, bnorm, worst);
+    std::vector<unsigned char>& f = dirty_flag_;
+    f.assign(n, 0);
+    for (std::size_t p : kept_.dirty) f[p] = 1;
+    par_for(n, threads_, [&](std::size_t p) {
+      if (std::memcmp(kept_.b.data() + 6 * p, b.data() + 6 * p, 6 * sizeof(double)) != 0) f[p] = 1;
+    });
+    std::vector<std::size_t>& d = kept_.dirty;
+    d.clear();
+    for (std::size_t p = 0; p < n; ++p)
+      if (f[p]) d.push_back(p);
+    if (4 * d.size() > n) return residual_internal(b, x, bnorm, worst);
+    start_rows_ = d.size();
+    r_.swap(kept_.r);
+    row_sum_.swap(kept_.sq);
+    par_for(d.size(), threads_, [&](std::size_t k) {
+      const std::size_t p = d[k];
+      const R6 r = load6(b.data() + 6 * p) - row_product(p, x.data());
+      store6(r_.data() + 6 * p, r);
+      row_sum_[p] = dot6(r, r);
+    });
+    return residual_norm(bnorm, worst);
+  }
+  // ‖r_‖/bnorm from row_sum_, and the body with the largest residual block.
+  double residual_norm(double bnorm, std::size_t& worst) const {
+    const std::size_t n = sweep_.order.size();
     double best = -1.0;
     worst = 0;
     for (std::size_t p = 0; p < n; ++p)
@@ -498,8 +585,12 @@ class Solver {
         rz = from->rz; rz0 = from->rz0; rn = from->rn; beta = from->beta;
         from = nullptr;
       } else {
-        rep.residual = residual_internal(b, x, bnorm, rep.worst_body);  // r_ = b − A x
-        if (rep.residual <= tol_ || pass == 10 || rep.iterations >= p_.max_iter || rep.indefinite) return;
+        // r_ = b − A x (at the start, from the residual the last solve kept where it can)
+        rep.residual = pass == 0 ? residual_start(b, x, bnorm, rep.worst_body) : residual_internal(b, x, bnorm, rep.worst_body);
+        if (rep.residual <= tol_ || pass == 10 || rep.iterations >= p_.max_iter || rep.indefinite) {
+          keep_residual();
+          return;
+        }
         rn = rep.residual * bnorm;
         // r̂ = F (b − A x) in place (a row reads only its own entry of r), z = D̃ r̂
         for (std::size_t c = 0; c + 1 < sweep_.seg_start.size(); ++c)
@@ -650,7 +741,12 @@ class Solver {
   std::vector<CompactGroup> cgrp_;
   std::vector<Extra> xent_;
   std::vector<std::size_t> xrow_, xmid_;
+  std::vector<std::size_t> xrow_old_;  // update_matrix: the couplings before, for the kept residual
+  std::vector<Extra> xent_old_;
   std::vector<double> bi_, xi_, r_, z_, p_vec_, q_, t_, y_, yt_, row_sum_;
+  KeptResidual kept_;
+  std::vector<unsigned char> dirty_flag_;  // residual_start: the rows to recompute
+  std::size_t start_rows_ = 0;  // rows the last start of an SGS CG computed (residual_start)
 };
 
 }  // namespace polylub::engine

@@ -212,6 +212,85 @@ TEST(EngineSolver, SgsSolveOfAnEngineMatrixMatchesADenseReferenceSolve) {
   EXPECT_LT(diff, 1e-6 * scale);
 }
 
+// A later pass of the contact set changes a few diagonal blocks (update_matrix), the rank-one list and a few
+// rows of b, and starts from the last solution: the solve recomputes only those rows of the residual the last
+// solve kept (here also a row whose couplings changed order, whose body update_matrix is not told of), and
+// returns what a solver given the changed matrix afresh returns, to the bit, on one and on two threads.
+TEST(EngineSolver, LaterPassStartsFromTheKeptResidualBitForBit) {
+  for (int threads : {1, 2}) {
+    EngineSystem s;
+    engine_system(80, 3, s, true, true);  // compact, with the rank-one couplings of sliding contacts
+    ASSERT_FALSE(s.A.rank_ones().empty());
+    const std::size_t m = s.b.size(), n = s.A.bodies();
+    Solver sv(SolverParams{1e-6});
+    ASSERT_EQ(sv.set_matrix(s.A, threads, &s.key), n);
+    std::vector<double> x(m, 0.0);
+    ASSERT_TRUE(sv.solve(s.b, x).converged);
+    EXPECT_EQ(sv.start_rows(), n);  // a new matrix: the full product
+    const std::vector<std::size_t> bodies{5, 17};
+    for (std::size_t b : bodies)
+      for (int c = 0; c < 6; ++c) s.A.diag(b)[7 * c] *= 1.5;  // stiffer, still positive definite
+    // two rank-one couplings of one body swapped in the list: the same matrix, whose row of that body sums them
+    // in the other order (to the rounding); update_matrix is not told of that body
+    std::vector<std::size_t> pos(n);
+    for (std::size_t p = 0; p < n; ++p) pos[sv.sweep_order()[p]] = p;
+    std::vector<PairRankOne> r1 = s.A.rank_ones();
+    auto other = [&](const PairRankOne& e, std::size_t q) {
+      const std::size_t i = s.A.pair_i(e.k), j = s.A.pair_j(e.k);
+      return i == q ? j : j == q ? i : n;
+    };
+    std::size_t e1 = r1.size(), e2 = r1.size();
+    for (std::size_t a = 0; a < r1.size() && e2 == r1.size(); ++a)
+      for (std::size_t c = a + 1; c < r1.size() && e2 == r1.size(); ++c)
+        for (std::size_t q : {static_cast<std::size_t>(s.A.pair_i(r1[a].k)), static_cast<std::size_t>(s.A.pair_j(r1[a].k))}) {
+          const std::size_t u = other(r1[a], q), v = other(r1[c], q);
+          if (v == n || q == 5 || q == 17 || q == 40) continue;
+          if ((pos[u] < pos[q]) == (pos[v] < pos[q])) { e1 = a; e2 = c; break; }  // the same half of row q
+        }
+    ASSERT_LT(e2, r1.size());
+    std::swap(r1[e1], r1[e2]);
+    s.A.clear_rank_ones();
+    for (const PairRankOne& e : r1) s.A.push_rank_one(e.k, e.c, e.wi, e.wj);
+    std::vector<double> b2 = s.b;
+    for (int c = 0; c < 6; ++c) { b2[6 * 5 + c] += 0.3; b2[6 * 40 + c] -= 0.2; }
+    bool done = false;
+    ASSERT_EQ(sv.update_matrix(s.A, bodies, done), n);
+    ASSERT_TRUE(done);
+    std::vector<double> xa = x;
+    const SolveReport ra = sv.solve(b2, xa);
+    EXPECT_TRUE(ra.converged);
+    EXPECT_GE(sv.start_rows(), 4u);  // bodies 5, 17 and 40, and the rows whose couplings changed order
+    EXPECT_LT(sv.start_rows(), n / 4);
+    Solver fresh(SolverParams{1e-6});
+    ASSERT_EQ(fresh.set_matrix(s.A, threads, &s.key), n);
+    std::vector<double> xb = x;
+    const SolveReport rb = fresh.solve(b2, xb);
+    EXPECT_EQ(fresh.start_rows(), n);
+    EXPECT_GT(rb.iterations, 0);
+    EXPECT_EQ(ra.iterations, rb.iterations);
+    EXPECT_EQ(ra.residual, rb.residual);
+    EXPECT_EQ(ra.worst_body, rb.worst_body);
+    std::size_t differ = 0;
+    for (std::size_t k = 0; k < m; ++k) differ += xa[k] != xb[k];
+    EXPECT_EQ(differ, 0u);
+    // a matrix set afresh in between is not the kept solve's: the full product
+    ASSERT_EQ(sv.set_matrix(s.A, threads, &s.key, true), n);
+    std::vector<double> xc = xa;
+    EXPECT_TRUE(sv.solve(b2, xc).converged);
+    EXPECT_EQ(sv.start_rows(), n);
+    // nor is a different start, on the same matrix
+    xc[0] += 1e-3;
+    EXPECT_TRUE(sv.solve(b2, xc).converged);
+    EXPECT_EQ(sv.start_rows(), n);
+    // the same start and b on the same matrix: nothing to recompute, and nothing to iterate
+    std::vector<double> xd = xc;
+    const SolveReport rd = sv.solve(b2, xd);
+    EXPECT_EQ(sv.start_rows(), 0u);
+    EXPECT_EQ(rd.iterations, 0);
+    for (std::size_t k = 0; k < m; ++k) ASSERT_EQ(xd[k], xc[k]);
+  }
+}
+
 TEST(EngineSolver, SlidingContactsRankOneCouplingsSolveExactly) {
   // compact storage with the rank-one list = dense storage with the same
   // couplings in its blocks; the SGS solve of the compact one matches a dense
