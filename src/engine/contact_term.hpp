@@ -510,8 +510,10 @@ class ContactTerm final : public Term {
 
   ContactStats stats(std::size_t bodies) const {
     ContactStats s;
-    std::vector<unsigned char> touched(bodies, 0);
-    std::vector<double> ov;
+    std::vector<unsigned char>& touched = stats_touched_;  // buffers kept between evaluations
+    std::vector<double>& ov = stats_ov_;
+    touched.assign(bodies, 0);
+    ov.clear();
     for (const ContactRecord& r : rec_) {
       if (!r.in_contact) continue;
       ++s.contacts;
@@ -606,6 +608,8 @@ class ContactTerm final : public Term {
   std::vector<std::size_t> slot_;  // list index -> record, or kNone
   std::vector<std::size_t> in_base_, in_kin_;  // record -> its entry of the carried histories, kinematics (select)
   mutable std::vector<unsigned char> touched_;  // add_to: whether a body has a record
+  mutable std::vector<unsigned char> stats_touched_;  // stats: the bodies in contact
+  mutable std::vector<double> stats_ov_;              // stats: the overlaps
   std::vector<ContactRecord> rec_;
   std::vector<contact::ContactHistory> hist_;
   std::vector<contact::ActiveState> next_;
