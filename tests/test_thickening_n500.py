@@ -172,6 +172,17 @@ def test_a_stiffer_overlap_target_is_a_series_of_its_own(runs, tmp_path, monkeyp
         assert e.value.code == 2 and "--overlap: must be > 0 and < 0.5" in capsys.readouterr().err
 
 
+def test_the_figure_draws_every_volume_fraction(tmp_path):
+    # four volume fractions (the figure once had colours for three and dropped the fourth without a word)
+    for k, phi in enumerate((0.50, 0.54, 0.56, 0.57)):
+        for stress, rate in ((0.1, 0.002), (0.3, 0.0018)):
+            _write(tmp_path, f"thickening_rigid_n500_phi{k}_seed1/s{stress}",
+                   _summary(phi, stress, 1, stress / rate, 1.0, rate, 1e-5))
+    rows = t5.means(t5.runs(str(tmp_path)))
+    assert t5.plot(rows, str(tmp_path / "four.png")) == [0.50, 0.54, 0.56, 0.57]
+    assert (tmp_path / "four.png").stat().st_size > 10_000
+
+
 def test_the_figure_of_a_series_is_drawn(runs, tmp_path):
     # the figure's title names the series' overlap target; a narrow rate axis gets plain tick labels
     rows = t5.means(runs)

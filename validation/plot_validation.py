@@ -113,13 +113,19 @@ def plot_stiffness(extra, path):
 
 def plot_thickening(rows, path, refs=None, phis=(0.50, 0.54), ref_names=(r"$\mu_s$ = 0", r"$\mu_s$ = 1, $k_n$ = 1e5"),
                     title=None):
-    """eta_r and the frictional fraction against stress; refs: {phi: (eta_frictionless, eta_frictional)}."""
+    """eta_r and the frictional fraction against stress; refs: {phi: (eta_frictionless, eta_frictional)}.
+    Every phi of `phis` with rows is drawn (each in a colour of its own); returns those drawn."""
     plt = _plt()
     fig, (ax, cx, bx) = plt.subplots(1, 3, figsize=(15, 4))
-    for phi, color in zip(phis, ("C0", "C3", "C2")):
+    palette = ("C0", "C3", "C2", "C1", "C4", "C5", "C6", "C8", "C9")  # the first three as the figures had them
+    if len(phis) > len(palette):
+        raise ValueError(f"plot_thickening: {len(phis)} volume fractions, at most {len(palette)} colours")
+    drawn = []
+    for phi, color in zip(phis, palette):
         r = [x for x in rows if abs(x["phi"] - phi) < 1e-9]
         if not r:
             continue
+        drawn.append(phi)
         s = np.array([x["stress"] for x in r])
         ax.errorbar(s, [x["eta_r"] for x in r], yerr=[x["eta_r_err"] for x in r], fmt="o-", color=color,
                     capsize=3, label=rf"$\phi$ = {phi:.2f}")
@@ -159,6 +165,7 @@ def plot_thickening(rows, path, refs=None, phis=(0.50, 0.54), ref_names=(r"$\mu_
     fig.tight_layout()
     fig.savefig(path, dpi=120, bbox_inches="tight")
     plt.close(fig)
+    return drawn
 
 
 def plot_jamming(table, extra, path):

@@ -175,7 +175,7 @@ def plot(rows, path, n=500, overlap=None):
     from thickening_rigid import refs  # the rate-controlled branches: frictionless and mu_s = 1, rigid limit
     phis = sorted({m["phi"] for m in rows})
     at = "" if n == 500 else ", N = 500"  # the rate-controlled branches are those of N = 500 (flow_curves*.csv)
-    plot_thickening(rows, path, refs(), phis=phis, ref_names=(r"$\mu_s$ = 0" + at, r"$\mu_s$ = 1 (rigid limit)" + at),
+    return plot_thickening(rows, path, refs(), phis=phis, ref_names=(r"$\mu_s$ = 0" + at, r"$\mu_s$ = 1 (rigid limit)" + at),
                     title=rf"rigid limit (overlap target {'2e-4' if overlap is None else short(overlap)}): critical load "
                           r"$F_{CL}$, $\mu_s$ = 1, repulsion "
                           rf"$0.5F_{{CL}}e^{{-h/0.05a}}$, stress control, N = {n}, seed means")
