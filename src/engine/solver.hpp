@@ -33,6 +33,7 @@
 #include <vector>
 
 #include "engine/block_kernels.hpp"
+#include "engine/krylov.hpp"
 #include "engine/parallel.hpp"
 #include "engine/resistance_matrix.hpp"
 #include "engine/sweep_order.hpp"
@@ -371,12 +372,14 @@ class Solver {
     const std::size_t n = sweep_.order.size();
     r_.resize(b.size());
     row_sum_.resize(n);
-    par_for(n, threads_, [&](std::size_t p) {
-      const R6 r = load6(b.data() + 6 * p) - row_product(p, x.data());
-      store6(r_.data() + 6 * p, r);
-      row_sum_[p] = dot6(r, r);
-    });
+    par_for(n, threads_, [&](std::size_t p) { residual_row(p, b.data(), x.data()); });
     return residual_norm(bnorm, worst);
+  }
+  // Row p of r_ = b − A x, and its square in row_sum_.
+  void residual_row(std::size_t p, const double* b, const double* x) {
+    const R6 r = load6(b + 6 * p) - row_product(p, x);
+    store6(r_.data() + 6 * p, r);
+    row_sum_[p] = dot6(r, r);
   }
   // The true residual a solve returned with (r_, row_sum_ of its b and x), kept for the next solve's start
   // (residual_start), and the rows update_matrix has changed since.
@@ -420,12 +423,7 @@ class Solver {
     start_rows_ = d.size();
     r_.swap(kept_.r);
     row_sum_.swap(kept_.sq);
-    par_for(d.size(), threads_, [&](std::size_t k) {
-      const std::size_t p = d[k];
-      const R6 r = load6(b.data() + 6 * p) - row_product(p, x.data());
-      store6(r_.data() + 6 * p, r);
-      row_sum_[p] = dot6(r, r);
-    });
+    par_for(d.size(), threads_, [&](std::size_t k) { residual_row(d[k], b.data(), x.data()); });
     return residual_norm(bnorm, worst);
   }
   // ‖r_‖/bnorm from row_sum_, and the body with the largest residual block.
@@ -648,78 +646,17 @@ class Solver {
     }
   }
 
+  // The preconditioner-agnostic Krylov methods (krylov.hpp) on this matrix with block Jacobi.
   void cg(const std::vector<double>& b, std::vector<double>& x, double bnorm, SolveReport& rep) {
-    const std::size_t m = b.size();
-    z_.resize(m); p_vec_.resize(m); q_.resize(m); r_.resize(m);
-    multiply(x.data(), q_.data());
-    for (std::size_t k = 0; k < m; ++k) r_[k] = b[k] - q_[k];
-    double rr = dot(r_, r_);
-    if (std::sqrt(rr) <= tol_ * bnorm) return;
-    precondition(r_, z_);
-    p_vec_ = z_;
-    double rz = dot(r_, z_);
-    const double stop = 0.5 * tol_ * bnorm;  // margin: the true residual is checked afterwards
-    while (rep.iterations < p_.max_iter) {
-      multiply(p_vec_.data(), q_.data());
-      const double pq = dot(p_vec_, q_);
-      if (!(pq > 0.0)) {
-        rep.indefinite = pq <= 0.0 || !std::isfinite(pq);
-        break;
-      }
-      const double alpha = rz / pq;
-      par_for(m / 6, threads_, [&](std::size_t i) {
-        for (std::size_t k = 6 * i; k < 6 * i + 6; ++k) { x[k] += alpha * p_vec_[k]; r_[k] -= alpha * q_[k]; }
-      });
-      ++rep.iterations;
-      rr = dot(r_, r_);
-      if (std::sqrt(rr) <= stop) break;
-      precondition(r_, z_);
-      const double rz_new = dot(r_, z_);
-      const double beta = rz_new / rz;
-      rz = rz_new;
-      par_for(m / 6, threads_, [&](std::size_t i) {
-        for (std::size_t k = 6 * i; k < 6 * i + 6; ++k) p_vec_[k] = z_[k] + beta * p_vec_[k];
-      });
-    }
+    krylov_cg(b, x, bnorm, tol_, p_.max_iter, threads_, kry_ops(), r_, z_, p_vec_, q_, rep.iterations, rep.indefinite);
   }
-
   void bicgstab(const std::vector<double>& b, std::vector<double>& x, double bnorm, SolveReport& rep) {
-    const std::size_t m = b.size();
-    std::vector<double> rhat(m), v(m, 0.0), s(m), t(m), phat(m), shat(m);
-    p_vec_.assign(m, 0.0); q_.resize(m); r_.resize(m);
-    multiply(x.data(), q_.data());
-    for (std::size_t k = 0; k < m; ++k) r_[k] = b[k] - q_[k];
-    rhat = r_;
-    double rho = 1.0, alpha = 1.0, omega = 1.0;
-    const double stop = 0.5 * tol_ * bnorm;
-    if (std::sqrt(dot(r_, r_)) <= stop) return;
-    while (rep.iterations < p_.max_iter) {
-      const double rho_new = dot(rhat, r_);
-      if (rho_new == 0.0) break;
-      const double beta = (rho_new / rho) * (alpha / omega);
-      rho = rho_new;
-      for (std::size_t k = 0; k < m; ++k) p_vec_[k] = r_[k] + beta * (p_vec_[k] - omega * v[k]);
-      precondition(p_vec_, phat);
-      multiply(phat.data(), v.data());
-      const double rv = dot(rhat, v);
-      if (rv == 0.0) break;
-      alpha = rho / rv;
-      for (std::size_t k = 0; k < m; ++k) s[k] = r_[k] - alpha * v[k];
-      ++rep.iterations;
-      if (std::sqrt(dot(s, s)) <= stop) {
-        for (std::size_t k = 0; k < m; ++k) x[k] += alpha * phat[k];
-        break;
-      }
-      precondition(s, shat);
-      multiply(shat.data(), t.data());
-      const double tt = dot(t, t);
-      omega = tt > 0.0 ? dot(t, s) / tt : 0.0;
-      for (std::size_t k = 0; k < m; ++k) {
-        x[k] += alpha * phat[k] + omega * shat[k];
-        r_[k] = s[k] - omega * t[k];
-      }
-      if (std::sqrt(dot(r_, r_)) <= stop || omega == 0.0) break;
-    }
+    krylov_bicgstab(b, x, bnorm, tol_, p_.max_iter, kry_ops(), r_, p_vec_, q_, rep.iterations);
+  }
+  KrylovOps kry_ops() const {
+    return {[this](const double* x, double* y) { multiply(x, y); },
+            [this](const std::vector<double>& r, std::vector<double>& z) { precondition(r, z); },
+            [this](const std::vector<double>& u, const std::vector<double>& v) { return dot(u, v); }};
   }
 
   Paused paused_[kSlots];
