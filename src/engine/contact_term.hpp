@@ -312,18 +312,47 @@ class ContactTerm final : public Term {
     }
   }
 
+  // The entries that update_to restores before it re-adds a changed contact:
+  // the compact pairs of the term's records and the diagonal blocks and
+  // sources of their bodies, as A, b0 and b1 hold them before the term's
+  // first add_to at a configuration (the terms assembled once per
+  // configuration: drag and lubrication).  update_to reads nothing else, so
+  // these replace a copy of the whole matrix per configuration (its 32 MB of
+  // compact pairs at N = 10^5, a serial copy).
+  void keep_base(const BlockMatrix& A, const double* b0, const double* b1) {
+    base_pair_.resize(rec_.size());
+    for (std::size_t k = 0; k < rec_.size(); ++k) base_pair_[k] = A.compact_pair(at_[k]);
+    base_slot_.resize(A.bodies());
+    base_body_.clear();
+    for (const ContactRecord& r : rec_)
+      for (const std::size_t b : {r.i, r.j}) {
+        const std::size_t q = base_slot_[b];  // a stale slot of an earlier configuration fails the check
+        if (q < base_body_.size() && base_body_[q] == b) continue;
+        base_slot_[b] = base_body_.size();
+        base_body_.push_back(b);
+      }
+    base_diag_.resize(base_body_.size());
+    base_src_.resize(12 * base_body_.size());
+    for (std::size_t q = 0; q < base_body_.size(); ++q) {
+      const std::size_t b = base_body_[q];
+      base_diag_[q] = A.diag(b);
+      for (int t = 0; t < 6; ++t) {
+        base_src_[12 * q + t] = b0[6 * b + t];
+        base_src_[12 * q + 6 + t] = b1[6 * b + t];
+      }
+    }
+  }
+
   // A later pass of the set on a compact matrix: A, b0 and b1 hold the last
-  // pass's assembly, `base` and `b1_base` the drag and lubrication alone.
+  // pass's assembly, keep_base the entries of the drag and lubrication alone.
   // Re-adds the contacts that update_states changed (changed()) and rebuilds
   // the diagonal blocks and sources of their bodies, in the order add_to adds
   // them, so the matrix is the one add_to would give, bit for bit.  Returns
-  // the rebuilt bodies, sorted.  base, b0_base, b1_base: the matrix and the
-  // sources of the terms assembled once per configuration.
-  std::vector<std::size_t> update_to(BlockMatrix& A, const BlockMatrix& base, double* b0, double* b1,
-                                     const double* b0_base, const double* b1_base) const {
+  // the rebuilt bodies, sorted.
+  std::vector<std::size_t> update_to(BlockMatrix& A, double* b0, double* b1) const {
     std::vector<std::size_t> bodies;
     for (std::size_t k : changed_) {
-      A.compact_pair(at_[k]) = base.compact_pair(at_[k]);
+      A.compact_pair(at_[k]) = base_pair_[k];
       pair_coefficients(A, k);
       bodies.push_back(rec_[k].i);
       bodies.push_back(rec_[k].j);
@@ -331,10 +360,11 @@ class ContactTerm final : public Term {
     std::sort(bodies.begin(), bodies.end());
     bodies.erase(std::unique(bodies.begin(), bodies.end()), bodies.end());
     for (std::size_t b : bodies) {
-      A.diag(b) = base.diag(b);
+      const std::size_t q = base_slot_[b];
+      A.diag(b) = base_diag_[q];
       double* s0 = b0 + 6 * b;
       double* s1 = b1 + 6 * b;
-      for (int t = 0; t < 6; ++t) { s0[t] = b0_base[6 * b + t]; s1[t] = b1_base[6 * b + t]; }
+      for (int t = 0; t < 6; ++t) { s0[t] = base_src_[12 * q + t]; s1[t] = base_src_[12 * q + 6 + t]; }
       accumulate_body(A, b, s0, s1);
     }
     A.clear_rank_ones();
@@ -616,6 +646,12 @@ class ContactTerm final : public Term {
   mutable std::vector<contact::ContactCoefficients> coef_;
   mutable std::vector<Affine> aff_;
   std::vector<std::size_t> changed_;  // contacts the last update_states changed
+  // keep_base: the records' pairs, and their bodies (base_body_, slot base_slot_[b]) with their
+  // diagonal blocks and sources (b0 then b1, 12 per body) before the term's add_to
+  std::vector<CompactPair> base_pair_;
+  std::vector<std::size_t> base_slot_, base_body_;
+  std::vector<Block6> base_diag_;
+  std::vector<double> base_src_;
   std::vector<unsigned char> switches_;  // per pair: critical-load switches of its friction at this configuration
 };
 

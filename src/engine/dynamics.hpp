@@ -232,16 +232,17 @@ class ForceBalance {
       b1_.assign(6 * n, 0.0);
       for (const auto& t : terms_)
         if (!t->per_pass()) t->add_to(A_, b0_.data(), b1_.data(), threads_);
-      if (keep) {
+      if (keep && incremental()) {
+        contact_->keep_base(A_, b0_.data(), b1_.data());  // the entries its passes restore
+      } else if (keep) {
         base_ = A_;
         b0_base_ = b0_;
         b1_base_ = b1_;
       }
-    } else if (incremental_ && A_.compact() && per_pass_ == 1) {
+    } else if (incremental()) {
       // only the contacts the set changed, and the rows of their bodies (the
       // contact term is then the only term that changes over the passes)
-      const std::vector<std::size_t> bodies =
-          contact_->update_to(A_, base_, b0_.data(), b1_.data(), b0_base_.data(), b1_base_.data());
+      const std::vector<std::size_t> bodies = contact_->update_to(A_, b0_.data(), b1_.data());
       bool done = false;
       std::size_t bad = solver_.update_matrix(A_, bodies, done);
       if (bad == n && !done) bad = solver_.set_matrix(A_, threads_, &keys_, true);
@@ -451,7 +452,10 @@ class ForceBalance {
   ContactTerm* contact_ = nullptr;            // among terms_: the active set of the passes
   int per_pass_ = 0;                          // terms that change over the passes
   Solver solver_;
-  BlockMatrix A_, base_;  // base_: the terms assembled once per configuration (the contact set's passes)
+  // A later pass of the contact set rebuilds only what the set changed: on a compact matrix, with the contact
+  // term the only term that changes over the passes.
+  bool incremental() const noexcept { return incremental_ && A_.compact() && per_pass_ == 1; }
+  BlockMatrix A_, base_;  // base_: the terms assembled once per configuration, when the passes are not incremental()
   std::vector<double> b0_base_, b1_base_;  // the sources of the terms assembled once per configuration
   std::vector<double> b0_, b1_, rhs_, guess_, guess1_;
   // Stress control (solve_stress): σ1 of the last V1 = guess1_, the matrix it was solved on and its residual,
