@@ -512,8 +512,8 @@ class Solver {
   // of a sweep go parallel from par_threshold()/64 rows (64, two blocks).
   // From 512 rows (8, until the twenty-fourth session) the small colours of
   // each chunk, 17 % of the rows at N = 10^5, ran on one thread; from 64 a
-  // two-thread solve takes 3-8 % less time at N = 2,000-10^5 (ab_solve,
-  // docs/benchmarks.md "Threads by problem size").
+  // two-thread solve takes 3-5 % less time at N = 4,000-10^5 (ab_solve,
+  // docs/benchmarks.md "Threads by problem size", twenty-fourth session).
   static constexpr std::size_t kSweepWork = 64;
   // f(p) for each row p of segment c (in reverse when `reverse`), parallel as a sweep's rows weigh.
   template <class F>
