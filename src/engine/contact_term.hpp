@@ -317,8 +317,8 @@ class ContactTerm final : public Term {
   // sources of their bodies, as A, b0 and b1 hold them before the term's
   // first add_to at a configuration (the terms assembled once per
   // configuration: drag and lubrication).  update_to reads nothing else, so
-  // these replace a copy of the whole matrix per configuration (its 32 MB of
-  // compact pairs at N = 10^5, a serial copy).
+  // these replace a copy of the whole matrix per configuration (at N = 10^5
+  // about 32 MB of compact pairs and 29 MB of diagonal blocks, copied serially).
   void keep_base(const BlockMatrix& A, const double* b0, const double* b1) {
     base_pair_.resize(rec_.size());
     for (std::size_t k = 0; k < rec_.size(); ++k) base_pair_[k] = A.compact_pair(at_[k]);

@@ -68,7 +68,8 @@ class BlockMatrix {
   BlockMatrix(const BlockMatrix&) = default;
   BlockMatrix(BlockMatrix&&) = default;
   BlockMatrix& operator=(BlockMatrix&&) = default;
-  // The copy of every configuration (Dynamics' base_), into the storage it has: every member below.
+  // The copy of a configuration (Dynamics' base_, when the contact set's passes are not incremental), into the
+  // storage it has: every member below.
   BlockMatrix& operator=(const BlockMatrix& o) {
     if (this == &o) return *this;
     symmetric_ = o.symmetric_;

@@ -508,11 +508,11 @@ class Solver {
   // the thread count, nor does blocks_total(): deterministic.
   static constexpr std::size_t kBlock = 32;
   // A sweep's row (its compact entries, an inverse, the CG update) counts as
-  // this many rows of the engine's simple loops (par_for_work): the segments
-  // of a sweep go parallel from par_threshold()/64 rows (64, two blocks).
-  // From 512 rows (8, until the twenty-fourth session) the small colours of
-  // each chunk, 17 % of the rows at N = 10^5, ran on one thread; from 64 a
-  // two-thread solve takes 3-5 % less time at N = 4,000-10^5 (ab_solve,
+  // this many rows of the engine's simple loops (par_for_work): a segment of
+  // a sweep goes parallel beyond par_threshold()/64 = 64 rows (two blocks).
+  // Beyond 512 rows (8, until the twenty-fourth session) the small colours of
+  // each chunk, 17 % of the rows at N = 10^5, ran on one thread; beyond 64 a
+  // two-thread solve takes about 2-4 % less time at N = 4,000-10^5 (ab_solve,
   // docs/benchmarks.md "Threads by problem size", twenty-fourth session).
   static constexpr std::size_t kSweepWork = 64;
   // f(p) for each row p of segment c (in reverse when `reverse`), parallel as a sweep's rows weigh.
