@@ -228,3 +228,38 @@ def test_resume_a_checkpoint_of_an_older_version(tmp_path):
                        env=_env(), timeout=600)
     assert p.returncode == 0, p.stderr
     assert (a / "rheology.csv").read_bytes() == (b / "rheology.csv").read_bytes()
+
+
+def _legacy(text):
+    """rheology.csv text in the schema before the columns resolves, frozen, step_factor (table.py)."""
+    from polylub.table import COLUMNS, LEGACY_COLUMNS
+    keep = [COLUMNS.index(c) for c in LEGACY_COLUMNS]
+    lines = text.splitlines()
+    assert lines[0].split(",") == list(COLUMNS)
+    return "".join(",".join(line.split(",")[k] for k in keep) + "\n" for line in lines)
+
+
+def test_resume_a_table_of_the_older_schema(tmp_path):
+    """A run whose rheology.csv has the schema before the columns resolves, frozen and step_factor (a campaign
+    started with an older polylub) resumes in that schema: run to 0.4 (its table rewritten in the older schema)
+    then resume --strain 0.8 gives the 0.8 run's table in the older schema, byte for byte, and its summary has
+    the freezes' share from the solves per row and no step-factor means."""
+    a, b = _short_and_long(tmp_path)
+    table = a / "rheology.csv"
+    table.write_text(_legacy(table.read_text()))
+    path = a / "checkpoint" / "state.npz"
+    with np.load(path, allow_pickle=False) as z:
+        arrays = {k: np.array(z[k]) for k in z.files}
+    meta = json.loads(str(arrays.pop("meta")))
+    assert meta["rheology_bytes"] > table.stat().st_size  # the checkpoint counted the table of today's schema
+    meta["rheology_bytes"] = table.stat().st_size
+    with open(path, "wb") as f:
+        np.savez(f, meta=np.array(json.dumps(meta)), **arrays)
+    p = subprocess.run(_cmd("resume", str(a), "--strain", "0.8", "--quiet"), capture_output=True, text=True,
+                       env=_env(), timeout=600)
+    assert p.returncode == 0, p.stderr
+    assert table.read_text() == _legacy((b / "rheology.csv").read_text())
+    c = json.loads((a / "summary.json").read_text())["contacts"]
+    assert c["resolves_mean"] is None and c["step_factor_mean"] is None and 0.0 <= c["frozen_share"] < 0.01
+    t = read_table(table)
+    assert "step_factor" not in t and len(t["step"]) == len(read_table(b / "rheology.csv")["step"])

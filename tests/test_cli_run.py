@@ -284,6 +284,15 @@ def test_summary_reports_frozen_contact_sets(finished, tmp_path):
     s2 = json.loads((tmp_path / "o" / "summary.json").read_text())
     assert s2["contacts"]["frozen_share"] > 0.01
     assert "frozen contact set" in q.stdout
+    # the freezes halve the step factor and solve the configuration again: the table's columns and the
+    # summary's means say so (at the default max_passes the set holds and the step keeps its full length)
+    c, c2 = s["contacts"], s2["contacts"]
+    # (here every kept set is frozen and the factor sits at its floor, 1/64, after the first steps' halvings)
+    assert c2["frozen_share"] > 0.9 and c2["step_factor_mean"] < 0.1
+    assert 0.0 <= c["resolves_mean"] < c2["resolves_mean"] and 0.9 < c["step_factor_mean"] <= 1.0
+    t2 = read_table(tmp_path / "o" / "rheology.csv")
+    assert np.all((t2["step_factor"] >= 1 / 64) & (t2["step_factor"] <= 1)) and np.all(t2["frozen"] <= 1)
+    assert "repeated solves per step" in p.stdout and "repeated solves per step" in q.stdout
 
 
 def test_coarse_rows_keep_the_steady_averages(finished, tmp_path):

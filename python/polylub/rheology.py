@@ -156,7 +156,7 @@ class StressHistory:
     "repulsion" and the five elementary contributions.  Every scalar field of
     the engine's record (FIELDS: the clock ``step, strain, time, shear_rate,
     dt`` and the diagnostics ``contacts, frictional, sliding, ..., kn, kt,
-    overlap_max, overlap_p99, passes``; src/engine/records.hpp is their one
+    overlap_max, overlap_p99, passes, resolves, frozen, step_factor``; src/engine/records.hpp is their one
     definition) is an attribute of the same name, and ``records`` holds them
     all.  ``span`` (H,) is the time each record averages over: 0 for an
     instantaneous sample (the engine's records), the row's duration for the
@@ -165,8 +165,9 @@ class StressHistory:
     """
 
     def __init__(self, records: dict, parts: dict, n: int = 0, viscosity: float = 1.0, sigma=None, span=None):
+        # every field of FIELDS; a table of an older schema lacks the diagnostics added since (table.py)
         self.records = {name: _count(records[name]) if integer else np.asarray(records[name], dtype=float)
-                        for name, integer, _ in FIELDS}
+                        for name, integer, _ in FIELDS if name in records}
         self.parts = {k: parts[k] for k in PARTS}
         self.parts.update(_group_sums(self.parts))
         self.sigma = sum(self.parts[k] for k in PARTS) if sigma is None else sigma

@@ -40,7 +40,7 @@ from .progress import Progress
 from .rheology import Rheology
 from .simulation import ConvergenceError, Simulation
 from .suspension import Suspension
-from .table import header, history_from_table, read_table, rows_text
+from .table import COLUMNS, LEGACY_COLUMNS, header, history_from_table, read_table, rows_text
 
 __all__ = ["RunError", "Interrupted", "start_run", "resume_run", "summarize", "OUTPUTS"]
 
@@ -85,6 +85,7 @@ class _Run:
         self.last_step = meta["last_step"]
         self.signal = None
         self.rows = Coarsener(self.o.get("rheology_every", 0.0), meta.get("coarsen"))
+        self.columns = COLUMNS  # rheology.csv's schema (resume_run: the file's)
 
     # -- paths
     def path(self, name):
@@ -187,7 +188,8 @@ class _Run:
                 raise RunError(f"the stress became non-finite at step {h.step[k]}, strain {h.strain[k]:.6g} "
                                f"(largest overlap {h.max_overlap[k]:.3g}, residual {h.residual[k]:.3g}); "
                                f"reduce run.max_displacement or stiffen contact.kn")
-            self.rows_pending += rows_text(self.rows.rows(h, int(new[0])), stage=self.meta["stage"])
+            self.rows_pending += rows_text(self.rows.rows(h, int(new[0])), stage=self.meta["stage"],
+                                           columns=self.columns)
             # the progress line's mean (not of an oscillation, whose eta_r column is no viscosity: docs/cli.md §5)
             steady = self.stage()["kind"] != "oscillation" and self.done() >= self.cfg["run"]["skip_strain"]
             sel = new if steady else new[:0]
@@ -377,9 +379,10 @@ def resume_run(out, quiet=False, log=None, strain=None):
             head = f.readline()
     except OSError as e:
         raise ConfigError(f"{path}: cannot read ({e.strerror})") from None
-    if head != header():
+    if head not in (header(), header(LEGACY_COLUMNS)):
         raise ConfigError(f"{path}: its columns are not those of polylub {__version__} (written by another "
                           "version); start a new run")
+    columns = COLUMNS if head == header() else LEGACY_COLUMNS  # an older table goes on in its own schema
     _trim(out, meta)
     cfg = meta["config"] = with_new_keys(meta["config"])  # a checkpoint of an older polylub: the keys added since
     if strain is not None:
@@ -404,6 +407,7 @@ def resume_run(out, quiet=False, log=None, strain=None):
         raise ConfigError(f"{out}/checkpoint/state.npz: {e}") from None
     meta["segments"] = meta.get("segments", 1) + 1
     r = _Run(cfg, out, sim, meta, quiet, log)
+    r.columns = columns
     return _finish(r, r.loop())
 
 
@@ -521,16 +525,31 @@ def summarize(out, cfg=None, wall=None, completed=None, n=None) -> dict:
             kn_mean=float(np.mean(h.kn[w])), kn_min=float(np.min(h.kn[w])), kn_max=float(np.max(h.kn[w])),
             kt_mean=float(np.mean(h.kt[w])), overlap_max=float(np.max(h.overlap_max[w])),
             overlap_max_median=float(np.median(h.overlap_max[w])), overlap_p99_mean=float(np.mean(h.overlap_p99[w])),
-            passes_mean=float(np.mean(h.passes[w])),
-            # steps whose contact set had to be frozen (docs/contact.md §5): those that took
-            # ContactSolveParams::frozen_from() = max_passes // 2 solves or more
-            frozen_share=(float(np.mean(h.passes[w] >= c["max_passes"] // 2)) if c["scheme"] == "implicit" else 0.0))
+            passes_mean=float(np.mean(h.passes[w])))
+        summary["contacts"].update(_set_cost(h, w, c))
     if wall is not None:
         steps = summary["steps"]
         run_strain = float(protocol.accumulated(h.strain)[-1]) if len(h) > 1 else 0.0  # |dγ|, reversals too
         summary["timing"] = dict(wall_s=wall, steps_per_s=steps / wall if wall > 0 else None,
                                  s_per_strain=wall / run_strain if run_strain > 0 else None)
     return summary
+
+
+def _set_cost(h, w, c) -> dict:
+    """The implicit contact set's share of the step and its freezes (docs/contact.md §5, "The step"), over the
+    rows w: ``frozen_share``, the share of the steps whose kept solve ended with a frozen set (an accuracy
+    warning); ``resolves_mean``, the repeated solves per step (a set that froze halves the step and solves the
+    configuration again; so does a step its velocities shortened); ``step_factor_mean``, the mean share of the
+    displacement-limited step that the set allowed.  A table of the schema before these columns (table.py)
+    gives the share of its rows whose mean passes reach the freeze, and no means."""
+    if c["scheme"] != "implicit":
+        return dict(frozen_share=0.0, resolves_mean=0.0, step_factor_mean=1.0)
+    if "frozen" not in h.records:
+        return dict(frozen_share=float(np.mean(h.passes[w] >= c["max_passes"] // 2)), resolves_mean=None,
+                    step_factor_mean=None)
+    return dict(frozen_share=float(np.mean(h.records["frozen"][w])),
+                resolves_mean=float(np.mean(h.records["resolves"][w])),
+                step_factor_mean=float(np.mean(h.records["step_factor"][w])))
 
 
 def _finish(r, wall):

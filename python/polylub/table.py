@@ -14,8 +14,11 @@ repulsion) the six components ``P_xx P_yy P_zz P_xy P_xz P_yz``; the totals ``si
 contact, repulsion); then the record's
 diagnostics (``contacts, frictional, sliding, bodies_in_contact,
 max_overlap, iterations, residual, pairs, kn, kt, overlap_max, overlap_p99,
-passes``).  Numbers are written with 12 significant digits by one fixed
+passes, resolves, frozen, step_factor``).  Numbers are written with 12 significant digits by one fixed
 format, so a resumed run writes the same bytes.
+
+A table of the schema before ``resolves, frozen, step_factor`` (LEGACY_COLUMNS) is read without them, and a
+run resumed on it goes on writing that schema, so that a campaign started with an older polylub is not lost.
 """
 
 from __future__ import annotations
@@ -26,7 +29,7 @@ import numpy as np
 
 from .rheology import FIELDS, PARTS, SPLIT, StressHistory, _tensor
 
-__all__ = ["COLUMNS", "rows_text", "read_table", "history_from_table"]
+__all__ = ["COLUMNS", "LEGACY_COLUMNS", "rows_text", "read_table", "history_from_table"]
 
 _COMP = ("xx", "yy", "zz", "xy", "xz", "yz")
 _DERIVED = ("eta_r", "N1", "N2", "pressure") + tuple(f"eta_r_{g}" for g in SPLIT)
@@ -35,18 +38,22 @@ _DIAG = [name for name, _, clock in FIELDS if not clock]
 COLUMNS = (_CLOCK + ["span", "stage"] + [f"{p}_{c}" for p in PARTS for c in _COMP] + [f"sigma_{c}" for c in _COMP] + list(_DERIVED)
            + _DIAG)
 _INT = {name for name, integer, _ in FIELDS if integer} | {"stage"}
+#: the diagnostics added since the previous schema of the table
+_ADDED = ("resolves", "frozen", "step_factor")
+LEGACY_COLUMNS = [c for c in COLUMNS if c not in _ADDED]
 
 
-def header() -> str:
-    return ",".join(COLUMNS) + "\n"
+def header(columns=COLUMNS) -> str:
+    return ",".join(columns) + "\n"
 
 
 def _six(t):
     return np.stack([t[:, 0, 0], t[:, 1, 1], t[:, 2, 2], t[:, 0, 1], t[:, 0, 2], t[:, 1, 2]], axis=1)
 
 
-def rows_text(h: StressHistory, start: int = 0, stage: int = 0) -> str:
-    """Rows of the records ``h[start:]`` as CSV text (no header), all of protocol stage ``stage``."""
+def rows_text(h: StressHistory, start: int = 0, stage: int = 0, columns=COLUMNS) -> str:
+    """Rows of the records ``h[start:]`` as CSV text (no header), all of protocol stage ``stage``, in the
+    schema ``columns`` (COLUMNS, or LEGACY_COLUMNS for a run resumed on an older table)."""
     sl = slice(start, None)
     cols = [h.records[c][sl] for c in _CLOCK] + [h.span[sl], np.full(len(h.span[sl]), stage)]
     for p in PARTS:
@@ -54,11 +61,14 @@ def rows_text(h: StressHistory, start: int = 0, stage: int = 0) -> str:
     cols += list(_six(h.sigma[sl]).T)
     cols += [h.eta_r[sl], h.N1[sl], h.N2[sl], h.pressure[sl]] + [h.eta_r_parts[g][sl] for g in SPLIT]
     cols += [h.records[c][sl] for c in _DIAG]
+    if columns is not COLUMNS:
+        by = dict(zip(COLUMNS, cols))
+        cols = [by[c] for c in columns]
     out = io.StringIO()
     m = len(cols[0])
     for r in range(m):
         out.write(",".join(str(int(c[r])) if name in _INT and float(c[r]).is_integer() else format(float(c[r]), ".12g")
-                           for name, c in zip(COLUMNS, cols)))
+                           for name, c in zip(columns, cols)))
         out.write("\n")
     return out.getvalue()
 
@@ -80,13 +90,13 @@ def read_table(path) -> dict:
         raise ValueError(f"{path}: cannot read ({e.strerror})") from None
     except ValueError as e:
         raise ValueError(f"{path}: not a polylub rheology table ({e})") from None
-    if head != COLUMNS:
+    if head != COLUMNS and head != LEGACY_COLUMNS:
         raise ValueError(f"{path}: unexpected columns (not a rheology.csv of this polylub version)")
     if data.size == 0:
-        data = np.zeros((0, len(COLUMNS)))
-    if data.shape[1] != len(COLUMNS):
-        raise ValueError(f"{path}: rows have {data.shape[1]} columns, expected {len(COLUMNS)}")
-    return {c: data[:, k] for k, c in enumerate(COLUMNS)}
+        data = np.zeros((0, len(head)))
+    if data.shape[1] != len(head):
+        raise ValueError(f"{path}: rows have {data.shape[1]} columns, expected {len(head)}")
+    return {c: data[:, k] for k, c in enumerate(head)}
 
 
 def history_from_table(t: dict, n: int, viscosity: float = 1.0) -> StressHistory:

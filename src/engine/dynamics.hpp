@@ -202,9 +202,12 @@ class ForceBalance {
     v1_gen_ = ~std::uint64_t{0};
     for (auto& w : warm_) w = Warm{};
   }
+  // The CG iterations of every solve since construction (the records' accounting is checked against it).
+  std::uint64_t iterations_total() const noexcept { return iterations_total_; }
   static constexpr double kTrialTol = 1e-4;  // solver tolerance of the contact set's trial passes
   bool resume_ = true;  // the refined pass continues the trial pass's CG (false: restarts it; the A/B)
   bool incremental_ = true;  // a later pass of the contact set rebuilds only what the set changed (same result)
+  std::uint64_t iterations_total_ = 0;
 
  private:
   // The matrix and the sources at the prepared terms.  fresh: a new
@@ -395,6 +398,7 @@ class ForceBalance {
     ev.reports[ev.solves < 2 ? ev.solves : 1] = rep;
     ++ev.solves;
     ev.iterations += rep.iterations;
+    iterations_total_ += rep.iterations;
     ev.residual = std::max(ev.residual, rep.residual);
     if (!rep.converged) {
       std::ostringstream m;

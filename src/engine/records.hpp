@@ -53,6 +53,9 @@ inline const std::vector<RecordField>& record_fields() {
       POLYLUB_FIELD("overlap_max", false, false, r.contacts.max_overlap_a),
       POLYLUB_FIELD("overlap_p99", false, false, r.contacts.p99_overlap_a),
       POLYLUB_FIELD("passes", true, false, r.contacts.passes),
+      POLYLUB_FIELD("resolves", true, false, r.resolves),
+      POLYLUB_FIELD("frozen", true, false, r.frozen),
+      POLYLUB_FIELD("step_factor", false, false, r.step_factor),
   };
   return t;
 }

@@ -46,6 +46,12 @@ struct StepRecord {
   ContactStats contacts;
   double kn, kt;                  // contact stiffness in force at this configuration
   double unit;                    // γ̇_u: the stresses' unit is μγ̇_u (|rate|; an oscillation's fixed scale, flow.hpp)
+  // The implicit contacts' cost and accuracy (docs/contact.md §5, "The step"): the repeated solves of the
+  // configuration (its velocities called for a shorter step, or its set froze and halved the step), whether a
+  // solve that was kept ended with a frozen set, and the step factor the kept solve was made with.
+  int resolves = 0;
+  int frozen = 0;
+  double step_factor = 1.0;
 };
 
 class Simulation {
@@ -108,7 +114,11 @@ class Simulation {
       left = (*target_ - s_.strain()) / ev_.rate;
     if (left > 0.0 && left < dt * (1.0 + 1e-9)) {
       if (implicit && left < dt * (1.0 - 1e-9)) {  // the springs must be taken over the shorter step
+        const int iters = ev_.iterations;
         fb_.evaluate(s_.box, s_.x, s_.a, nl_, committed_, nullptr, 0.0, s_.step, ev_, left, true);
+        ev_.iterations += iters;
+        ++resolves_;
+        frozen_ = frozen(ev_);
         dt_next_ = left;
         if (!hist_.empty() && hist_.back().step == s_.step) hist_.back() = record(ev_, hist_.back().dt);
       }
@@ -137,7 +147,8 @@ class Simulation {
       apply_flow(t1);
       fb_.evaluate(box, xs_, s_.a, nl_, base, &kn, dt, s_.step + 1, ev_, implicit ? dt : 0.0);
       const double rs = ev_.rate;
-      int iters = ev_.iterations;
+      const int iters = ev_.iterations;
+      const bool frozen_predictor = implicit && frozen(ev_);
       double res = ev_.residual;
       const KinematicsList kavg = ContactTerm::average(kn, ev_.kin);
       heun_move(s_.x, Un, s_.box.flow(r0), xs_, ev_.U, s_.box.flow(rs), dt, xn_);
@@ -145,6 +156,7 @@ class Simulation {
       box.set_strain(strain_after(0.5 * (r0 + rs)));
       evaluate_at(box, xn_, base, &kavg, dt, s_.step + 1, t1);
       ev_.iterations += iters;
+      frozen_ = frozen_ || frozen_predictor;
       ev_.residual = std::max(ev_.residual, res);
       // angles with the mean lab-frame spin of the two stages
       commit(box, xn_, r0, rs, wn, ws, dt);
@@ -400,7 +412,7 @@ class Simulation {
   StepRecord record(const Evaluation& ev, double dt) const {
     const contact::ContactParams& c = fb_.contacts().params();
     return {s_.step, s_.strain(), s_.time, ev.rate, dt, ev.stress, ev.residual, ev.iterations,
-            ev.near.size(), ev.contacts, c.kn, c.kt, rate_unit(ev.rate)};
+            ev.near.size(), ev.contacts, c.kn, c.kt, rate_unit(ev.rate), resolves_, frozen_, factor_in_};
   }
   // The re-solve of set_flow / set_oscillation: cold, with a fresh neighbour list, recorded.
   void resolve_cold() {
@@ -441,6 +453,7 @@ class Simulation {
   void evaluate_at(const LeesEdwardsBox& box, const std::vector<Vec3>& x, const HistoryList& base,
                    const KinematicsList* kin, double dt_carry, std::int64_t stepno, double time) {
     apply_flow(time);
+    resolves_ = frozen_ = 0;
     if (!fb_.contacts().implicit()) {
       fb_.evaluate(box, x, s_.a, nl_, base, kin, dt_carry, stepno, ev_);
       dt_next_ = 0.0;
@@ -450,9 +463,11 @@ class Simulation {
     const double rate = p_.dynamics.control == Control::rate ? p_.dynamics.shear_rate : s_.shear_rate;
     double dt = dt_guess_ > 0.0 ? dt_guess_ : set_factor_ * pick_dt(0.0, rate);
     const int frozen_at = fb_.contacts().solve_params().frozen_from();
+    int iters = 0;  // the CG iterations of all the configuration's solves
     for (int t = 0;; ++t) {
       factor_in_ = set_factor_;
       fb_.evaluate(box, x, s_.a, nl_, base, kin, dt_carry, stepno, ev_, dt, t > 0);
+      iters += ev_.iterations;
       // a set that had to be frozen halves the step (and the solve is repeated
       // at it), one that held within a quarter of max_passes lets it grow back
       if (ip.dt <= 0.0) {
@@ -462,9 +477,16 @@ class Simulation {
       const double want = set_factor_ * pick_dt(vmax(ev_), ev_.rate);
       if (ip.dt > 0.0 || want * kSlack >= dt || t == 4) break;
       dt = want;
+      ++resolves_;
     }
+    ev_.iterations = iters;
+    frozen_ = frozen(ev_);
     dt_next_ = dt;
     dt_guess_ = set_factor_ * pick_dt(vmax(ev_), ev_.rate);  // for the next configuration
+  }
+  // The solve ended with a frozen contact set (it took frozen_from() solves or more).
+  bool frozen(const Evaluation& ev) const noexcept {
+    return ev.contacts.passes >= fb_.contacts().solve_params().frozen_from();
   }
   static constexpr double kSlack = 1.5;
   static constexpr double kMinFactor = 1.0 / 64, kGrow = 1.2;
@@ -545,6 +567,7 @@ class Simulation {
   // convergence allows (implicit scheme), and its value before the last solve
   // (what a checkpoint stores, so that the restored first solve updates it alike).
   double set_factor_ = 1.0, factor_in_ = 1.0;
+  int resolves_ = 0, frozen_ = 0;  // of the last configuration solved (StepRecord)
   std::vector<Vec3> xs_, xn_;
   const double* target_ = nullptr;
   const double* target_time_ = nullptr;

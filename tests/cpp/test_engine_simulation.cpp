@@ -306,7 +306,7 @@ TEST(EngineSimulation, PredictorCorrectorStagesStartFromEachOther) {
 // V0 = A^-1 b0 to tol at every pass, the scheme before, took 101).
 TEST(EngineSimulation, StressControlSolvesOnceAtThePredictedRate) {
   SimulationParams p = fixed_springs(1e8);
-  double it[2] = {0.0, 0.0}, target = 0.0;
+  double it[2] = {0.0, 0.0}, once[2] = {0.0, 0.0}, res[2] = {0.0, 0.0}, target = 0.0;
   for (int stress = 0; stress < 2; ++stress) {
     if (stress) {
       p.dynamics.control = Control::stress;
@@ -319,7 +319,15 @@ TEST(EngineSimulation, StressControlSolvesOnceAtThePredictedRate) {
     const std::vector<StepRecord>& H = sim.history();
     double s = 0.0, t = 0.0;
     for (std::size_t k = h0; k < H.size(); ++k) {
-      it[stress] += H[k].iterations;
+      // over the configurations solved once: a configuration is solved again when its velocities call for a
+      // shorter step, or when its set froze (StepRecord::resolves; at kn = 1e8 here 5 of 84 steps under stress
+      // control against 1 of 77 under rate control, each about 22 set passes in all), a cost of the set, not
+      // of the stress control's solve
+      if (H[k].resolves == 0) {
+        it[stress] += H[k].iterations;
+        ++once[stress];
+      }
+      res[stress] += H[k].resolves;
       s += H[k].stress.total().xy * H[k].dt;
       t += H[k].dt;
       if (stress) {
@@ -327,7 +335,8 @@ TEST(EngineSimulation, StressControlSolvesOnceAtThePredictedRate) {
         EXPECT_LE(H[k].residual, p.dynamics.solver.tol) << "step " << H[k].step;
       }
     }
-    it[stress] /= static_cast<double>(H.size() - h0);
+    ASSERT_GT(once[stress], 0.5 * static_cast<double>(H.size() - h0));
+    it[stress] /= once[stress];
     if (!stress) {
       target = s / t;
       continue;
@@ -338,5 +347,42 @@ TEST(EngineSimulation, StressControlSolvesOnceAtThePredictedRate) {
     sim.set_flow(Control::rate, rate, 0.0);  // the same configuration at the rate found
     EXPECT_NEAR(sim.current().stress.total().xy, target, 1e-3 * target);
   }
-  EXPECT_LE(it[1], 1.6 * it[0]) << "stress control " << it[1] << ", rate control " << it[0] << " CG it./step";
+  EXPECT_LE(it[1], 1.6 * it[0]) << "stress control " << it[1] << ", rate control " << it[0]
+                                 << " CG it. per step solved once; repeated solves " << res[1] << ", " << res[0];
+}
+
+// The records account for every solve: a configuration solved again (its velocities called for a shorter
+// step, or its contact set froze and halved the step factor) counts all its CG iterations and its repeated
+// solves, and says whether the solve kept ended frozen and which step factor it was made with
+// (docs/contact.md §5, "The step").
+TEST(EngineSimulation, RecordsCountEverySolveOfAConfiguration) {
+  for (Control control : {Control::rate, Control::stress}) {
+    SimulationParams p = fixed_springs(1e8);
+    p.dynamics.control = control;
+    p.dynamics.stress = 20.0;
+    Simulation sim(packed(100, 0.54, 1, 1.0), p);
+    sim.run_to(0.01);
+    const std::size_t h0 = sim.history().size();
+    const std::uint64_t it0 = sim.balance().iterations_total();
+    sim.run_to(0.05);
+    const std::vector<StepRecord>& H = sim.history();
+    std::uint64_t its = 0;
+    int resolves = 0, after_freeze = 0;
+    const int frozen_from = p.contact_solve.frozen_from();
+    for (std::size_t k = h0; k < H.size(); ++k) {
+      its += static_cast<std::uint64_t>(H[k].iterations);
+      resolves += H[k].resolves;
+      EXPECT_GE(H[k].resolves, 0);
+      EXPECT_LE(H[k].resolves, 4);
+      EXPECT_EQ(H[k].frozen, H[k].contacts.passes >= frozen_from ? 1 : 0) << "step " << H[k].step;
+      EXPECT_GE(H[k].step_factor, 1.0 / 64);
+      EXPECT_LE(H[k].step_factor, 1.0);
+      if (H[k].resolves > 0 && H[k].step_factor < 1.0) ++after_freeze;
+    }
+    EXPECT_EQ(its, sim.balance().iterations_total() - it0) << "the records miss solves";
+    if (control == Control::stress) {  // at kn = 1e8 a few of these configurations freeze (the test above)
+      EXPECT_GT(resolves, 0);
+      EXPECT_GT(after_freeze, 0);
+    }
+  }
 }
