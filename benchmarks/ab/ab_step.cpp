@@ -96,14 +96,19 @@ int main(int argc, char** argv) {
   for (int k = 0; k < steps; ++k) sim.step();
   const double w = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const auto& H = sim.history();
-  long it = 0, passes = 0;
+  long it = 0, passes = 0, resolves = 0;
   double sxy = 0.0;
   for (std::size_t k = h0; k < H.size(); ++k) {
     it += H[k].iterations;
     passes += H[k].contacts.passes;
     sxy += H[k].stress.total().xy;
+#ifdef POLYLUB_RECORD_RESOLVES  // a revision with StepRecord::resolves (ab_build.sh builds older ones)
+    resolves += H[k].resolves;
+#endif
   }
-  std::printf("%.4f ms/step %.2f it/step <sxy> %.17g %.2f passes/step\n", 1e3 * w / steps, double(it) / steps,
-              sxy / steps, double(passes) / steps);
+  // it/step: every solve of the configurations (before the twenty-fifth session's engine, the records held the
+  // kept solve only: at kn = 1e8 about 3/4 of the iterations); passes/step: of the kept solves
+  std::printf("%.4f ms/step %.2f it/step <sxy> %.17g %.2f passes/step %.3f resolves/step\n", 1e3 * w / steps,
+              double(it) / steps, sxy / steps, double(passes) / steps, double(resolves) / steps);
   return 0;
 }

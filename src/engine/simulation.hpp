@@ -53,6 +53,7 @@ struct StepRecord {
   int frozen = 0;
   double step_factor = 1.0;
 };
+#define POLYLUB_RECORD_RESOLVES 1  // StepRecord has resolves, frozen, step_factor (benchmarks/ab/ab_step.cpp)
 
 class Simulation {
  public:
