@@ -141,8 +141,8 @@ def _report_contacts(summary):
               f"{c['kn_max']:.3g}), largest overlap {c['overlap_max']:.3g} (median of the per-row maxima "
               f"{c['overlap_max_median']:.3g}, mean 99th percentile {c['overlap_p99_mean']:.3g}) of the smaller radius")
         if c.get("step_factor_mean") is not None and c["scheme"] == "implicit":
-            print(f"contact set: steps of {c['step_factor_mean']:.2g} of the displacement limit on average, "
-                  f"{c['resolves_mean']:.2g} repeated solves per step (docs/contact.md §5, \"The step\")")
+            print(f"contact set: steps at {100 * c['step_factor_mean']:.0f} % of the adaptive step on average (the "
+                  f"step factor), {c['resolves_mean']:.2g} repeated solves per step (docs/contact.md §5, \"The step\")")
         if c.get("frozen_share", 0.0) > 0.01:
             print(f"warning: {100 * c['frozen_share']:.1f} % of the steps kept a frozen contact set (it did not "
                   f"hold within contact.max_passes/2 solves; docs/contact.md §5): check the result against a smaller "
