@@ -253,6 +253,13 @@ def test_resume_a_table_of_the_older_schema(tmp_path):
     meta = json.loads(str(arrays.pop("meta")))
     assert meta["rheology_bytes"] > table.stat().st_size  # the checkpoint counted the table of today's schema
     meta["rheology_bytes"] = table.stat().st_size
+    # and the rows' anchor (the last record, coarsen.py) as the older polylub stored it, without the new fields
+    from polylub.rheology import FIELDS
+    from polylub.table import ADDED
+    names = [name for name, _, _ in FIELDS]
+    anchor = meta["coarsen"]["anchor"]
+    meta["coarsen"]["anchor"] = [v for k, v in enumerate(anchor) if k >= len(names) or names[k] not in ADDED]
+    assert len(meta["coarsen"]["anchor"]) == len(anchor) - len(ADDED)
     with open(path, "wb") as f:
         np.savez(f, meta=np.array(json.dumps(meta)), **arrays)
     p = subprocess.run(_cmd("resume", str(a), "--strain", "0.8", "--quiet"), capture_output=True, text=True,

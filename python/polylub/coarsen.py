@@ -36,6 +36,7 @@ import math
 import numpy as np
 
 from .rheology import FIELDS, PARTS, StressHistory
+from .table import ADDED
 
 __all__ = ["Coarsener", "MAX_FIELDS"]
 
@@ -54,6 +55,23 @@ def _vectors(h: StressHistory, start: int) -> np.ndarray:
     return np.concatenate(cols, axis=1)
 
 
+#: the values that an anchor of a checkpoint written before the fields table.ADDED takes for them (a run resumed
+#: from it writes the table's older schema, without them, so they reach no row)
+_ADDED = dict(zip(ADDED, (0.0, 0.0, 1.0)))
+
+
+def _upgraded(anchor: np.ndarray) -> np.ndarray:
+    """An anchor of a checkpoint written before the fields of _ADDED, with them put in (else as it is)."""
+    width = len(_NAMES) + 9 * len(PARTS)
+    if anchor.shape != (width - len(_ADDED),):
+        return anchor
+    out = list(anchor)
+    for k, n in enumerate(_NAMES):
+        if n in _ADDED:
+            out.insert(k, _ADDED[n])
+    return np.asarray(out, dtype=float)
+
+
 class Coarsener:
     """Turns the per-step records of one run segment into rows of rheology.csv.
 
@@ -67,7 +85,7 @@ class Coarsener:
         self.every = float(every)
         state = state or {}
         anchor = state.get("anchor")
-        self.anchor = None if anchor is None else np.asarray(anchor, dtype=float)
+        self.anchor = None if anchor is None else _upgraded(np.asarray(anchor, dtype=float))
         self.acc = float(state.get("acc", 0.0))  # accumulated |strain| at the anchor
         clock = state.get("clock")
         self.clock = None if clock is None else (float(clock[0]), float(clock[1]))

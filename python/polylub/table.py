@@ -29,7 +29,7 @@ import numpy as np
 
 from .rheology import FIELDS, PARTS, SPLIT, StressHistory, _tensor
 
-__all__ = ["COLUMNS", "LEGACY_COLUMNS", "rows_text", "read_table", "history_from_table"]
+__all__ = ["ADDED", "COLUMNS", "LEGACY_COLUMNS", "rows_text", "read_table", "history_from_table"]
 
 _COMP = ("xx", "yy", "zz", "xy", "xz", "yz")
 _DERIVED = ("eta_r", "N1", "N2", "pressure") + tuple(f"eta_r_{g}" for g in SPLIT)
@@ -39,8 +39,8 @@ COLUMNS = (_CLOCK + ["span", "stage"] + [f"{p}_{c}" for p in PARTS for c in _COM
            + _DIAG)
 _INT = {name for name, integer, _ in FIELDS if integer} | {"stage"}
 #: the diagnostics added since the previous schema of the table
-_ADDED = ("resolves", "frozen", "step_factor")
-LEGACY_COLUMNS = [c for c in COLUMNS if c not in _ADDED]
+ADDED = ("resolves", "frozen", "step_factor")
+LEGACY_COLUMNS = [c for c in COLUMNS if c not in ADDED]
 
 
 def header(columns=COLUMNS) -> str:

@@ -207,9 +207,9 @@ class ForceBalance {
   static constexpr double kTrialTol = 1e-4;  // solver tolerance of the contact set's trial passes
   bool resume_ = true;  // the refined pass continues the trial pass's CG (false: restarts it; the A/B)
   bool incremental_ = true;  // a later pass of the contact set rebuilds only what the set changed (same result)
-  std::uint64_t iterations_total_ = 0;
 
  private:
+  std::uint64_t iterations_total_ = 0;  // iterations_total()
   // The matrix and the sources at the prepared terms.  fresh: a new
   // configuration (drag and lubrication are assembled; with `keep` they are
   // kept, so that a later pass of the contact set only re-adds the contacts

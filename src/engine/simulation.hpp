@@ -40,15 +40,18 @@ struct StepRecord {
   std::int64_t step;
   double strain, time, rate, dt;  // dt: the step that led here (0 for the first record)
   StressParts stress;             // dimensional
-  double residual;                // largest relative residual of the solves at this configuration
+  double residual;                // largest relative residual of the solves kept at this configuration
   int iterations;                 // solver iterations of the step (all its solves)
   std::size_t pairs;              // interacting pairs
   ContactStats contacts;
   double kn, kt;                  // contact stiffness in force at this configuration
   double unit;                    // γ̇_u: the stresses' unit is μγ̇_u (|rate|; an oscillation's fixed scale, flow.hpp)
   // The implicit contacts' cost and accuracy (docs/contact.md §5, "The step"): the repeated solves of the
-  // configuration (its velocities called for a shorter step, or its set froze and halved the step), whether a
-  // solve that was kept ended with a frozen set, and the step factor the kept solve was made with.
+  // configuration (its velocities called for a shorter step, or its set froze and halved the step; a landing
+  // on the target strain adds one), whether a solve that the step kept ended with a frozen set (the
+  // configuration's, or under the predictor–corrector the predictor's, which is not solved again), and the
+  // step factor the configuration's kept solve was made with.  `iterations` count all these solves; the cold
+  // re-solve of a checkpoint (synchronize) is in no record.
   int resolves = 0;
   int frozen = 0;
   double step_factor = 1.0;
@@ -131,6 +134,7 @@ class Simulation {
     auto strain_after = [&](double r) { return exact ? osc_.strain_at(t1) : g0 + r * dt; };
     apply_stiffness();
     const HistoryList base = committed_;
+    pred_frozen_ = false;
     if (ip.scheme == Scheme::euler) {
       euler_move(s_.x, ev_.U, s_.box.flow(r0), dt, xn_);
       const KinematicsList kin = ev_.kin;
@@ -149,7 +153,7 @@ class Simulation {
       fb_.evaluate(box, xs_, s_.a, nl_, base, &kn, dt, s_.step + 1, ev_, implicit ? dt : 0.0);
       const double rs = ev_.rate;
       const int iters = ev_.iterations;
-      const bool frozen_predictor = implicit && frozen(ev_);
+      pred_frozen_ = implicit && frozen(ev_);
       double res = ev_.residual;
       const KinematicsList kavg = ContactTerm::average(kn, ev_.kin);
       heun_move(s_.x, Un, s_.box.flow(r0), xs_, ev_.U, s_.box.flow(rs), dt, xn_);
@@ -157,7 +161,6 @@ class Simulation {
       box.set_strain(strain_after(0.5 * (r0 + rs)));
       evaluate_at(box, xn_, base, &kavg, dt, s_.step + 1, t1);
       ev_.iterations += iters;
-      frozen_ = frozen_ || frozen_predictor;
       ev_.residual = std::max(ev_.residual, res);
       // angles with the mean lab-frame spin of the two stages
       commit(box, xn_, r0, rs, wn, ws, dt);
@@ -413,7 +416,8 @@ class Simulation {
   StepRecord record(const Evaluation& ev, double dt) const {
     const contact::ContactParams& c = fb_.contacts().params();
     return {s_.step, s_.strain(), s_.time, ev.rate, dt, ev.stress, ev.residual, ev.iterations,
-            ev.near.size(), ev.contacts, c.kn, c.kt, rate_unit(ev.rate), resolves_, frozen_, factor_in_};
+            ev.near.size(), ev.contacts, c.kn, c.kt, rate_unit(ev.rate), resolves_, frozen_ || pred_frozen_,
+            factor_in_};
   }
   // The re-solve of set_flow / set_oscillation: cold, with a fresh neighbour list, recorded.
   void resolve_cold() {
@@ -454,7 +458,8 @@ class Simulation {
   void evaluate_at(const LeesEdwardsBox& box, const std::vector<Vec3>& x, const HistoryList& base,
                    const KinematicsList* kin, double dt_carry, std::int64_t stepno, double time) {
     apply_flow(time);
-    resolves_ = frozen_ = 0;
+    resolves_ = 0;
+    frozen_ = false;
     if (!fb_.contacts().implicit()) {
       fb_.evaluate(box, x, s_.a, nl_, base, kin, dt_carry, stepno, ev_);
       dt_next_ = 0.0;
@@ -568,7 +573,11 @@ class Simulation {
   // convergence allows (implicit scheme), and its value before the last solve
   // (what a checkpoint stores, so that the restored first solve updates it alike).
   double set_factor_ = 1.0, factor_in_ = 1.0;
-  int resolves_ = 0, frozen_ = 0;  // of the last configuration solved (StepRecord)
+  // Of the last configuration solved (StepRecord): its repeated solves, whether its kept solve ended frozen, and
+  // whether the predictor of the step that led to it did (predictor–corrector; kept by the re-solves of the
+  // same configuration: synchronize, set_flow, a landing).
+  int resolves_ = 0;
+  bool frozen_ = false, pred_frozen_ = false;
   std::vector<Vec3> xs_, xn_;
   const double* target_ = nullptr;
   const double* target_time_ = nullptr;

@@ -336,6 +336,7 @@ TEST(EngineSimulation, StressControlSolvesOnceAtThePredictedRate) {
       }
     }
     ASSERT_GT(once[stress], 0.5 * static_cast<double>(H.size() - h0));
+    EXPECT_LE(res[stress], 0.1 * static_cast<double>(H.size() - h0));  // the repeats stay rare (5 of 84 here)
     it[stress] /= once[stress];
     if (!stress) {
       target = s / t;
@@ -352,37 +353,37 @@ TEST(EngineSimulation, StressControlSolvesOnceAtThePredictedRate) {
 }
 
 // The records account for every solve: a configuration solved again (its velocities called for a shorter
-// step, or its contact set froze and halved the step factor) counts all its CG iterations and its repeated
-// solves, and says whether the solve kept ended frozen and which step factor it was made with
-// (docs/contact.md §5, "The step").
+// step, or its contact set froze and halved the step factor) counts all its CG iterations (the predictor's
+// too) and its repeated solves, against the solver's own count, on both integrators; a repeat after a freeze
+// shows as a step factor below the record before (docs/contact.md §5, "The step").
 TEST(EngineSimulation, RecordsCountEverySolveOfAConfiguration) {
-  for (Control control : {Control::rate, Control::stress}) {
-    SimulationParams p = fixed_springs(1e8);
-    p.dynamics.control = control;
-    p.dynamics.stress = 20.0;
-    Simulation sim(packed(100, 0.54, 1, 1.0), p);
-    sim.run_to(0.01);
-    const std::size_t h0 = sim.history().size();
-    const std::uint64_t it0 = sim.balance().iterations_total();
-    sim.run_to(0.05);
-    const std::vector<StepRecord>& H = sim.history();
-    std::uint64_t its = 0;
-    int resolves = 0, after_freeze = 0;
-    const int frozen_from = p.contact_solve.frozen_from();
-    for (std::size_t k = h0; k < H.size(); ++k) {
-      its += static_cast<std::uint64_t>(H[k].iterations);
-      resolves += H[k].resolves;
-      EXPECT_GE(H[k].resolves, 0);
-      EXPECT_LE(H[k].resolves, 4);
-      EXPECT_EQ(H[k].frozen, H[k].contacts.passes >= frozen_from ? 1 : 0) << "step " << H[k].step;
-      EXPECT_GE(H[k].step_factor, 1.0 / 64);
-      EXPECT_LE(H[k].step_factor, 1.0);
-      if (H[k].resolves > 0 && H[k].step_factor < 1.0) ++after_freeze;
+  for (Scheme scheme : {Scheme::euler, Scheme::predictor_corrector})
+    for (Control control : {Control::rate, Control::stress}) {
+      SimulationParams p = fixed_springs(1e8);
+      p.integrator.scheme = scheme;
+      p.dynamics.control = control;
+      p.dynamics.stress = 20.0;
+      Simulation sim(packed(100, 0.54, 1, 1.0), p);
+      sim.run_to(0.01);
+      const std::size_t h0 = sim.history().size();
+      const std::uint64_t it0 = sim.balance().iterations_total();
+      sim.run_to(0.05);
+      const std::vector<StepRecord>& H = sim.history();
+      std::uint64_t its = 0;
+      int resolves = 0, halved = 0;
+      for (std::size_t k = h0; k < H.size(); ++k) {
+        its += static_cast<std::uint64_t>(H[k].iterations);
+        resolves += H[k].resolves;
+        EXPECT_GE(H[k].resolves, 0);
+        EXPECT_LE(H[k].resolves, 5);  // four for the step, one for the landing on the strain
+        EXPECT_GE(H[k].step_factor, 1.0 / 64);
+        EXPECT_LE(H[k].step_factor, 1.0);
+        if (H[k].resolves > 0 && H[k].step_factor < H[k - 1].step_factor) ++halved;
+      }
+      EXPECT_EQ(its, sim.balance().iterations_total() - it0) << "the records miss solves";
+      if (control == Control::stress) {  // at kn = 1e8 a few of these configurations freeze (the test above)
+        EXPECT_GT(resolves, 0);
+        EXPECT_GT(halved, 0);
+      }
     }
-    EXPECT_EQ(its, sim.balance().iterations_total() - it0) << "the records miss solves";
-    if (control == Control::stress) {  // at kn = 1e8 a few of these configurations freeze (the test above)
-      EXPECT_GT(resolves, 0);
-      EXPECT_GT(after_freeze, 0);
-    }
-  }
 }
