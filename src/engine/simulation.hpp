@@ -477,7 +477,7 @@ class Simulation {
       // a set that had to be frozen halves the step (and the solve is repeated
       // at it), one that held within a quarter of max_passes lets it grow back
       if (ip.dt <= 0.0) {
-        if (ev_.contacts.passes >= frozen_at) set_factor_ = std::max(kMinFactor, 0.5 * set_factor_);
+        if (frozen(ev_)) set_factor_ = std::max(kMinFactor, 0.5 * set_factor_);
         else if (ev_.contacts.passes <= frozen_at / 2) set_factor_ = std::min(1.0, kGrow * set_factor_);
       }
       const double want = set_factor_ * pick_dt(vmax(ev_), ev_.rate);
