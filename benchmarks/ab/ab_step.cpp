@@ -96,19 +96,23 @@ int main(int argc, char** argv) {
   for (int k = 0; k < steps; ++k) sim.step();
   const double w = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const auto& H = sim.history();
-  long it = 0, passes = 0, resolves = 0;
-  double sxy = 0.0;
+  long it = 0, passes = 0, resolves = 0, frozen = 0;
+  double sxy = 0.0, strain0 = H[h0 - 1].strain;
   for (std::size_t k = h0; k < H.size(); ++k) {
     it += H[k].iterations;
     passes += H[k].contacts.passes;
     sxy += H[k].stress.total().xy;
 #ifdef POLYLUB_RECORD_RESOLVES  // a revision with StepRecord::resolves (ab_build.sh builds older ones)
     resolves += H[k].resolves;
+    frozen += H[k].frozen != 0;
 #endif
   }
   // it/step: every solve of the configurations (before the twenty-fifth session's engine, the records held the
-  // kept solve only: at kn = 1e8 about 3/4 of the iterations); passes/step: of the kept solves
-  std::printf("%.4f ms/step %.2f it/step <sxy> %.17g %.2f passes/step %.3f resolves/step\n", 1e3 * w / steps,
-              double(it) / steps, sxy / steps, double(passes) / steps, double(resolves) / steps);
+  // kept solve only: at kn = 1e8 about 3/4 of the iterations); passes/step: of the kept solves; frozen/step: the
+  // records whose kept solve (or predictor) ended with a frozen set; steps/strain over the timed steps
+  std::printf("%.4f ms/step %.2f it/step <sxy> %.17g %.2f passes/step %.3f resolves/step %.4f frozen/step %.0f "
+              "steps/strain %.6g mean rate\n", 1e3 * w / steps, double(it) / steps, sxy / steps, double(passes) / steps,
+              double(resolves) / steps, double(frozen) / steps, steps / std::fabs(H.back().strain - strain0),
+              (H.back().strain - strain0) / (H.back().time - H[h0 - 1].time));
   return 0;
 }

@@ -48,10 +48,11 @@ struct StepRecord {
   double unit;                    // γ̇_u: the stresses' unit is μγ̇_u (|rate|; an oscillation's fixed scale, flow.hpp)
   // The implicit contacts' cost and accuracy (docs/contact.md §5, "The step"): the repeated solves of the
   // configuration (its velocities called for a shorter step, or its set froze and halved the step; a landing
-  // on the target strain adds one), whether a solve that the step kept ended with a frozen set (the
-  // configuration's, or under the predictor–corrector the predictor's, which is not solved again), and the
-  // step factor the configuration's kept solve was made with.  `iterations` count all these solves; the cold
-  // re-solve of a checkpoint (synchronize) is in no record.
+  // on the target strain adds one; under the predictor–corrector the repeats of the predictor that led here,
+  // and this configuration's re-solves for a shorter step after the next predictor froze), whether a solve
+  // that the step kept ended with a frozen set (the configuration's, or under the predictor–corrector the
+  // predictor's), and the step factor the configuration's kept solve was made with.  `iterations` count all
+  // these solves; the cold re-solve of a checkpoint (synchronize) is in no record.
   int resolves = 0;
   int frozen = 0;
   double step_factor = 1.0;
@@ -117,23 +118,18 @@ class Simulation {
     else if (target_ && ev_.rate != 0.0 && p_.dynamics.control == Control::rate && !osc_.active())
       left = (*target_ - s_.strain()) / ev_.rate;
     if (left > 0.0 && left < dt * (1.0 + 1e-9)) {
-      if (implicit && left < dt * (1.0 - 1e-9)) {  // the springs must be taken over the shorter step
-        const int iters = ev_.iterations;
-        fb_.evaluate(s_.box, s_.x, s_.a, nl_, committed_, nullptr, 0.0, s_.step, ev_, left, true);
-        ev_.iterations += iters;
-        ++resolves_;
-        frozen_ = frozen(ev_);
-        dt_next_ = left;
-        if (!hist_.empty() && hist_.back().step == s_.step) hist_.back() = record(ev_, hist_.back().dt);
-      }
+      if (implicit && left < dt * (1.0 - 1e-9))  // the springs must be taken over the shorter step
+        resolve_current(left, ev_.iterations);
       dt = left;
     }
-    const double g0 = s_.strain(), r0 = ev_.rate, t1 = s_.time + dt;
+    const double g0 = s_.strain();
+    double r0 = ev_.rate, t1 = s_.time + dt;
     // the box's strain after the step at the mean rate r: the trapezoid rule, or the oscillation's exact γ(t)
     const bool exact = osc_.active() && p_.dynamics.control == Control::rate;
     auto strain_after = [&](double r) { return exact ? osc_.strain_at(t1) : g0 + r * dt; };
     apply_stiffness();
     const HistoryList base = committed_;
+    const bool led_frozen = pred_frozen_;  // of the predictor that led to the current configuration
     pred_frozen_ = false;
     if (ip.scheme == Scheme::euler) {
       euler_move(s_.x, ev_.U, s_.box.flow(r0), dt, xn_);
@@ -144,16 +140,37 @@ class Simulation {
       evaluate_at(box, xn_, base, &kin, dt, s_.step + 1, t1);
       commit(box, xn_, r0, r0, wn, wn, dt);
     } else {
-      const std::vector<Vec3> Un = ev_.U, wn = ev_.w;
-      const KinematicsList kn = ev_.kin;
-      euler_move(s_.x, Un, s_.box.flow(r0), dt, xs_);
+      std::vector<Vec3> Un, wn;
+      KinematicsList kn;
       LeesEdwardsBox box = s_.box;
-      box.set_strain(strain_after(r0));
-      apply_flow(t1);
-      fb_.evaluate(box, xs_, s_.a, nl_, base, &kn, dt, s_.step + 1, ev_, implicit ? dt : 0.0);
+      int iters = 0, retries = 0;  // the predictor's solves, those thrown away included
+      int current_iters = ev_.iterations;  // the current configuration's (its record's)
+      for (;; ++retries) {
+        Un = ev_.U;
+        wn = ev_.w;
+        kn = ev_.kin;
+        euler_move(s_.x, Un, s_.box.flow(r0), dt, xs_);
+        box = s_.box;
+        box.set_strain(strain_after(r0));
+        apply_flow(t1);
+        fb_.evaluate(box, xs_, s_.a, nl_, base, &kn, dt, s_.step + 1, ev_, implicit ? dt : 0.0);
+        iters += ev_.iterations;
+        pred_frozen_ = implicit && frozen(ev_);
+        // A predictor whose set froze halves the step factor, as the configuration's own solve does
+        // (evaluate_at), and the step is taken again at half its length: the current configuration is
+        // solved again for it (its springs are taken over the step), then the predictor.
+        if (!pred_frozen_ || ip.dt > 0.0 || retries == kPredictorRetries || set_factor_ <= kMinFactor) break;
+        set_factor_ = std::max(kMinFactor, 0.5 * set_factor_);
+        dt *= 0.5;
+        t1 = s_.time + dt;
+        apply_flow(s_.time);
+        factor_in_ = set_factor_;
+        pred_frozen_ = led_frozen;  // the current configuration's record keeps its own predictor's flag
+        resolve_current(dt, current_iters);
+        current_iters = ev_.iterations;
+        r0 = ev_.rate;
+      }
       const double rs = ev_.rate;
-      const int iters = ev_.iterations;
-      pred_frozen_ = implicit && frozen(ev_);
       double res = ev_.residual;
       const KinematicsList kavg = ContactTerm::average(kn, ev_.kin);
       heun_move(s_.x, Un, s_.box.flow(r0), xs_, ev_.U, s_.box.flow(rs), dt, xn_);
@@ -161,6 +178,7 @@ class Simulation {
       box.set_strain(strain_after(0.5 * (r0 + rs)));
       evaluate_at(box, xn_, base, &kavg, dt, s_.step + 1, t1);
       ev_.iterations += iters;
+      resolves_ += retries;
       ev_.residual = std::max(ev_.residual, res);
       // angles with the mean lab-frame spin of the two stages
       commit(box, xn_, r0, rs, wn, ws, dt);
@@ -447,6 +465,18 @@ class Simulation {
     hist_.push_back(record(ev, dt));
   }
 
+  // Solves the current configuration again for a shorter step dt (a landing on the target strain, or a
+  // predictor whose set froze): its springs are taken over the step.  `before`: the CG iterations of its
+  // solves so far, which its record keeps with this one's.
+  void resolve_current(double dt, int before) {
+    fb_.evaluate(s_.box, s_.x, s_.a, nl_, committed_, nullptr, 0.0, s_.step, ev_, dt, true);
+    ev_.iterations += before;
+    ++resolves_;
+    frozen_ = frozen(ev_);
+    dt_next_ = dt;
+    if (!hist_.empty() && hist_.back().step == s_.step) hist_.back() = record(ev_, hist_.back().dt);
+  }
+
   double length() const noexcept { return p_.integrator.step_length * a_min_; }
   double vmax(const Evaluation& ev) const { return std::max(max_speed(ev.U), fb_.contacts().max_slip(ev.kin)); }
 
@@ -496,6 +526,7 @@ class Simulation {
   }
   static constexpr double kSlack = 1.5;
   static constexpr double kMinFactor = 1.0 / 64, kGrow = 1.2;
+  static constexpr int kPredictorRetries = 4;  // as many as a configuration's own repeats (evaluate_at)
 
   // The overlap control (stiffness.hpp) observes a committed step of strain
   // dgamma; its stiffness takes force at the next step (apply_stiffness), so

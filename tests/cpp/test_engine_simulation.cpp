@@ -375,7 +375,10 @@ TEST(EngineSimulation, RecordsCountEverySolveOfAConfiguration) {
         its += static_cast<std::uint64_t>(H[k].iterations);
         resolves += H[k].resolves;
         EXPECT_GE(H[k].resolves, 0);
-        EXPECT_LE(H[k].resolves, 5);  // four for the step, one for the landing on the strain
+        // four for the configuration, one for the landing on the strain; under the predictor–corrector up to
+        // four more for the predictors of the step that led to it, and four for its own re-solves before the
+        // predictors of the step that follows
+        EXPECT_LE(H[k].resolves, scheme == Scheme::euler ? 5 : 13);
         EXPECT_GE(H[k].step_factor, 1.0 / 64);
         EXPECT_LE(H[k].step_factor, 1.0);
         if (H[k].resolves > 0 && H[k].step_factor < H[k - 1].step_factor) ++halved;
@@ -386,4 +389,35 @@ TEST(EngineSimulation, RecordsCountEverySolveOfAConfiguration) {
         EXPECT_GT(halved, 0);
       }
     }
+}
+
+// Under the predictor–corrector a predictor whose contact set froze is not kept: the step factor halves, the
+// current configuration is solved again for the shorter step (its springs are taken over the step) and the
+// predictor follows (simulation.hpp, step).  Rigid frictional contacts under stress control, where 13 of the
+// 110 steps here kept a frozen predictor before (0.081 per step at N = 200, φ = 0.52, docs/benchmarks.md):
+// the steps whose kept solves ended frozen are as rare as under Euler (whose configurations keep a frozen
+// solve when the halved factor does not shorten the step by 1.5×, evaluate_at).
+TEST(EngineSimulation, FrozenPredictorIsSolvedAgainAtAShorterStep) {
+  int frozen[2] = {0, 0}, steps[2] = {0, 0}, repeats[2] = {0, 0};
+  for (int pc = 0; pc < 2; ++pc) {
+    SimulationParams p = fixed_springs(1e8);
+    p.integrator.scheme = pc ? Scheme::predictor_corrector : Scheme::euler;
+    p.dynamics.control = Control::stress;
+    p.dynamics.stress = 20.0;
+    Simulation sim(packed(100, 0.54, 1, 1.0), p);
+    sim.run_to(0.01);
+    const std::size_t h0 = sim.history().size();
+    sim.run_to(0.05);
+    const std::vector<StepRecord>& H = sim.history();
+    for (std::size_t k = h0; k < H.size(); ++k) {
+      frozen[pc] += H[k].frozen != 0;
+      repeats[pc] += H[k].resolves;
+    }
+    steps[pc] = static_cast<int>(H.size() - h0);
+  }
+  std::printf("frozen steps: predictor-corrector %d of %d (repeats %d), Euler %d of %d (repeats %d)\n", frozen[1],
+              steps[1], repeats[1], frozen[0], steps[0], repeats[0]);
+  EXPECT_GT(repeats[1], 0);  // the predictors froze and were solved again: the test means something
+  EXPECT_LE(frozen[1], std::max(1, 2 * frozen[0])) << "frozen steps: predictor-corrector " << frozen[1] << " of "
+                                                    << steps[1] << ", Euler " << frozen[0] << " of " << steps[0];
 }
