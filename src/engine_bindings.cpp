@@ -402,6 +402,7 @@ class Engine {
     return v;
   }
   void clear_history() { sim_->clear_history(); }
+  std::uint64_t predictor_repeats() const { return sim_->predictor_repeats(); }
   // Per-particle stresslets (Simulation::particle_stress), (n, 6) each: xx yy zz xy xz yz.
   nb::dict particle_stress() {
     engine::Simulation::ParticleStress ps;
@@ -518,6 +519,8 @@ void bind_engine(nb::module_& m) {
            nb::arg("j"), nb::arg("data"), nb::arg("dt_next"), nb::arg("stiffness"))
       .def("run_state", &Engine::run_state, "(dt_next, kn, kt, kr in force, the stiffness controller's state, step factor): checkpoints.")
       .def("clear_history", &Engine::clear_history)
+      .def("predictor_repeats", &Engine::predictor_repeats,
+           "Predictor–corrector: the predictors solved again at a shorter step after their contact set froze.")
       .def("particle_stress", &Engine::particle_stress, "Per-particle stresslets (n, 6) by contribution.")
       .def_prop_ro("strain", &Engine::strain)
       .def_prop_ro("time", &Engine::time)

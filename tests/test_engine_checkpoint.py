@@ -12,8 +12,9 @@ import polylub
     dict(control="stress", stress=20.0, friction=1.0, critical_load=0.5, repulsion=0.2),
     dict(friction=0.0, regularization="shift", einstein=False, dashpot=1.0),
     dict(friction=1.0, kn=1e8, max_passes=4),  # stiff, few passes: the set's step factor is below 1
-    # the same under the predictor–corrector: frozen predictors, solved again at half the step
-    dict(friction=1.0, kn=1e8, max_passes=4, integrator="predictor_corrector"),
+    # stiff, under stress control and the predictor–corrector: predictors whose set froze, solved again at a
+    # shorter step, before the checkpoint and after it
+    dict(control="stress", stress=20.0, friction=1.0, kn=1e8, integrator="predictor_corrector"),
     # LF_DEM's stiffness law, adjusting kn, kt and the dashpot every 0.01 strain (its state is carried)
     dict(friction=1.0, contact_scheme="explicit", stiffness_law="lfdem", kn=2e4, overlap=0.002,
          tangential_target=0.001, stiffness_interval=0.01, stiffness_start=0.01, dashpot=20.0, kn_min=1e3),
@@ -26,14 +27,14 @@ def test_restore_is_bitwise(kw):
     assert ck["history_i"].size > 0  # contacts with histories are carried
     if "max_passes" in kw:
         assert ck["run_state"][-1] < 1.0  # the contact set's step factor is carried
-        if "integrator" in kw:  # repeated solves (frozen sets, the predictors' among them) before the checkpoint
-            assert np.sum(a._engine.history()["resolves"]) > 0
     if "stiffness_law" in kw:
         assert ck["run_state"][1] != kw["kn"] and ck["run_state"][4] == ck["run_state"][1]  # kn moved, in force
     a.run(0.06)
     b = polylub.Simulation.from_checkpoint(ck)
     assert b.step == int(ck["step"]) and b.strain == ck["strain"] and b.time == ck["time"]
     b.run(0.06)
+    if kw.get("integrator") == "predictor_corrector" and "kn" in kw:
+        assert b._engine.predictor_repeats() > 0  # the restored run repeated frozen predictors too
     sa, sb = a.state(), b.state()
     assert a.step == b.step
     for k in ("positions", "velocities", "omega", "angles"):

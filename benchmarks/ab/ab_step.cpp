@@ -92,12 +92,16 @@ int main(int argc, char** argv) {
   Simulation sim(st, sp);
   for (int k = 0; k < warm; ++k) sim.step();
   const std::size_t h0 = sim.history().size();
+#ifdef POLYLUB_PREDICTOR_REPEATS
+  const std::uint64_t rep0 = sim.predictor_repeats();
+#endif
   const auto t0 = std::chrono::steady_clock::now();
   for (int k = 0; k < steps; ++k) sim.step();
   const double w = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const auto& H = sim.history();
   long it = 0, passes = 0, resolves = 0, frozen = 0;
-  double sxy = 0.0, strain0 = H[h0 - 1].strain;
+  const StepRecord& start = H[h0 > 0 ? h0 - 1 : 0];  // the configuration the timed steps start from
+  double sxy = 0.0, strain0 = start.strain;
   for (std::size_t k = h0; k < H.size(); ++k) {
     it += H[k].iterations;
     passes += H[k].contacts.passes;
@@ -113,6 +117,9 @@ int main(int argc, char** argv) {
   std::printf("%.4f ms/step %.2f it/step <sxy> %.17g %.2f passes/step %.3f resolves/step %.4f frozen/step %.0f "
               "steps/strain %.6g mean rate\n", 1e3 * w / steps, double(it) / steps, sxy / steps, double(passes) / steps,
               double(resolves) / steps, double(frozen) / steps, steps / std::fabs(H.back().strain - strain0),
-              (H.back().strain - strain0) / (H.back().time - H[h0 - 1].time));
+              (H.back().strain - strain0) / (H.back().time - start.time));
+#ifdef POLYLUB_PREDICTOR_REPEATS  // the predictor–corrector's predictors solved again after a freeze
+  std::printf("%.4f predictor repeats/step\n", double(sim.predictor_repeats() - rep0) / steps);
+#endif
   return 0;
 }

@@ -58,6 +58,7 @@ struct StepRecord {
   double step_factor = 1.0;
 };
 #define POLYLUB_RECORD_RESOLVES 1  // StepRecord has resolves, frozen, step_factor (benchmarks/ab/ab_step.cpp)
+#define POLYLUB_PREDICTOR_REPEATS 1  // Simulation::predictor_repeats (benchmarks/ab/ab_step.cpp)
 
 class Simulation {
  public:
@@ -106,6 +107,9 @@ class Simulation {
   double next_dt() const noexcept { return dt_next_; }
   // The contact set's share of the step (before the last solve: for checkpoints).
   double step_factor() const noexcept { return factor_in_; }
+  // The predictor–corrector's predictors solved again at a shorter step after their set froze (step), over the
+  // simulation's life: a diagnostic of the tests and benchmarks.
+  std::uint64_t predictor_repeats() const noexcept { return predictor_repeats_; }
   const StiffnessControl& stiffness() const noexcept { return stiff_; }
 
   void step() {
@@ -119,7 +123,7 @@ class Simulation {
       left = (*target_ - s_.strain()) / ev_.rate;
     if (left > 0.0 && left < dt * (1.0 + 1e-9)) {
       if (implicit && left < dt * (1.0 - 1e-9))  // the springs must be taken over the shorter step
-        resolve_current(left, ev_.iterations);
+        resolve_current(left);
       dt = left;
     }
     const double g0 = s_.strain();
@@ -144,7 +148,6 @@ class Simulation {
       KinematicsList kn;
       LeesEdwardsBox box = s_.box;
       int iters = 0, retries = 0;  // the predictor's solves, those thrown away included
-      int current_iters = ev_.iterations;  // the current configuration's (its record's)
       for (;; ++retries) {
         Un = ev_.U;
         wn = ev_.w;
@@ -157,17 +160,19 @@ class Simulation {
         iters += ev_.iterations;
         pred_frozen_ = implicit && frozen(ev_);
         // A predictor whose set froze halves the step factor, as the configuration's own solve does
-        // (evaluate_at), and the step is taken again at half its length: the current configuration is
-        // solved again for it (its springs are taken over the step), then the predictor.
+        // (evaluate_at), and the step is taken again, shorter by the factor's ratio: the current
+        // configuration is solved again for it (its springs are taken over the step, at the stiffness in
+        // force for the step: apply_stiffness above), then the predictor.
         if (!pred_frozen_ || ip.dt > 0.0 || retries == kPredictorRetries || set_factor_ <= kMinFactor) break;
-        set_factor_ = std::max(kMinFactor, 0.5 * set_factor_);
-        dt *= 0.5;
+        const double f = std::max(kMinFactor, 0.5 * set_factor_);
+        dt *= f / set_factor_;
+        set_factor_ = factor_in_ = f;
         t1 = s_.time + dt;
         apply_flow(s_.time);
-        factor_in_ = set_factor_;
         pred_frozen_ = led_frozen;  // the current configuration's record keeps its own predictor's flag
-        resolve_current(dt, current_iters);
-        current_iters = ev_.iterations;
+        resolve_current(dt);
+        ++predictor_repeats_;
+        dt_guess_ = set_factor_ * pick_dt(vmax(ev_), ev_.rate);  // the corrector's first solve, as evaluate_at's
         r0 = ev_.rate;
       }
       const double rs = ev_.rate;
@@ -463,18 +468,29 @@ class Simulation {
     s_.shear_rate = ev.rate;
     committed_ = fb_.contacts().histories();
     hist_.push_back(record(ev, dt));
+    hist_.back().iterations += carried_iterations_;
+    hist_.back().resolves += carried_resolves_;
+    carried_iterations_ = carried_resolves_ = 0;
   }
 
   // Solves the current configuration again for a shorter step dt (a landing on the target strain, or a
-  // predictor whose set froze): its springs are taken over the step.  `before`: the CG iterations of its
-  // solves so far, which its record keeps with this one's.
-  void resolve_current(double dt, int before) {
+  // predictor whose set froze): its springs are taken over the step.  Its record (if still held) becomes this
+  // solve's, with the iterations and repeats of the solves before added; a record already handed out
+  // (clear_history) leaves them to the step's own record, so that every solve is counted once.
+  void resolve_current(double dt) {
     fb_.evaluate(s_.box, s_.x, s_.a, nl_, committed_, nullptr, 0.0, s_.step, ev_, dt, true);
-    ev_.iterations += before;
-    ++resolves_;
     frozen_ = frozen(ev_);
     dt_next_ = dt;
-    if (!hist_.empty() && hist_.back().step == s_.step) hist_.back() = record(ev_, hist_.back().dt);
+    if (!hist_.empty() && hist_.back().step == s_.step) {
+      StepRecord& h = hist_.back();
+      const int iterations = h.iterations + ev_.iterations, resolves = h.resolves + 1;
+      h = record(ev_, h.dt);
+      h.iterations = iterations;
+      h.resolves = resolves;
+    } else {
+      carried_iterations_ += ev_.iterations;
+      ++carried_resolves_;
+    }
   }
 
   double length() const noexcept { return p_.integrator.step_length * a_min_; }
@@ -609,6 +625,9 @@ class Simulation {
   // same configuration: synchronize, set_flow, a landing).
   int resolves_ = 0;
   bool frozen_ = false, pred_frozen_ = false;
+  // A re-solve of a configuration whose record was handed out (resolve_current): counted in the next record.
+  int carried_iterations_ = 0, carried_resolves_ = 0;
+  std::uint64_t predictor_repeats_ = 0;  // the predictors solved again after a freeze (predictor_repeats)
   std::vector<Vec3> xs_, xn_;
   const double* target_ = nullptr;
   const double* target_time_ = nullptr;

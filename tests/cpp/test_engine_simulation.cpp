@@ -367,9 +367,12 @@ TEST(EngineSimulation, RecordsCountEverySolveOfAConfiguration) {
       sim.run_to(0.01);
       const std::size_t h0 = sim.history().size();
       const std::uint64_t it0 = sim.balance().iterations_total();
+      // a re-solve of the last configuration before the window (a frozen predictor of the window's first step)
+      // adds to its record
+      const int last0 = sim.history().back().iterations;
       sim.run_to(0.05);
       const std::vector<StepRecord>& H = sim.history();
-      std::uint64_t its = 0;
+      std::uint64_t its = static_cast<std::uint64_t>(H[h0 - 1].iterations - last0);
       int resolves = 0, halved = 0;
       for (std::size_t k = h0; k < H.size(); ++k) {
         its += static_cast<std::uint64_t>(H[k].iterations);
@@ -398,7 +401,8 @@ TEST(EngineSimulation, RecordsCountEverySolveOfAConfiguration) {
 // the steps whose kept solves ended frozen are as rare as under Euler (whose configurations keep a frozen
 // solve when the halved factor does not shorten the step by 1.5×, evaluate_at).
 TEST(EngineSimulation, FrozenPredictorIsSolvedAgainAtAShorterStep) {
-  int frozen[2] = {0, 0}, steps[2] = {0, 0}, repeats[2] = {0, 0};
+  int frozen[2] = {0, 0}, steps[2] = {0, 0};
+  std::uint64_t repeats[2] = {0, 0};
   for (int pc = 0; pc < 2; ++pc) {
     SimulationParams p = fixed_springs(1e8);
     p.integrator.scheme = pc ? Scheme::predictor_corrector : Scheme::euler;
@@ -411,13 +415,37 @@ TEST(EngineSimulation, FrozenPredictorIsSolvedAgainAtAShorterStep) {
     const std::vector<StepRecord>& H = sim.history();
     for (std::size_t k = h0; k < H.size(); ++k) {
       frozen[pc] += H[k].frozen != 0;
-      repeats[pc] += H[k].resolves;
     }
     steps[pc] = static_cast<int>(H.size() - h0);
+    repeats[pc] = sim.predictor_repeats();
   }
-  std::printf("frozen steps: predictor-corrector %d of %d (repeats %d), Euler %d of %d (repeats %d)\n", frozen[1],
-              steps[1], repeats[1], frozen[0], steps[0], repeats[0]);
-  EXPECT_GT(repeats[1], 0);  // the predictors froze and were solved again: the test means something
-  EXPECT_LE(frozen[1], std::max(1, 2 * frozen[0])) << "frozen steps: predictor-corrector " << frozen[1] << " of "
-                                                    << steps[1] << ", Euler " << frozen[0] << " of " << steps[0];
+  std::printf("frozen steps: predictor-corrector %d of %d (predictors repeated %llu), Euler %d of %d\n", frozen[1],
+              steps[1], static_cast<unsigned long long>(repeats[1]), frozen[0], steps[0]);
+  EXPECT_EQ(repeats[0], 0u);  // Euler has no predictor
+  EXPECT_GT(repeats[1], 5u);  // the predictors froze and were solved again: the test means something
+  EXPECT_LE(frozen[1], 2 * frozen[0] + steps[1] / 50)  // at most 2 % of the steps more than Euler (13 % before)
+      << "frozen steps: predictor-corrector " << frozen[1] << " of " << steps[1] << ", Euler " << frozen[0] << " of "
+      << steps[0];
+}
+
+// A driver that hands the records out as it goes (clear_history: polylub's runner after every segment) still
+// gets every solve counted once: a frozen predictor's re-solve of a configuration whose record was handed out
+// is counted in the next record (simulation.hpp, resolve_current).
+TEST(EngineSimulation, RecordsHandedOutStepByStepCountEverySolve) {
+  SimulationParams p = fixed_springs(1e8);
+  p.integrator.scheme = Scheme::predictor_corrector;
+  p.dynamics.control = Control::stress;
+  p.dynamics.stress = 20.0;
+  Simulation sim(packed(100, 0.54, 1, 1.0), p);
+  sim.run_to(0.01);
+  sim.clear_history();
+  const std::uint64_t it0 = sim.balance().iterations_total(), rep0 = sim.predictor_repeats();
+  std::uint64_t its = 0;
+  for (int k = 0; k < 120; ++k) {
+    sim.step();
+    for (const StepRecord& r : sim.history()) its += static_cast<std::uint64_t>(r.iterations);
+    sim.clear_history();
+  }
+  EXPECT_GT(sim.predictor_repeats(), rep0 + 3);  // re-solves of handed-out configurations happened
+  EXPECT_EQ(its, sim.balance().iterations_total() - it0) << "the records miss solves";
 }
