@@ -164,7 +164,7 @@ class Simulation {
         // configuration is solved again for it (its springs are taken over the step, at the stiffness in
         // force for the step: apply_stiffness above), then the predictor.
         if (!pred_frozen_ || ip.dt > 0.0 || retries == kPredictorRetries || set_factor_ <= kMinFactor) break;
-        const double f = std::max(kMinFactor, 0.5 * set_factor_);
+        const double f = halved_factor();
         dt *= f / set_factor_;
         set_factor_ = factor_in_ = f;
         t1 = s_.time + dt;
@@ -172,7 +172,7 @@ class Simulation {
         pred_frozen_ = led_frozen;  // the current configuration's record keeps its own predictor's flag
         resolve_current(dt);
         ++predictor_repeats_;
-        dt_guess_ = set_factor_ * pick_dt(vmax(ev_), ev_.rate);  // the corrector's first solve, as evaluate_at's
+        dt_guess_ = factor_dt(ev_);  // the corrector's first solve
         r0 = ev_.rate;
       }
       const double rs = ev_.rate;
@@ -523,10 +523,10 @@ class Simulation {
       // a set that had to be frozen halves the step (and the solve is repeated
       // at it), one that held within a quarter of max_passes lets it grow back
       if (ip.dt <= 0.0) {
-        if (frozen(ev_)) set_factor_ = std::max(kMinFactor, 0.5 * set_factor_);
+        if (frozen(ev_)) set_factor_ = halved_factor();
         else if (ev_.contacts.passes <= frozen_at / 2) set_factor_ = std::min(1.0, kGrow * set_factor_);
       }
-      const double want = set_factor_ * pick_dt(vmax(ev_), ev_.rate);
+      const double want = factor_dt(ev_);
       if (ip.dt > 0.0 || want * kSlack >= dt || t == 4) break;
       dt = want;
       ++resolves_;
@@ -534,8 +534,11 @@ class Simulation {
     ev_.iterations = iters;
     frozen_ = frozen(ev_);
     dt_next_ = dt;
-    dt_guess_ = set_factor_ * pick_dt(vmax(ev_), ev_.rate);  // for the next configuration
+    dt_guess_ = factor_dt(ev_);  // for the next configuration
   }
+  // The step factor after a frozen set, and the step that the factor and a solve's velocities allow.
+  double halved_factor() const noexcept { return std::max(kMinFactor, 0.5 * set_factor_); }
+  double factor_dt(const Evaluation& ev) const { return set_factor_ * pick_dt(vmax(ev), ev.rate); }
   // The solve ended with a frozen contact set (it took frozen_from() solves or more).
   bool frozen(const Evaluation& ev) const noexcept {
     return ev.contacts.passes >= fb_.contacts().solve_params().frozen_from();
